@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(quadgrasp VERSION 0.1.0 LANGUAGES CXX)
+
+option(QUADGRASP_BUILD_TESTS "Build the unit and integration tests" ON)
+option(QUADGRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O2 and never -march=native: native flags change the layout of
+# fcl::CollisionObjectd against Debian's shared libfcl (DESIGN §1.6).
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
+
+# Every executable lands in build/bin so the importer can find its worker beside it.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(assimp 5.2 REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Qhull REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(api)
+add_subdirectory(server)
+
+if(QUADGRASP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(QUADGRASP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(tests/bench)
+endif()

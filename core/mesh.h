@@ -1,0 +1,38 @@
+// The indexed triangle mesh every stage of quadgrasp works on.
+//
+// Plain data: vertices in metres in the object frame O, faces as counter-clockwise
+// (outward) vertex index triples. A Mesh that came out of import_mesh() or
+// canonical_mesh() is welded (no two vertices share a position), has no degenerate
+// face, every index is in range and every coordinate is finite.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace quadgrasp {
+
+using Face = std::array<int32_t, 3>;
+
+struct Mesh {
+  std::vector<Eigen::Vector3d> vertices;  // p_OV, metres
+  std::vector<Face> faces;
+};
+
+// What the importer says about a mesh besides its geometry.
+struct MeshInfo {
+  std::string mesh_id;  // hex SHA-256 of the canonical binary form
+  std::string unit = "m";  // the unit the input was written in (vertices are metres)
+  size_t degenerate_faces_dropped = 0;
+  Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero();  // metres
+  Eigen::Vector3d bbox_max = Eigen::Vector3d::Zero();
+};
+
+struct ImportedMesh {
+  Mesh mesh;
+  MeshInfo info;
+};
+
+}  // namespace quadgrasp
