@@ -1,0 +1,51 @@
+// Area-weighted moments of a surface patch, the sufficient statistics of a fit.
+//
+// A quadric fit (Taubin) needs M = ∫ p pᵀ dA and N = ∫ Jᵀ J dA with
+// p = [x², y², z², xy, yz, zx, x, y, z, 1] and J = ∂p/∂x (DESIGN §1.2). Every entry
+// of both is an integral of a monomial x^a y^b z^c with a + b + c ≤ 4, so a patch is
+// described by those 35 numbers. They are sums over faces, so the moments of a
+// merged cluster are the sum of its parts: merging costs 35 additions, no pass over
+// points. Each face is integrated exactly (a 6-point rule exact to degree 4).
+//
+// Coordinates are those of a NormalizedFrame (centred on the mesh, scaled to unit
+// size) so the degree-4 moments of a 5 cm object keep their digits.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+namespace quadgrasp {
+
+// x_n = (x - center) / scale, with x in metres.
+struct NormalizedFrame {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // metres
+  double scale = 1.0;                                 // metres per normalized unit
+  Eigen::Vector3d to_normalized(const Eigen::Vector3d& p_O) const {
+    return (p_O - center) / scale;
+  }
+  Eigen::Vector3d to_object(const Eigen::Vector3d& p_N) const { return center + scale * p_N; }
+};
+
+struct QuadricMoments {
+  static constexpr int kCount = 35;
+  std::array<double, kCount> m{};  // ∫ x^a y^b z^c dA, indexed by monomial_index(a, b, c)
+
+  QuadricMoments& operator+=(const QuadricMoments& other) {
+    for (int i = 0; i < kCount; ++i) m[i] += other.m[i];
+    return *this;
+  }
+  double area() const { return m[0]; }
+};
+
+// Index of x^a y^b z^c (a + b + c ≤ 4) in QuadricMoments::m.
+int monomial_index(int a, int b, int c);
+
+// Exact moments of one triangle (corners in normalized coordinates).
+QuadricMoments triangle_moments(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                const Eigen::Vector3d& c);
+
+// M (10×10) and N (9×9, without the constant's zero row) of a patch.
+Eigen::Matrix<double, 10, 10> moment_matrix(const QuadricMoments& moments);
+Eigen::Matrix<double, 9, 9> gradient_matrix(const QuadricMoments& moments);
+
+}  // namespace quadgrasp
