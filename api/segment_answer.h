@@ -1,0 +1,30 @@
+// The segment answer of DESIGN §3, shared by `quadgrasp segment` and POST /v1/segment.
+//
+//   mesh_id, cached,
+//   mesh {vertices, faces, unit, bbox_min, bbox_max, degenerate_faces_dropped},
+//   levels[] {max_error, clusters[] {id, type, face_count, rms_error, coefficients[10],
+//             center[3], axes[3][3] (rows), q[3], radii[3] (null where q ≈ 0),
+//             extent_min[3], extent_max[3], area, face_ids[] (on request)},
+//             adjacency[][2]},
+//   timing_ms {import, segment, total}
+// Lengths in metres, areas in m², coefficients over p = [x², y², z², xy, yz, zx, x, y, z, 1]
+// in the object frame, unit norm.
+#pragma once
+
+#include "api/json_geometry.h"
+
+#include "core/mesh.h"
+#include "core/segmentation.h"
+
+namespace quadgrasp::api {
+
+struct SegmentAnswerOptions {
+  bool face_ids = false;
+};
+
+Json segment_answer(const ImportedMesh& mesh, const Segmentation& segmentation, bool cached,
+                              const SegmentAnswerOptions& options, const Json& timing_ms);
+
+Json cluster_json(const Cluster& cluster, bool face_ids);
+
+}  // namespace quadgrasp::api
