@@ -27,6 +27,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Qhull REQUIRED)
+find_package(fcl REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(api)

@@ -1,0 +1,163 @@
+#include "api/request_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace quadgrasp::api {
+namespace {
+
+[[noreturn]] void bad(const std::string& message) { throw InputError(InputErrorKind::invalid_argument, message); }
+
+double number(const Json& j, const std::string& field) {
+  if (!j.is_number()) bad(field + ": must be a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v)) bad(field + ": must be finite");
+  return v;
+}
+
+Eigen::VectorXd numbers(const Json& j, const std::string& field, size_t n) {
+  if (!j.is_array() || j.size() != n) bad(field + ": must be an array of " + std::to_string(n) + " numbers");
+  Eigen::VectorXd v(n);
+  for (size_t i = 0; i < n; ++i) v[i] = number(j[i], field + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+}  // namespace
+
+GripperParams parse_gripper(const Json& j) {
+  GripperParams g;
+  if (j.is_null()) return g;
+  if (!j.is_object()) bad("gripper: must be an object");
+  static const std::set<std::string> known = {"max_opening",      "min_opening",   "pad_width",     "pad_length",
+                                              "finger_thickness", "finger_length", "palm_size",     "closing_depth",
+                                              "friction",         "pregrasp_distance", "clearance"};
+  for (const auto& [key, value] : j.items()) {
+    if (!known.count(key)) bad("gripper." + key + ": unknown field (known: max_opening, min_opening, pad_width, pad_length, finger_thickness, finger_length, palm_size, closing_depth, friction, pregrasp_distance, clearance)");
+    const std::string field = "gripper." + key;
+    if (key == "palm_size") g.palm_size = numbers(value, field, 3);
+    else {
+      const double v = number(value, field);
+      if (key == "max_opening") g.max_opening = v;
+      else if (key == "min_opening") g.min_opening = v;
+      else if (key == "pad_width") g.pad_width = v;
+      else if (key == "pad_length") g.pad_length = v;
+      else if (key == "finger_thickness") g.finger_thickness = v;
+      else if (key == "finger_length") g.finger_length = v;
+      else if (key == "closing_depth") g.closing_depth = v;
+      else if (key == "friction") g.friction = v;
+      else if (key == "pregrasp_distance") g.pregrasp_distance = v;
+      else if (key == "clearance") g.clearance = v;
+    }
+  }
+  validate(g);
+  return g;
+}
+
+Json gripper_json(const GripperParams& g) {
+  return {{"max_opening", g.max_opening},
+          {"min_opening", g.min_opening},
+          {"pad_width", g.pad_width},
+          {"pad_length", g.pad_length},
+          {"finger_thickness", g.finger_thickness},
+          {"finger_length", g.finger_length},
+          {"palm_size", to_json(g.palm_size)},
+          {"closing_depth", g.closing_depth},
+          {"friction", g.friction},
+          {"pregrasp_distance", g.pregrasp_distance},
+          {"clearance", g.clearance}};
+}
+
+Eigen::Isometry3d parse_pose(const Json& j, const char* field) {
+  const std::string name = field;
+  if (!j.is_object()) bad(name + ": must be an object with position and orientation, or matrix");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (j.contains("matrix") && !j.contains("position")) {
+    const Eigen::VectorXd m = numbers(j["matrix"], name + ".matrix", 16);
+    Eigen::Matrix4d M;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) M(r, c) = m[4 * r + c];
+    const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0 ||
+        (M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+      bad(name + ".matrix: must be a rigid transform (orthonormal rotation, last row 0 0 0 1)");
+    X.linear() = R;
+    X.translation() = M.block<3, 1>(0, 3);
+    return X;
+  }
+  if (!j.contains("position")) bad(name + ".position: missing");
+  X.translation() = numbers(j["position"], name + ".position", 3);
+  if (j.contains("orientation")) {
+    const Eigen::VectorXd q = numbers(j["orientation"], name + ".orientation", 4);
+    const double norm = q.norm();
+    if (!(norm > 1e-6)) bad(name + ".orientation: must be a unit quaternion (x, y, z, w)");
+    if (std::abs(norm - 1) > 1e-3) bad(name + ".orientation: must be a unit quaternion (x, y, z, w), its norm is " + std::to_string(norm));
+    X.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
+  }
+  return X;
+}
+
+Json pose_json(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  Json matrix = Json::array();
+  const Eigen::Matrix4d M = X.matrix();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) matrix.push_back(M(r, c));
+  return {{"position", to_json(Eigen::Vector3d(X.translation()))},
+          {"orientation", {q.x(), q.y(), q.z(), q.w()}},
+          {"matrix", matrix}};
+}
+
+std::optional<GraspSource> parse_source(const Json& j, const Segmentation& segmentation) {
+  if (j.is_null()) return std::nullopt;
+  if (!j.is_object()) bad("grasp.source: must be an object {type, level, clusters} or null");
+  GraspSource s;
+  static const std::map<std::string, GraspSourceType> types = {
+      {"ellipsoid", GraspSourceType::ellipsoid},
+      {"elliptic_cylinder", GraspSourceType::elliptic_cylinder},
+      {"one_sheet_hyperboloid", GraspSourceType::one_sheet_hyperboloid},
+      {"constriction", GraspSourceType::constriction},
+      {"plane_pair", GraspSourceType::plane_pair}};
+  if (!j.contains("type") || !j["type"].is_string() || !types.count(j["type"].get<std::string>()))
+    bad("grasp.source.type: must be one of ellipsoid, elliptic_cylinder, one_sheet_hyperboloid, constriction, plane_pair");
+  s.type = types.at(j["type"].get<std::string>());
+  if (!j.contains("level") || !j["level"].is_number_integer()) bad("grasp.source.level: must be an integer");
+  s.level = j["level"].get<int>();
+  if (s.level < 0 || size_t(s.level) >= segmentation.levels.size())
+    bad("grasp.source.level: no such level in this segmentation (it has " + std::to_string(segmentation.levels.size()) + ")");
+  if (!j.contains("clusters") || !j["clusters"].is_array() || j["clusters"].empty() || j["clusters"].size() > 2)
+    bad("grasp.source.clusters: must be an array of one or two cluster ids");
+  for (const auto& c : j["clusters"]) {
+    if (!c.is_number_integer()) bad("grasp.source.clusters: must be integers");
+    const int id = c.get<int>();
+    if (id < 0 || size_t(id) >= segmentation.levels[s.level].clusters.size())
+      bad("grasp.source.clusters: no cluster " + std::to_string(id) + " at level " + std::to_string(s.level));
+    s.clusters.push_back(id);
+  }
+  if (j.contains("ccp") && !j["ccp"].is_null()) {
+    const auto& ccp = j["ccp"];
+    if (!ccp.is_object()) bad("grasp.source.ccp: must be an object {point, normal}");
+    Plane plane;
+    plane.point = numbers(ccp.value("point", Json()), "grasp.source.ccp.point", 3);
+    plane.normal = numbers(ccp.value("normal", Json()), "grasp.source.ccp.normal", 3);
+    if (!(plane.normal.norm() > 1e-9)) bad("grasp.source.ccp.normal: must not be zero");
+    plane.normal.normalize();
+    s.ccp = plane;
+  }
+  return s;
+}
+
+Json read_json_file(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) bad(std::string(what) + ": cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  Json j = Json::parse(text.str(), nullptr, false);
+  if (j.is_discarded()) bad(std::string(what) + ": " + path + " is not valid JSON");
+  return j;
+}
+
+}  // namespace quadgrasp::api

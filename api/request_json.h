@@ -1,0 +1,30 @@
+// Validation of the JSON inputs shared by the command line and the HTTP API:
+// gripper, grasp poses. Every field is checked for type and range; unknown fields are
+// refused (a misspelt "closing_dept" must not silently fall back to a default).
+// Errors throw InputError (invalid_argument) naming the field.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+
+#include "api/json_geometry.h"
+#include "core/candidates.h"
+#include "core/gripper.h"
+
+namespace quadgrasp::api {
+
+// {max_opening, min_opening, pad_width, ...} over the defaults; null or absent = defaults.
+GripperParams parse_gripper(const Json& j);
+Json gripper_json(const GripperParams& g);
+
+// {position[3], orientation[4] (x, y, z, w)} or {matrix[16]} (row-major) -> X.
+Eigen::Isometry3d parse_pose(const Json& j, const char* field);
+Json pose_json(const Eigen::Isometry3d& X);
+
+// A plan answer's source {type, level, clusters[]}, checked against the segmentation.
+std::optional<GraspSource> parse_source(const Json& j, const Segmentation& segmentation);
+
+// Reads and parses a JSON file for the command line (InputError on a bad file).
+Json read_json_file(const std::string& path, const char* what);
+
+}  // namespace quadgrasp::api

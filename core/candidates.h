@@ -1,0 +1,60 @@
+// Grasp candidates from a segmentation (DESIGN §1.4): poses X_OG of the grasp frame
+// G in the object frame O, each with the surface its pads are meant to touch.
+//
+//   ellipsoid              TCP at the bounded cluster's centre; approach ±rᵢ, closing
+//                          ± one of the other two                                   24
+//   elliptic_cylinder      on the axis at the middle and ±l/4; approach ±r₁ or ±r₂,
+//                          closing ± the other                                      24
+//   one_sheet_hyperboloid  waist centre (only when the waist lies inside the cluster);
+//                          approach ±r₁ or ±r₂ of the waist, closing ± the other      8
+//   constriction           two adjacent quadrics: at each one's section by the common
+//                          cutting plane, approach and closing along its axes       16
+//   plane_pair             two facing planar clusters: mid-plane, centre of their
+//                          overlap, approach along the overlap's axes, closing along
+//                          the normal                                                 8
+// Every level contributes; clusters too small to hold a pad are skipped.
+// Candidates that repeat one from another level (same source type, TCP within 1 mm,
+// axes within 5°) are dropped and counted. Pure function.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "core/constriction.h"
+#include "core/gripper.h"
+#include "core/mesh.h"
+#include "core/segmentation.h"
+
+namespace quadgrasp {
+
+enum class GraspSourceType { ellipsoid, elliptic_cylinder, one_sheet_hyperboloid, constriction, plane_pair };
+std::string_view to_string(GraspSourceType type);
+
+struct GraspSource {
+  GraspSourceType type = GraspSourceType::ellipsoid;
+  int level = 0;                  // index into Segmentation::levels
+  std::vector<int32_t> clusters;  // the target: one cluster, or two (constriction, plane pair)
+  // For a constriction: the common cutting plane; each pad ray uses the quadric on
+  // its side (clusters[0] lies on the side the normal points to).
+  std::optional<Plane> ccp;
+};
+
+struct GraspCandidate {
+  GraspSource source;
+  Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();
+};
+
+struct CandidateSet {
+  std::vector<GraspCandidate> candidates;
+  size_t duplicates = 0;  // dropped as repeats across levels
+};
+
+CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation, const GripperParams& gripper);
+
+// The pose with z_G = approach and x_G = closing (both unit, orthogonal), TCP at p_OT.
+Eigen::Isometry3d grasp_pose(const Eigen::Vector3d& p_OT, const Eigen::Vector3d& approach_O,
+                             const Eigen::Vector3d& closing_O);
+
+}  // namespace quadgrasp

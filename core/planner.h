@@ -1,0 +1,92 @@
+// The planning pipeline (DESIGN §1.4-1.6, §2): candidates → contact → refinement →
+// (collision: the next stage) → scoring → ranking, spread over a worker pool.
+//
+// A PlanningContext holds what does not depend on the gripper: the mesh, its
+// segmentation, the BVHs (rays, FCL), the per-face moments of the quadric model, the
+// face → cluster map of every level and the mass properties. Build it once per mesh
+// (it is what the server caches) and share it: plan() and score() only read it.
+//
+// Cheap rejections run first. Every candidate's pads are closed at its seed pose
+// (no_contact, off_target, width); a survivor whose palm or finger roots hit the
+// object or an obstacle backs off along −z_G (DESIGN §1.4) until the whole gripper is
+// clear, or is rejected (collision, obstacle). The best survivors (3 × max_grasps, at
+// least 24) are refined by sliding along y_G (the pad-width direction: a waist's axis)
+// to maximise the index, staying collision-free; repeats are dropped, the best
+// max_grasps ranked and their epsilon computed. Candidate steps run on the pool.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "core/candidates.h"
+#include "core/collision_filter.h"
+#include "core/deadline.h"
+#include "core/grasp_evaluation.h"
+#include "core/gripper.h"
+#include "core/mesh.h"
+#include "core/ray_surfaces.h"
+#include "core/scene.h"
+#include "core/segmentation.h"
+#include "core/stability.h"
+#include "core/thread_pool.h"
+
+namespace quadgrasp {
+
+struct PlanningContext {
+  const Mesh* mesh = nullptr;
+  const Segmentation* segmentation = nullptr;
+  MeshRaySurface mesh_surface;
+  FaceMoments face_moments;                            // for the quadric model's refit
+  std::shared_ptr<const ObjectCollisionModel> collision;  // FCL's BVH of the object
+  std::vector<std::vector<int32_t>> cluster_of_face;  // per level
+  MassProperties mass;
+};
+// Keeps pointers to mesh and segmentation: they must outlive the context.
+PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation);
+
+struct PlanOptions {
+  GripperParams gripper;
+  size_t max_grasps = 10;
+  ContactModelKind contact_model = ContactModelKind::quadric;
+  Deadline deadline;
+  Scene scene;  // object pose and obstacles; the default: no obstacle, W = O
+};
+
+struct Grasp {
+  int id = 0, rank = 0;
+  std::optional<GraspSource> source;
+  Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();
+  double width_m = 0;
+  std::array<PadContact, 2> contacts;  // [0]: finger at +x_G, [1]: at −x_G
+  double stability_index = 0;          // m
+  double epsilon = 0;                  // dimensionless
+};
+
+struct PlanStats {
+  size_t candidates = 0, returned = 0;
+  std::map<RejectReason, size_t> rejected;  // width, no_contact, off_target, collision, obstacle
+  size_t duplicates = 0;
+  size_t refined = 0;
+};
+
+struct PlanResult {
+  std::vector<Grasp> grasps;  // by decreasing stability_index
+  PlanStats stats;
+};
+
+PlanResult plan(const PlanningContext& context, const PlanOptions& options, ThreadPool* pool = nullptr);
+
+// Score one pose. With a source (as a plan answer gives it) the pads are judged against
+// its target; without one, each pad against whatever it touches first. `reject` tells
+// why a pose has no grasp.
+struct ScoreResult {
+  RejectReason reject = RejectReason::none;
+  Grasp grasp;
+};
+ScoreResult score(const PlanningContext& context, const Eigen::Isometry3d& X_OG,
+                  const std::optional<GraspSource>& source, const GripperParams& gripper,
+                  ContactModelKind model, const Scene& scene = {});
+
+}  // namespace quadgrasp

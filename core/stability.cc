@@ -1,0 +1,95 @@
+#include "core/stability.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+namespace quadgrasp {
+
+double stability_index(double friction, double e_n1_m, double e_n2_m) { return friction * (e_n1_m + e_n2_m); }
+
+namespace {
+
+// Evenly spread unit vectors (Fibonacci lattice on the sphere).
+std::vector<Eigen::Vector3d> sphere_directions(int n) {
+  std::vector<Eigen::Vector3d> out;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1 - (2.0 * i + 1) / n, r = std::sqrt(std::max(0.0, 1 - z * z));
+    out.push_back({r * std::cos(golden * i), r * std::sin(golden * i), z});
+  }
+  return out;
+}
+
+FILE* null_stream() {
+  static FILE* f = std::fopen("/dev/null", "w");
+  return f;
+}
+
+}  // namespace
+
+double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double friction,
+                             const Eigen::Vector3d& p_O_centre_of_mass, double torque_scale_m, int edges) {
+  if (contacts.empty() || !(torque_scale_m > 0)) return 0;
+  const auto directions = sphere_directions(edges);
+  std::vector<double> points;
+  points.reserve(contacts.size() * edges * 6);
+  for (const SoftContact& c : contacts) {
+    const Eigen::Vector3d n = c.n_O.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    const Eigen::Vector3d r = c.p_O - p_O_centre_of_mass;
+    for (const Eigen::Vector3d& d : directions) {
+      const Eigen::Vector3d f = n + friction * (d.x() * t1 + d.y() * t2);
+      const Eigen::Vector3d tau = r.cross(f) + friction * c.e_n_m * d.z() * n;
+      const Eigen::Vector3d tau_scaled = tau / torque_scale_m;
+      points.insert(points.end(), {f.x(), f.y(), f.z(), tau_scaled.x(), tau_scaled.y(), tau_scaled.z()});
+    }
+  }
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  QHULL_LIB_CHECK
+  qh_zero(qh, null_stream());
+  char options[] = "qhull Qt";
+  const int status = qh_new_qhull(qh, 6, int(points.size() / 6), points.data(), False, options, nullptr,
+                                  null_stream());
+  double epsilon = 0;
+  if (status == 0) {
+    epsilon = 1e300;
+    facetT* facet;
+    FORALLfacets {
+      // Hyperplane normal·x + offset = 0 with the normal pointing out: the origin is
+      // inside when every offset is negative, at distance -offset from the facet.
+      epsilon = std::min(epsilon, -facet->offset);
+    }
+    if (!(epsilon > 0) || epsilon > 1e299) epsilon = 0;
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong, totlong;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  return epsilon;
+}
+
+MassProperties mass_properties(const Mesh& mesh) {
+  MassProperties out;
+  double volume = 0, area = 0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero(), area_moment = Eigen::Vector3d::Zero();
+  for (const Face& f : mesh.faces) {
+    const Eigen::Vector3d &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+    const double v = a.dot(b.cross(c)) / 6.0;  // signed tetrahedron with the origin
+    volume += v;
+    moment += v * (a + b + c) / 4.0;
+    const double t = 0.5 * (b - a).cross(c - a).norm();
+    area += t;
+    area_moment += t * (a + b + c) / 3.0;
+  }
+  if (std::abs(volume) > 1e-12 * std::pow(std::max(area, 1e-30), 1.5)) out.centre_of_mass = moment / volume;
+  else if (area > 0) out.centre_of_mass = area_moment / area;
+  for (const auto& v : mesh.vertices) out.max_radius_m = std::max(out.max_radius_m, (v - out.centre_of_mass).norm());
+  return out;
+}
+
+}  // namespace quadgrasp

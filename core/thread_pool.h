@@ -1,0 +1,49 @@
+// A fixed pool of compute threads (DESIGN §2: segmentation, candidates, collision
+// checks and scoring run here; HTTP threads only parse, wait and answer).
+//
+// submit() queues a job; parallel_for() spreads n independent steps over the pool and
+// the calling thread. The caller always works on the steps itself and waits only for
+// helpers that actually started, so parallel_for may be called from inside a pool job
+// without deadlocking on helpers queued behind it. Thread-safe; the destructor
+// finishes the queued jobs and joins.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace quadgrasp {
+
+class ThreadPool {
+ public:
+  explicit ThreadPool(int threads);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  int size() const { return int(threads_.size()); }
+  size_t queued() const;
+  void submit(std::function<void()> job);
+
+  // Calls step(i) for every i in [0, n), in any order and on any threads (the caller's
+  // included). The first exception thrown by a step is rethrown here, after the other
+  // started steps finished; the remaining steps are skipped.
+  void parallel_for(size_t n, const std::function<void(size_t)>& step);
+
+ private:
+  void run();
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> jobs_;
+  bool stopping_ = false;
+  std::vector<std::thread> threads_;
+};
+
+// parallel_for on a pool, or a plain loop without one.
+void parallel_for(ThreadPool* pool, size_t n, const std::function<void(size_t)>& step);
+
+}  // namespace quadgrasp

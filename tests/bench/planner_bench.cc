@@ -1,0 +1,97 @@
+// Planning benchmarks (DESIGN §5): score one grasp (≤ 0.2 ms, target 20 µs), plan on an
+// already segmented ~19k-face bottle including the collision filter (≤ 50 ms, target
+// 5 ms), one worker against two, with and without a table.
+//   build/bin/planner_bench
+#include <benchmark/benchmark.h>
+
+#include "core/collision_filter.h"
+#include "core/mesh_generators.h"
+#include "core/planner.h"
+
+namespace quadgrasp {
+namespace {
+
+struct Bottle {
+  Mesh mesh = make_pet_bottle();
+  Segmentation segmentation = segment(mesh, SegmentationOptions{});
+  PlanningContext context = make_planning_context(mesh, segmentation);
+};
+const Bottle& bottle() {
+  static const Bottle b;
+  return b;
+}
+
+Scene table() {
+  Scene s;
+  s.obstacles.push_back(ObstaclePlane{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()});
+  return s;
+}
+
+// A side grasp on the waist, as a robot would send it to /v1/score.
+const Eigen::Isometry3d kWaistGrasp = grasp_pose({0, 0, 0.085}, {-1, 0, 0}, {0, 1, 0});
+
+void BM_ScoreOneGrasp(benchmark::State& state) {
+  const auto model = state.range(0) == 0 ? ContactModelKind::quadric : ContactModelKind::mesh;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(score(bottle().context, kWaistGrasp, std::nullopt, GripperParams{}, model));
+  state.SetLabel(std::string(to_string(model)));
+}
+BENCHMARK(BM_ScoreOneGrasp)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_ContactOnly(benchmark::State& state) {
+  // evaluate_grasp without collision or epsilon: the pads' contact mechanics alone.
+  const auto& b = bottle();
+  GraspSurfaces s;
+  s.mesh = &b.mesh;
+  s.mesh_surface = &b.context.mesh_surface;
+  s.face_moments = &b.context.face_moments;
+  s.model = state.range(0) == 0 ? ContactModelKind::quadric : ContactModelKind::mesh;
+  for (auto _ : state) benchmark::DoNotOptimize(evaluate_grasp(kWaistGrasp, s, GripperParams{}));
+  state.SetLabel(std::string(to_string(s.model)));
+}
+BENCHMARK(BM_ContactOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_CollisionFilterPerCandidate(benchmark::State& state) {
+  const auto& b = bottle();
+  const Scene scene = state.range(0) ? table() : Scene{};
+  const auto obstacles = make_scene_collision_model(scene);
+  const Eigen::Isometry3d X_OG = grasp_pose({0, 0, 0.085}, {-1, 0, 0}, {0, 1, 0});
+  for (auto _ : state)
+    benchmark::DoNotOptimize(check_collisions(*b.context.collision, b.context.mesh_surface.bvh, obstacles.get(),
+                                              scene.object_pose(), X_OG, 0.0608, GripperParams{}));
+  state.SetLabel(state.range(0) ? "with table" : "no obstacle");
+}
+BENCHMARK(BM_CollisionFilterPerCandidate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_PlanSegmentedBottle(benchmark::State& state) {
+  const auto& b = bottle();
+  ThreadPool pool(int(state.range(0)));
+  PlanOptions options;
+  if (state.range(1)) options.scene = table();
+  size_t candidates = 0;
+  for (auto _ : state) {
+    const PlanResult r = plan(b.context, options, &pool);
+    candidates = r.stats.candidates;
+    benchmark::DoNotOptimize(r.grasps.data());
+  }
+  state.counters["candidates"] = double(candidates);
+  state.SetLabel(std::to_string(state.range(0)) + " workers" + (state.range(1) ? ", table" : ""));
+}
+BENCHMARK(BM_PlanSegmentedBottle)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_PlanningContext(benchmark::State& state) {
+  const auto& b = bottle();
+  for (auto _ : state) benchmark::DoNotOptimize(make_planning_context(b.mesh, b.segmentation));
+}
+BENCHMARK(BM_PlanningContext)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace quadgrasp
+
+BENCHMARK_MAIN();

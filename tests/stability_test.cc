@@ -1,0 +1,55 @@
+// Scores: the stability index and the soft-contact Ferrari-Canny epsilon.
+#include <gtest/gtest.h>
+
+#include "core/mesh_generators.h"
+#include "core/stability.h"
+
+namespace quadgrasp {
+namespace {
+
+std::vector<SoftContact> antipodal_pinch(double radius, double e_n) {
+  return {{{radius, 0, 0}, {-1, 0, 0}, e_n}, {{-radius, 0, 0}, {1, 0, 0}, e_n}};
+}
+
+TEST(Stability, IndexIsFrictionTimesTheSumOfEccentricities) {
+  EXPECT_DOUBLE_EQ(stability_index(0.5, 0.004, 0.006), 0.005);
+}
+
+TEST(Stability, SoftPinchThroughTheCentreIsForceClosure) {
+  const double eps = ferrari_canny_epsilon(antipodal_pinch(0.04, 0.005), 0.5, Eigen::Vector3d::Zero(), 0.04);
+  EXPECT_GT(eps, 0.0);
+}
+
+TEST(Stability, PointContactsCannotResistTwistAboutTheGraspAxis) {
+  EXPECT_EQ(ferrari_canny_epsilon(antipodal_pinch(0.04, 0.0), 0.5, Eigen::Vector3d::Zero(), 0.04), 0.0);
+}
+
+TEST(Stability, LargerTorsionalEccentricityNeverLowersEpsilon) {
+  double previous = 0;
+  for (double e_n : {0.001, 0.003, 0.006, 0.012}) {
+    const double eps = ferrari_canny_epsilon(antipodal_pinch(0.04, e_n), 0.5, Eigen::Vector3d::Zero(), 0.04);
+    EXPECT_GE(eps, previous - 1e-12);
+    previous = eps;
+  }
+}
+
+TEST(Stability, OneContactOrTwoPushingTheSameWayIsNotForceClosure) {
+  auto contacts = antipodal_pinch(0.04, 0.005);
+  EXPECT_EQ(ferrari_canny_epsilon({contacts[0]}, 0.5, Eigen::Vector3d::Zero(), 0.04), 0.0);
+  contacts[1].n_O = contacts[0].n_O;  // both pads push towards -x: nothing holds it back
+  EXPECT_EQ(ferrari_canny_epsilon(contacts, 0.5, Eigen::Vector3d::Zero(), 0.04), 0.0);
+}
+
+TEST(Stability, MassPropertiesOfASphereAndAnOffsetBox) {
+  const auto sphere = mass_properties(make_sphere(0.04));
+  EXPECT_LT(sphere.centre_of_mass.norm(), 1e-6);
+  EXPECT_NEAR(sphere.max_radius_m, 0.04, 1e-6);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.1, 0.2, 0.3);
+  const auto box = mass_properties(transformed(make_box({0.06, 0.04, 0.1}), X));
+  EXPECT_LT((box.centre_of_mass - X.translation()).norm(), 1e-9);
+  EXPECT_NEAR(box.max_radius_m, 0.5 * std::sqrt(0.06 * 0.06 + 0.04 * 0.04 + 0.1 * 0.1), 1e-9);
+}
+
+}  // namespace
+}  // namespace quadgrasp
