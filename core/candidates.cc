@@ -135,15 +135,13 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, c
   }
 }
 
-bool same_grasp(const GraspCandidate& x, const GraspCandidate& y) {
-  if (x.source.type != y.source.type) return false;
-  if ((x.X_OG.translation() - y.X_OG.translation()).norm() > 1e-3) return false;
-  const double cos5 = std::cos(5.0 * M_PI / 180.0);
-  return x.X_OG.linear().col(2).dot(y.X_OG.linear().col(2)) > cos5 &&
-         x.X_OG.linear().col(0).dot(y.X_OG.linear().col(0)) > cos5;
-}
-
 }  // namespace
+
+bool same_grasp_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  const double cos5 = std::cos(5.0 * M_PI / 180.0);
+  return (a.translation() - b.translation()).norm() <= 1e-3 && a.linear().col(2).dot(b.linear().col(2)) > cos5 &&
+         std::abs(a.linear().col(0).dot(b.linear().col(0))) > cos5;
+}
 
 CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation, const GripperParams& gripper) {
   std::vector<GraspCandidate> all;
@@ -169,17 +167,24 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
     }
     plane_pair_candidates(all, mesh, level, int(li), gripper);
   }
-  // Repeats across levels: keep the first (finest level) of each.
+  // Repeats: keep the first (the finest level's) of each. Candidates sorted by their
+  // TCP's x are only compared within 1 mm of it.
   CandidateSet set;
-  for (auto& c : all) {
-    bool repeat = false;
-    for (const auto& kept : set.candidates)
-      if (kept.source.level != c.source.level && same_grasp(kept, c)) {
-        repeat = true;
-        break;
-      }
-    if (repeat) ++set.duplicates;
-    else set.candidates.push_back(std::move(c));
+  std::vector<size_t> order(all.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return all[a].X_OG.translation().x() < all[b].X_OG.translation().x(); });
+  std::vector<char> repeat(all.size(), 0);
+  for (size_t i = 0; i < order.size(); ++i)
+    for (size_t j = i + 1; j < order.size(); ++j) {
+      const GraspCandidate &a = all[order[i]], &b = all[order[j]];
+      if (b.X_OG.translation().x() - a.X_OG.translation().x() > 1e-3) break;
+      if (a.source.type != b.source.type || !same_grasp_pose(a.X_OG, b.X_OG)) continue;
+      repeat[std::max(order[i], order[j])] = 1;  // the later one: coarser level
+    }
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (repeat[i]) ++set.duplicates;
+    else set.candidates.push_back(std::move(all[i]));
   }
   return set;
 }

@@ -13,8 +13,9 @@
 //                          overlap, approach along the overlap's axes, closing along
 //                          the normal                                                 8
 // Every level contributes; clusters too small to hold a pad are skipped.
-// Candidates that repeat one from another level (same source type, TCP within 1 mm,
-// axes within 5°) are dropped and counted. Pure function.
+// Candidates that repeat another (same source type and same_grasp_pose: from another
+// level, or the mirror image a half turn about the approach) are dropped and counted.
+// Pure function.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -52,6 +53,10 @@ struct CandidateSet {
 };
 
 CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation, const GripperParams& gripper);
+
+// The same grasp: TCP within 1 mm, approach within 5°, closing axis within 5° either
+// way (the gripper is symmetric under a half turn about its approach: the fingers swap).
+bool same_grasp_pose(const Eigen::Isometry3d& X_OA, const Eigen::Isometry3d& X_OB);
 
 // The pose with z_G = approach and x_G = closing (both unit, orthogonal), TCP at p_OT.
 Eigen::Isometry3d grasp_pose(const Eigen::Vector3d& p_OT, const Eigen::Vector3d& approach_O,

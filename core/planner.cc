@@ -103,12 +103,6 @@ struct Checker {
   }
 };
 
-bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  const double cos5 = std::cos(5.0 * M_PI / 180.0);
-  return (a.translation() - b.translation()).norm() < 1e-3 &&
-         a.linear().col(2).dot(b.linear().col(2)) > cos5 && a.linear().col(0).dot(b.linear().col(0)) > cos5;
-}
-
 Grasp to_grasp(const GraspEvaluation& e, std::optional<GraspSource> source) {
   Grasp g;
   g.source = std::move(source);
@@ -175,7 +169,7 @@ PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool
   // Drop repeats (refinement can bring two seeds to one pose), keep the best max_grasps.
   for (size_t j : order) {
     const bool repeat = std::any_of(result.grasps.begin(), result.grasps.end(),
-                                    [&](const Grasp& kept) { return same_pose(kept.X_OG, refined[j].X_OG); });
+                                    [&](const Grasp& kept) { return same_grasp_pose(kept.X_OG, refined[j].X_OG); });
     if (repeat) {
       ++result.stats.duplicates;
       continue;

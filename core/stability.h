@@ -20,7 +20,7 @@
 
 namespace quadgrasp {
 
-// qhull in 6-D costs ~0.9 ms for 2 × 8 wrenches and ~16 ms for 2 × 24 (tests/bench),
+// qhull in 6-D costs ~0.2 ms for 2 × 8 wrenches and several ms for 2 × 24 (tests/bench),
 // so 8; the planner computes epsilon only for the grasps it returns.
 constexpr int kLimitSurfaceEdges = 8;
 

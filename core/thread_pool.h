@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <deque>
 #include <functional>
+#include <future>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -45,5 +46,16 @@ class ThreadPool {
 
 // parallel_for on a pool, or a plain loop without one.
 void parallel_for(ThreadPool* pool, size_t n, const std::function<void(size_t)>& step);
+
+// Runs fn as one job of the pool and waits for its result (or exception): the work,
+// its parallel_for calls included, then uses exactly the pool's threads and not the
+// caller's (the command line and the benchmarks; the server queues its own jobs).
+template <class F>
+auto run_in_pool(ThreadPool& pool, F&& fn) -> decltype(fn()) {
+  auto task = std::make_shared<std::packaged_task<decltype(fn())()>>(std::forward<F>(fn));
+  auto result = task->get_future();
+  pool.submit([task] { (*task)(); });
+  return result.get();
+}
 
 }  // namespace quadgrasp

@@ -101,7 +101,7 @@ int run_plan(const PlanArgs& args) {
   const auto plan_start = std::chrono::steady_clock::now();
   ThreadPool pool(args.workers);
   const PlanningContext context = make_planning_context(p.imported.mesh, p.segmentation);
-  const PlanResult result = plan(context, options, &pool);
+  const PlanResult result = run_in_pool(pool, [&] { return plan(context, options, &pool); });
   api::Json timing = {{"import", p.import_ms}, {"segment", p.segment_ms}, {"plan", elapsed_ms(plan_start)},
                       {"total", elapsed_ms(start)}};
   print_json(api::plan_answer(p.imported.info.mesh_id, false, options.gripper, result, options.scene.X_WO, timing),

@@ -1,6 +1,7 @@
 // Planning benchmarks (DESIGN §5): score one grasp (≤ 0.2 ms, target 20 µs), plan on an
 // already segmented ~19k-face bottle including the collision filter (≤ 50 ms, target
-// 5 ms), one worker against two, with and without a table.
+// 5 ms), one worker against two (the plan runs as a pool job, so "1 worker" is one
+// thread in all), with and without a table.
 //   build/bin/planner_bench
 #include <benchmark/benchmark.h>
 
@@ -70,7 +71,7 @@ void BM_PlanSegmentedBottle(benchmark::State& state) {
   if (state.range(1)) options.scene = table();
   size_t candidates = 0;
   for (auto _ : state) {
-    const PlanResult r = plan(b.context, options, &pool);
+    const PlanResult r = run_in_pool(pool, [&] { return plan(b.context, options, &pool); });
     candidates = r.stats.candidates;
     benchmark::DoNotOptimize(r.grasps.data());
   }
