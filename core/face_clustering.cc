@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 
 #include "core/quadric_fit.h"
@@ -116,7 +117,8 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, c
   tree.edges = mesh_edges(mesh);
   const double s = tree.frame.scale;
 
-  tree.node_moments.reserve(size_t(2) * n);
+  // Moments live in slots (a live cluster's), summed in place on a merge.
+  std::vector<QuadricMoments> moments(n);
   tree.node_faces.reserve(size_t(2) * n);
   std::vector<Eigen::Vector3d> normals(n);
   for (int32_t f = 0; f < n; ++f) {
@@ -124,7 +126,7 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, c
     const Eigen::Vector3d a = tree.frame.to_normalized(mesh.vertices[F[0]]),
                           b = tree.frame.to_normalized(mesh.vertices[F[1]]),
                           c = tree.frame.to_normalized(mesh.vertices[F[2]]);
-    tree.node_moments.push_back(triangle_moments(a, b, c));
+    moments[f] = triangle_moments(a, b, c);
     tree.node_faces.push_back(1);
     normals[f] = (b - a).cross(c - a).normalized();
   }
@@ -136,9 +138,17 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, c
   std::vector<char> alive(n, 1);
   auto merged_error = [&](int32_t x, int32_t y) {
     ++tree.fits;
-    const int32_t nx = node_of[x], ny = node_of[y];
-    return merge_error_m(tree.node_moments[nx], tree.node_faces[nx], tree.node_moments[ny],
-                         tree.node_faces[ny], options, s);
+    return merge_error_m(moments[x], tree.node_faces[node_of[x]], moments[y], tree.node_faces[node_of[y]], options, s);
+  };
+  // Keep the live clusters' moments for every level whose threshold `error_m` passes.
+  size_t next_cut = 0;
+  auto cut_levels_below = [&](double error_m) {
+    for (; next_cut < options.level_errors_m.size() && error_m > options.level_errors_m[next_cut]; ++next_cut) {
+      LevelCut cut{options.level_errors_m[next_cut], tree.merges.size(), {}};
+      for (int32_t slot = 0; slot < n; ++slot)
+        if (alive[slot]) cut.moments.emplace(node_of[slot], moments[slot]);
+      tree.cuts.push_back(std::move(cut));
+    }
   };
 
   std::vector<Neighbours> nbrs(n);
@@ -178,15 +188,14 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, c
       if (top.error_m > options.max_error_m) continue;
     }
     if ((tree.merges.size() & 1023) == 0) deadline.check();
+    cut_levels_below(top.error_m);
 
     // The slot with more neighbours survives; the other one's neighbours move over.
     int32_t keep = top.a, gone = top.b;
     if (nbrs[gone].size() > nbrs[keep].size()) std::swap(keep, gone);
     const int32_t node = n + int32_t(tree.merges.size());
     tree.merges.push_back({node_of[top.a], node_of[top.b], top.error_m});
-    QuadricMoments m = tree.node_moments[node_of[keep]];
-    m += tree.node_moments[node_of[gone]];
-    tree.node_moments.push_back(m);
+    moments[keep] += moments[gone];
     tree.node_faces.push_back(tree.node_faces[node_of[keep]] + tree.node_faces[node_of[gone]]);
     node_of[keep] = node;
     ++version[keep];
@@ -212,6 +221,7 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, c
     }
     Neighbours().swap(nbrs[gone]);
   }
+  cut_levels_below(std::numeric_limits<double>::infinity());
   return tree;
 }
 

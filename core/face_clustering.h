@@ -12,10 +12,13 @@
 // does not depend on any threshold, so one run gives the whole merge tree up to
 // `max_error_m`; cutting it at a threshold gives a level (segmentation.h).
 //
-// Cost: O(n log n) priority-queue work plus one 9×9 fit per candidate pair.
+// Cost: O(n log n) priority-queue work plus one 9×9 fit per candidate pair. Memory:
+// the moments of the live clusters only (280 bytes each; a 100k-face mesh needs 28 MB,
+// on this VM every fresh page costs ~10 µs), plus those kept at each level cut.
 #pragma once
 
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "core/deadline.h"
@@ -26,6 +29,9 @@ namespace quadgrasp {
 
 struct ClusteringOptions {
   double max_error_m = 0.008;   // stop merging past the coarsest level
+  // Thresholds whose levels will be cut (ascending, each ≤ max_error_m): the tree keeps
+  // the moments of the clusters alive at each cut, and only those.
+  std::vector<double> level_errors_m;
   int min_quadric_faces = 12;   // smaller clusters are judged by their plane fit
   double crease_angle_deg = 60;  // no merge across a sharper dihedral
 };
@@ -42,14 +48,21 @@ struct Merge {
   double error_m;   // rms error of the merged fit, metres
 };
 
+// The clusters alive just before the first merge whose error exceeds a threshold.
+struct LevelCut {
+  double max_error_m = 0;
+  size_t merges = 0;                                   // the prefix of the merge order
+  std::unordered_map<int32_t, QuadricMoments> moments;  // by node id of each live cluster
+};
+
 struct MergeTree {
   NormalizedFrame frame;
   int32_t face_count = 0;
-  std::vector<Merge> merges;                 // in merge order
-  std::vector<QuadricMoments> node_moments;  // faces first, then one per merge
-  std::vector<int32_t> node_faces;           // face count of each node
-  std::vector<MeshEdge> edges;               // the mesh's edges, kept for boundaries
-  size_t fits = 0;                           // how many merge costs were evaluated
+  std::vector<Merge> merges;        // in merge order
+  std::vector<int32_t> node_faces;  // face count of each node: faces first, then one per merge
+  std::vector<LevelCut> cuts;       // one per ClusteringOptions::level_errors_m
+  std::vector<MeshEdge> edges;      // the mesh's edges, kept for boundaries
+  size_t fits = 0;                  // how many merge costs were evaluated
 };
 
 // The frame the moments are taken in: bounding-box centre, half its diagonal.

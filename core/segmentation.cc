@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "core/errors.h"
@@ -27,9 +28,8 @@ double outward_agreement(const Mesh& mesh, const std::vector<int32_t>& faces, co
 // Decide plane or quadric for a finished cluster and fill in its fit and form. The
 // coefficients are signed so that f > 0 outside the object (∇f agrees with the
 // outward face normals), and a plane's axes[2] is its outward normal.
-void describe_cluster(const Mesh& mesh, const MergeTree& tree, int32_t node,
+void describe_cluster(const Mesh& mesh, const MergeTree& tree, const QuadricMoments& m,
                       const ClusteringOptions& options, Cluster& cluster) {
-  const QuadricMoments& m = tree.node_moments[node];
   const double s = tree.frame.scale;
   cluster.area_m2 = m.area() * s * s;
   std::vector<Eigen::Vector3d> points;
@@ -71,8 +71,11 @@ void describe_cluster(const Mesh& mesh, const MergeTree& tree, int32_t node,
 SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_error_m,
                             const ClusteringOptions& options) {
   const int32_t n = tree.face_count;
-  size_t cut = 0;
-  while (cut < tree.merges.size() && tree.merges[cut].error_m <= max_error_m) ++cut;
+  const auto level_cut = std::find_if(tree.cuts.begin(), tree.cuts.end(),
+                                      [&](const LevelCut& c) { return c.max_error_m == max_error_m; });
+  if (level_cut == tree.cuts.end())
+    throw std::logic_error("cut_level: the merge tree was not built with this level in level_errors_m");
+  const size_t cut = level_cut->merges;
 
   // Root of every face after the first `cut` merges.
   std::vector<int32_t> parent(size_t(n) + cut, -1);
@@ -118,7 +121,7 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
       for (int32_t v : mesh.faces[f])
         if (vertex_mark[v] != int32_t(id)) vertex_mark[v] = int32_t(id), c.vertices.push_back(v);
     std::sort(c.vertices.begin(), c.vertices.end());
-    describe_cluster(mesh, tree, roots[order[id]], options, c);
+    describe_cluster(mesh, tree, level_cut->moments.at(roots[order[id]]), options, c);
   }
 
   std::unordered_map<uint64_t, std::vector<int32_t>> shared;
@@ -157,6 +160,7 @@ Segmentation segment(const Mesh& mesh, const SegmentationOptions& options, const
 
   ClusteringOptions clustering = options.clustering;
   clustering.max_error_m = levels.back();
+  clustering.level_errors_m = levels;
   const MergeTree tree = build_merge_tree(mesh, clustering, deadline);
   Segmentation result;
   result.merges = tree.merges.size();

@@ -58,7 +58,8 @@ struct Segmentation {
 Segmentation segment(const Mesh& mesh, const SegmentationOptions& options,
                      const Deadline& deadline = {});
 
-// The level at threshold t from an existing merge tree.
+// The level at threshold t from an existing merge tree, which must have been built with
+// t among ClusteringOptions::level_errors_m.
 SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_error_m,
                             const ClusteringOptions& options);
 
