@@ -62,6 +62,8 @@ MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, doub
 // The target's faces within reach of a pad that first touched at t0, refitted: one
 // piece per cluster (each on its side of a constriction's cutting plane), valid only
 // in the pad's reach.
+// Empty when the faces are too few, or when some group fits no quadric well (rms
+// error over a tenth of the closing depth): the pad is then pressed on the mesh.
 QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, double t0,
                                     const GripperParams& g) {
   constexpr double kBefore = 0.003, kAfter = 0.003, kSide = 0.001;
@@ -104,7 +106,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
     }
     kept.push_back({group, f, u.y(), u.z()});
   }
-  std::sort(kept.begin(), kept.end());
+  if (s.ccp) std::sort(kept.begin(), kept.end());  // one group otherwise: no order needed
   QuadricRaySurface surface;
   for (size_t i = 0; i < kept.size();) {
     size_t j = i;
@@ -120,10 +122,11 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
       box.hi.tail<2>() = box.hi.tail<2>().cwiseMax(Eigen::Vector2d(kept[j].y, kept[j].z));
     }
     if (own.size() >= 3) {
-      if (auto f = fit_faces(fm, own)) {
+      if (auto fit = fit_faces(fm, own)) {
+        if (fit->rms_error_m > 0.1 * g.closing_depth) return {};
         box.lo.tail<2>().array() -= fm.half_face_size_m;
         box.hi.tail<2>().array() += fm.half_face_size_m;
-        QuadricPiece piece{*f, box, std::nullopt};
+        QuadricPiece piece{fit->f_O, box, std::nullopt};
         if (s.ccp) {
           const Eigen::Vector3d n = (kept[i].group == s.ccp_cluster ? 1.0 : -1.0) * s.ccp->normal;
           piece.half_space = HalfSpace{n, n.dot(s.ccp->point)};
@@ -161,7 +164,9 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
     if (s.model == ContactModelKind::quadric) {
       // Quadrics fitted to the target's faces within reach of that first touch.
       const QuadricRaySurface local = local_pad_surface(s, X_OP, touch.target, g);
-      if (!local.pieces.empty()) pad = press_pad(local, X_OP, g.pad_width, g.pad_length, g.closing_depth, sampling);
+      pad = local.pieces.empty()
+                ? press_pad(*s.mesh_surface, X_OP, g.pad_width, g.pad_length, g.closing_depth, sampling)
+                : press_pad(local, X_OP, g.pad_width, g.pad_length, g.closing_depth, sampling);
     } else {
       pad = press_pad(*s.mesh_surface, X_OP, g.pad_width, g.pad_length, g.closing_depth, sampling);
     }

@@ -9,8 +9,8 @@
 // Each pad first casts a coarse lattice of rays on the mesh (3 × 5, edges included):
 // where it touches, and whether that is the target (the candidate's clusters; without
 // a source, anything). The `quadric` model then fits quadrics to the target's faces
-// within reach of that touch (local_surface.h) and presses the pad on them; the `mesh`
-// model presses it on the triangles. Rejections, in the order checked:
+// within reach of that touch (local_surface.h) and presses the pad on them (on the
+// triangles where no quadric fits them); the `mesh` model presses it on the triangles. Rejections, in the order checked:
 //   no_contact  a pad touches nothing
 //   off_target  another surface is touched at least closing_depth before the target
 //               (or the target not at all)

@@ -60,8 +60,7 @@ void faces_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo, const Eigen
   }
 }
 
-std::optional<QuadricCoefficients> fit_faces(const FaceMoments& moments,
-                                             const std::vector<int32_t>& faces) {
+std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& faces) {
   if (faces.empty()) return std::nullopt;
   QuadricMoments m;
   for (int32_t f : faces) m += moments.faces[f];
@@ -71,12 +70,15 @@ std::optional<QuadricCoefficients> fit_faces(const FaceMoments& moments,
   QuadricCoefficients f_N;
   const QuadricFit quadric = faces.size() < 12 ? QuadricFit{} : fit_quadric(m);
   const double scale_sq = moments.frame.scale * moments.frame.scale;
+  double mean_sq;
   if (faces.size() < 12 || plane.mean_sq_distance <= std::max(4 * quadric.mean_sq_distance, 1e-12 / scale_sq)) {
     f_N.setZero();
     f_N.segment<3>(6) = plane.axes.col(2);
     f_N[9] = -plane.axes.col(2).dot(plane.centroid);
+    mean_sq = plane.mean_sq_distance;
   } else {
     f_N = quadric.coefficients;
+    mean_sq = quadric.mean_sq_distance;
   }
   QuadricCoefficients f_O = to_object_frame(f_N, moments.frame);
   // The sign from a sample of the faces: the fit's gradient against their normals.
@@ -85,7 +87,7 @@ std::optional<QuadricCoefficients> fit_faces(const FaceMoments& moments,
   for (size_t k = 0; k < faces.size(); k += stride)
     agreement += gradient(f_O, moments.centroids[faces[k]]).normalized().dot(moments.normals[faces[k]]);
   if (agreement < 0) f_O = -f_O;
-  return f_O;
+  return LocalFit{f_O, std::sqrt(mean_sq) * moments.frame.scale};
 }
 
 }  // namespace quadgrasp

@@ -7,7 +7,9 @@
 // within reach of the pad (its footprint, from 3 mm before the first touch to 3 mm past
 // the closing depth) are fitted again, one quadric per target cluster, with the
 // moments precomputed per face: the pad's rays are cast on those. Few faces (< 12)
-// give a plane fit. Pure functions; FaceMoments is immutable and shareable.
+// give a plane fit. Where no quadric fits the faces under a pad (a cap's rim and the
+// flare below it, rms error over a tenth of the closing depth) the caller presses that
+// pad on the mesh instead. Pure functions; FaceMoments is immutable and shareable.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -36,8 +38,11 @@ void faces_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo, const Eigen
                   std::vector<int32_t>& out);
 
 // Taubin fit of the faces (a plane fit for fewer than 12), in O, signed so that f > 0
-// outside (the faces' counter-clockwise normals). nullopt for no face.
-std::optional<QuadricCoefficients> fit_faces(const FaceMoments& moments,
-                                             const std::vector<int32_t>& faces);
+// outside (the faces' counter-clockwise normals), and its rms error. nullopt for no face.
+struct LocalFit {
+  QuadricCoefficients f_O;
+  double rms_error_m = 0;
+};
+std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& faces);
 
 }  // namespace quadgrasp

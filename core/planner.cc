@@ -154,7 +154,7 @@ PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool
             [&](size_t a, size_t b) { return seeds[a].stability_index > seeds[b].stability_index; });
 
   // Refine the best few.
-  const size_t pool_size = std::min(alive.size(), std::max<size_t>(24, 3 * options.max_grasps));
+  const size_t pool_size = std::min(alive.size(), std::max<size_t>(12, 2 * options.max_grasps));
   std::vector<GraspEvaluation> refined(pool_size);
   parallel_for(pool, pool_size, [&](size_t j) {
     options.deadline.check();

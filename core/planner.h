@@ -9,8 +9,8 @@
 // Cheap rejections run first. Every candidate's pads are closed at its seed pose
 // (no_contact, off_target, width); a survivor whose palm or finger roots hit the
 // object or an obstacle backs off along −z_G (DESIGN §1.4) until the whole gripper is
-// clear, or is rejected (collision, obstacle). The best survivors (3 × max_grasps, at
-// least 24) are refined by sliding along y_G (the pad-width direction: a waist's axis)
+// clear, or is rejected (collision, obstacle). The best survivors (2 × max_grasps, at
+// least 12) are refined by sliding along y_G (the pad-width direction: a waist's axis)
 // to maximise the index, staying collision-free; repeats are dropped, the best
 // max_grasps ranked and their epsilon computed. Candidate steps run on the pool.
 #pragma once
