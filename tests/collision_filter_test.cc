@@ -206,3 +206,44 @@ TEST(CollisionFilter, GripperBoxesFollowTheDesign) {
 
 }  // namespace
 }  // namespace quadgrasp
+
+namespace quadgrasp {
+namespace {
+
+// Held-out waisted bottles (not the analytic suite's): body, grip waist, shoulder and a
+// neck of radius 12.5 mm, standing on a table. The top grasp holds the waist with both
+// pads in two patches.
+Mesh waisted_bottle(double body_r, double waist_r, double waist_z, double half_span, double shoulder_z) {
+  const double neck_r = 0.0125, neck_z = shoulder_z + 0.035, top = neck_z + 0.03;
+  auto blend = [](double a, double b, double t) { return a + (b - a) * 0.5 * (1 - std::cos(M_PI * t)); };
+  RevolutionProfile profile;
+  profile.radius = [=](double z) {
+    if (std::abs(z - waist_z) < half_span) return blend(waist_r, body_r, std::abs(z - waist_z) / half_span);
+    if (z <= shoulder_z) return body_r;
+    if (z <= neck_z) return blend(body_r, neck_r, (z - shoulder_z) / (neck_z - shoulder_z));
+    return neck_r;
+  };
+  profile.z_bottom = 0;
+  profile.z_top = top;
+  profile.knots_z = {waist_z - half_span, waist_z, waist_z + half_span, shoulder_z, neck_z};
+  return make_revolution(profile, 130, 72);
+}
+
+TEST(CollisionFilter, OtherWaistedBottlesAreHeldAtTheirWaist) {
+  struct Bottle {
+    double body_r, waist_r, waist_z, half_span, shoulder_z;
+  };
+  for (const Bottle& b : {Bottle{0.032, 0.026, 0.07, 0.025, 0.15}, Bottle{0.036, 0.029, 0.11, 0.03, 0.19},
+                          Bottle{0.030, 0.025, 0.09, 0.022, 0.16}}) {
+    const auto p = prepare(waisted_bottle(b.body_r, b.waist_r, b.waist_z, b.half_span, b.shoulder_z));
+    PlanOptions options;
+    options.scene = table_at(0);
+    const PlanResult r = plan(p->context, options);
+    ASSERT_FALSE(r.grasps.empty());
+    EXPECT_NEAR(r.grasps[0].X_OG.translation().z(), b.waist_z, 0.008) << "waist at " << b.waist_z;
+    for (const PadContact& c : r.grasps[0].contacts) EXPECT_EQ(c.condition, ContactCondition::CC2) << b.waist_z;
+  }
+}
+
+}  // namespace
+}  // namespace quadgrasp

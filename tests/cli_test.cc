@@ -1,0 +1,94 @@
+// The command line's contract: JSON on stdout, exit 0; bad input: exit 2 and one
+// readable line on stderr, within seconds; `-` reads standard input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "core/mesh_generators.h"
+#include "tests/support/test_meshes.h"
+
+namespace quadgrasp {
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+  double seconds = 0;
+};
+
+CliRun run(const std::string& args, const std::string& stdin_path = "") {
+  const std::string err_path = testing::write_temp_file("cli_stderr.txt", "");
+  std::string command = testing::bin_dir() + "/quadgrasp " + args + " 2> " + err_path;
+  if (!stdin_path.empty()) command += " < " + stdin_path;
+  CliRun r;
+  const auto start = std::chrono::steady_clock::now();
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[65536];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
+  const int status = pclose(pipe);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = testing::read_file(err_path);
+  return r;
+}
+
+TEST(CommandLine, SegmentPrintsTheAnswerAndExitsZero) {
+  const std::string path = testing::write_temp_file("hourglass.stl", to_binary_stl(make_hourglass(0.02, 0.03, 0.05)));
+  const CliRun r = run("segment " + path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto answer = nlohmann::json::parse(r.out);
+  EXPECT_EQ(answer["mesh_id"].get<std::string>().size(), 64u);
+  EXPECT_EQ(answer["levels"].size(), 4u);
+  EXPECT_EQ(answer["levels"][0]["clusters"][0]["type"], "one_sheet_hyperboloid");
+  EXPECT_TRUE(answer["levels"][0]["clusters"][0].contains("radii"));
+  EXPECT_FALSE(answer["levels"][0]["clusters"][0].contains("face_ids"));
+  EXPECT_TRUE(answer["timing_ms"].contains("segment"));
+}
+
+TEST(CommandLine, PlanAndScoreFromStandardInputInMillimetres) {
+  const std::string path = testing::write_temp_file("bottle_mm.stl", to_binary_stl(make_pet_bottle(0.5), 1000.0));
+  const CliRun plan = run("plan - --format stl --unit mm --max-grasps 2", path);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto answer = nlohmann::json::parse(plan.out);
+  ASSERT_EQ(answer["grasps"].size(), 2u);
+  EXPECT_EQ(answer["gripper"]["pad_width"], 0.022);
+  const std::string grasp = testing::write_temp_file("grasp.json", answer["grasps"][0].dump());
+  const CliRun score = run("score - --format stl --unit mm --grasp " + grasp, path);
+  ASSERT_EQ(score.status, 0) << score.err;
+  const auto scored = nlohmann::json::parse(score.out);
+  EXPECT_NEAR(scored["grasp"]["stability_index"].get<double>(), answer["grasps"][0]["stability_index"].get<double>(),
+              0.01 * answer["grasps"][0]["stability_index"].get<double>());
+}
+
+TEST(CommandLine, BadInputExitsTwoWithOneLine) {
+  const std::string truncated = to_binary_stl(make_sphere(0.04, 0.1)).substr(0, 1000);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"truncated.stl", truncated},
+      {"garbage.obj", std::string(4096, '\x7f')},
+      {"billion.off", "OFF\n1000000000 1000000000 0\n0 0 0\n"},
+      {"nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"points.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                     "end_header\n0 0 0\n1 0 0\n0 1 0\n"},
+      {"unknown.xyz", "0 0 0\n"}};
+  for (const auto& [name, bytes] : cases) {
+    const CliRun r = run("segment " + testing::write_temp_file(name, bytes));
+    EXPECT_EQ(r.status, 2) << name << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << name;
+    ASSERT_FALSE(r.err.empty()) << name;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << ": " << r.err;
+    EXPECT_LT(r.seconds, 10) << name;
+  }
+  // Options out of range are bad input too.
+  const std::string ok = testing::write_temp_file("ok.stl", to_binary_stl(make_sphere(0.04, 0.1)));
+  EXPECT_EQ(run("segment " + ok + " --levels -1").status, 2);
+  EXPECT_EQ(run("segment " + ok + " --unit furlong").status, 2);
+  EXPECT_EQ(run("segment /no/such/file.stl").status, 2);
+  EXPECT_EQ(run("plan " + ok + " --contact-model magic").status, 2);
+}
+
+}  // namespace
+}  // namespace quadgrasp
