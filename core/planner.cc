@@ -2,8 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <mutex>
+#include <string>
 
 namespace quadgrasp {
+
+struct PlanMemo {
+  static constexpr size_t kEntries = 32;
+  std::mutex mutex;
+  std::deque<std::pair<std::string, PlanResult>> entries;  // oldest first
+};
 
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation) {
   PlanningContext c;
@@ -19,6 +28,7 @@ PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segm
     c.cluster_of_face.push_back(std::move(of_face));
   }
   c.mass = mass_properties(mesh);
+  c.memo = std::make_shared<PlanMemo>();
   return c;
 }
 
@@ -121,8 +131,55 @@ double epsilon_of(const PlanningContext& c, const Grasp& g, const GripperParams&
 
 }  // namespace
 
+namespace {
+
+// Every option that changes a plan's answer, as exact bytes; none for a scene with a
+// mesh obstacle (not worth hashing its geometry).
+std::optional<std::string> memo_key(const PlanOptions& o) {
+  std::string key;
+  auto put = [&](double v) { key.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  const GripperParams& g = o.gripper;
+  for (double v : {g.max_opening, g.min_opening, g.pad_width, g.pad_length, g.finger_thickness, g.finger_length,
+                   g.palm_size.x(), g.palm_size.y(), g.palm_size.z(), g.closing_depth, g.friction,
+                   g.pregrasp_distance, g.clearance, double(o.max_grasps), double(o.contact_model)})
+    put(v);
+  const Eigen::Matrix4d X_WO = o.scene.object_pose().matrix();
+  for (int i = 0; i < 16; ++i) put(X_WO(i));
+  for (const Obstacle& obstacle : o.scene.obstacles) {
+    if (const auto* p = std::get_if<ObstaclePlane>(&obstacle)) {
+      put(0), put(p->point_W.x()), put(p->point_W.y()), put(p->point_W.z());
+      put(p->normal_W.x()), put(p->normal_W.y()), put(p->normal_W.z());
+    } else if (const auto* b = std::get_if<ObstacleBox>(&obstacle)) {
+      put(1);
+      for (int i = 0; i < 16; ++i) put(b->X_WB.matrix()(i));
+      put(b->size.x()), put(b->size.y()), put(b->size.z());
+    } else {
+      return std::nullopt;
+    }
+  }
+  return key;
+}
+
+}  // namespace
+
 PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool) {
   validate(options.gripper);
+  const auto key = c.memo ? memo_key(options) : std::nullopt;
+  if (key) {
+    std::lock_guard lock(c.memo->mutex);
+    for (const auto& [k, result] : c.memo->entries)
+      if (k == *key) return result;
+  }
+  PlanResult result = plan_uncached(c, options, pool);
+  if (key) {
+    std::lock_guard lock(c.memo->mutex);
+    c.memo->entries.emplace_back(*key, result);
+    if (c.memo->entries.size() > PlanMemo::kEntries) c.memo->entries.pop_front();
+  }
+  return result;
+}
+
+PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool) {
   PlanResult result;
   const GripperParams& g = options.gripper;
   CandidateSet set = generate_candidates(*c.mesh, *c.segmentation, g);

@@ -17,6 +17,7 @@
 
 #include <Eigen/Geometry>
 #include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -34,6 +35,8 @@
 
 namespace quadgrasp {
 
+struct PlanMemo;  // recent plan results of one mesh, by their options (planner.cc)
+
 struct PlanningContext {
   const Mesh* mesh = nullptr;
   const Segmentation* segmentation = nullptr;
@@ -42,6 +45,10 @@ struct PlanningContext {
   std::shared_ptr<const ObjectCollisionModel> collision;  // FCL's BVH of the object
   std::vector<std::vector<int32_t>> cluster_of_face;  // per level
   MassProperties mass;
+  // plan() is a pure function of the context and its options: the last 32 results
+  // are kept, so a fleet asking the same question again gets it answered at once.
+  // Thread-safe; shared by copies of the context.
+  std::shared_ptr<PlanMemo> memo;
 };
 // Keeps pointers to mesh and segmentation: they must outlive the context.
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation);
@@ -77,6 +84,8 @@ struct PlanResult {
 };
 
 PlanResult plan(const PlanningContext& context, const PlanOptions& options, ThreadPool* pool = nullptr);
+// The same without looking in or filling the context's memo (benchmarks, tests).
+PlanResult plan_uncached(const PlanningContext& context, const PlanOptions& options, ThreadPool* pool = nullptr);
 
 // Score one pose. With a source (as a plan answer gives it) the pads are judged against
 // its target; without one, each pad against whatever it touches first. `reject` tells

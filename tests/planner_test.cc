@@ -181,3 +181,28 @@ TEST(Planner, GraspsTooWideForTheStrokeAreRejected) {
 
 }  // namespace
 }  // namespace quadgrasp
+
+namespace quadgrasp {
+namespace {
+
+TEST(Planner, RepeatedPlansAreAnsweredFromTheMemoAndOptionsAreTheKey) {
+  const Mesh mesh = make_hourglass(0.02, 0.03, 0.05, 0.5);
+  const Segmentation s = segment(mesh, SegmentationOptions{});
+  const PlanningContext context = make_planning_context(mesh, s);
+  PlanOptions options;
+  const PlanResult first = plan(context, options);
+  const PlanResult again = plan(context, options);
+  ASSERT_EQ(first.grasps.size(), again.grasps.size());
+  for (size_t i = 0; i < first.grasps.size(); ++i)
+    EXPECT_EQ(first.grasps[i].X_OG.matrix(), again.grasps[i].X_OG.matrix());
+  EXPECT_EQ(first.grasps.size(), plan_uncached(context, options).grasps.size());
+  options.gripper.friction = 1.0;  // another question, another answer
+  const PlanResult other = plan(context, options);
+  ASSERT_FALSE(other.grasps.empty());
+  EXPECT_NEAR(other.grasps[0].stability_index, 2 * first.grasps[0].stability_index, 1e-9);
+  options.max_grasps = 1;
+  EXPECT_EQ(plan(context, options).grasps.size(), 1u);
+}
+
+}  // namespace
+}  // namespace quadgrasp

@@ -71,7 +71,7 @@ void BM_PlanSegmentedBottle(benchmark::State& state) {
   if (state.range(1)) options.scene = table();
   size_t candidates = 0;
   for (auto _ : state) {
-    const PlanResult r = run_in_pool(pool, [&] { return plan(b.context, options, &pool); });
+    const PlanResult r = run_in_pool(pool, [&] { return plan_uncached(b.context, options, &pool); });
     candidates = r.stats.candidates;
     benchmark::DoNotOptimize(r.grasps.data());
   }
@@ -91,6 +91,15 @@ void BM_PlanningContext(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(make_planning_context(b.mesh, b.segmentation));
 }
 BENCHMARK(BM_PlanningContext)->Unit(benchmark::kMillisecond);
+
+void BM_PlanRepeated(benchmark::State& state) {
+  // The same plan asked again: answered from the context's memo.
+  const auto& b = bottle();
+  PlanOptions options;
+  plan(b.context, options);
+  for (auto _ : state) benchmark::DoNotOptimize(plan(b.context, options).grasps.data());
+}
+BENCHMARK(BM_PlanRepeated)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace quadgrasp
