@@ -3,6 +3,7 @@ project(quadgrasp VERSION 0.1.0 LANGUAGES CXX)
 
 option(QUADGRASP_BUILD_TESTS "Build the unit and integration tests" ON)
 option(QUADGRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(QUADGRASP_BUILD_CLIENTS "Build the C++ client, its example and the example-mesh tools" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,10 +29,17 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Qhull REQUIRED)
 find_package(fcl REQUIRED)
+# cpp-httplib ships only a pkg-config file (DESIGN §4); IMPORTED_TARGET keeps its
+# -DCPPHTTPLIB_*_SUPPORT defines with the library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_subdirectory(core)
 add_subdirectory(api)
 add_subdirectory(server)
+if(QUADGRASP_BUILD_CLIENTS)
+  add_subdirectory(clients)
+endif()
 
 if(QUADGRASP_BUILD_TESTS)
   enable_testing()

@@ -9,6 +9,7 @@
 #include "server/cli_common.h"
 #include "server/cli_plan.h"
 #include "server/cli_segment.h"
+#include "server/cli_serve.h"
 
 int main(int argc, char** argv) {
   using namespace quadgrasp::cli;
@@ -23,6 +24,8 @@ int main(int argc, char** argv) {
   add_plan_command(app, plan_args);
   ScoreArgs score_args;
   add_score_command(app, score_args);
+  quadgrasp::server::ServeConfig serve_config;
+  add_serve_command(app, serve_config);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -39,6 +42,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("segment")) return run_segment(segment_args);
     if (app.got_subcommand("plan")) return run_plan(plan_args);
     if (app.got_subcommand("score")) return run_score(score_args);
+    if (app.got_subcommand("serve")) return run_serve(serve_config);
   } catch (const quadgrasp::InputError& e) {
     std::cerr << "quadgrasp: error: " << e.what() << '\n';
     return kExitBadInput;

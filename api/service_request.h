@@ -1,0 +1,85 @@
+// The bodies of POST /v1/segment, /v1/plan and /v1/score (DESIGN §2, §3), validated
+// into plain structs before any work starts.
+//
+// JSON body (parse_request_json()): exactly one of `mesh` (see mesh_request.h) or
+// `mesh_id`, plus
+//   segment: unit, levels, face_ids
+//   plan:    unit, levels, gripper, obstacles, object_pose, max_grasps, contact_model
+//   score:   unit, levels, gripper, obstacles, object_pose, contact_model, grasp {pose,
+//            source?} (a grasp of a plan answer is accepted as it is)
+// Raw mesh body: the file itself; its format from the content type or `format`, and
+// the options above that are plain values as query parameters (unit, format, levels
+// "0.001,0.002", max_grasps, contact_model, face_ids). Score needs a JSON body.
+// Unknown fields and parameters are refused, not ignored: a misspelt "max_grasp" must
+// not silently fall back to the default. Errors throw InputError naming the field.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/json_geometry.h"
+#include "api/mesh_request.h"
+#include "core/grasp_evaluation.h"
+#include "core/gripper.h"
+
+namespace quadgrasp::api {
+
+// Which mesh a request is about: one it sends, or one the server has by id.
+struct MeshRef {
+  std::optional<std::string> mesh_id;  // 64 lowercase hex digits
+  std::optional<MeshPayload> payload;
+  LengthUnit unit = LengthUnit::m;
+};
+
+struct SegmentRequest {
+  MeshRef mesh;
+  std::vector<double> levels;  // metres, sorted, no repeats
+  bool face_ids = false;
+};
+
+struct PlanRequest {
+  MeshRef mesh;
+  std::vector<double> levels;
+  GripperParams gripper;
+  size_t max_grasps = 10;
+  ContactModelKind contact_model = ContactModelKind::quadric;
+  Json obstacles;    // null or the list, for parse_scene()
+  Json object_pose;  // null or {position, orientation}
+};
+
+struct ScoreRequest {
+  MeshRef mesh;
+  std::vector<double> levels;
+  GripperParams gripper;
+  ContactModelKind contact_model = ContactModelKind::quadric;
+  Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();
+  Json source;  // null or {type, level, clusters, ccp?}, checked against the segmentation
+  Json obstacles;
+  Json object_pose;
+};
+
+constexpr size_t kMaxGraspsLimit = 1000;
+
+SegmentRequest parse_segment_request(const Json& body);
+PlanRequest parse_plan_request(const Json& body);
+ScoreRequest parse_score_request(const Json& body);
+
+using QueryParams = std::multimap<std::string, std::string>;
+// `format` is what the content type says (model/stl -> stl), nullopt for
+// application/octet-stream, where the `format` parameter is required.
+SegmentRequest segment_request_from_query(std::string bytes, std::optional<MeshFormat> format,
+                                          const QueryParams& query);
+PlanRequest plan_request_from_query(std::string bytes, std::optional<MeshFormat> format,
+                                    const QueryParams& query);
+
+// True for 64 lowercase hex digits (a SHA-256, what mesh ids are).
+bool is_mesh_id(std::string_view id);
+
+// The segmentation parameters in one canonical string ("0.001,0.002,..." with %.17g):
+// part of the cache key.
+std::string levels_key(const std::vector<double>& levels);
+
+}  // namespace quadgrasp::api

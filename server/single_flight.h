@@ -1,0 +1,68 @@
+// Concurrent calls for the same key compute once (DESIGN §2: "concurrent requests for
+// the same uncached mesh compute it once").
+//
+// run(key, make): if no call for `key` is in flight, this one is the leader and runs
+// make(); calls that arrive meanwhile wait and share its result, or its exception
+// (nothing failed is remembered: the next call after a failure tries again). Callers
+// wait on their own threads, never on a compute worker. Thread-safe.
+#pragma once
+
+#include <functional>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+
+namespace quadgrasp::server {
+
+template <class V>
+class SingleFlight {
+ public:
+  using Ptr = std::shared_ptr<const V>;
+
+  Ptr run(const std::string& key, const std::function<Ptr()>& make, bool* leader = nullptr) {
+    std::promise<Ptr> promise;
+    std::shared_future<Ptr> shared;
+    bool lead = false;
+    {
+      std::lock_guard lock(mutex_);
+      auto it = inflight_.find(key);
+      if (it != inflight_.end()) {
+        shared = it->second;
+      } else {
+        shared = promise.get_future().share();
+        inflight_.emplace(key, shared);
+        lead = true;
+      }
+    }
+    if (leader) *leader = lead;
+    if (!lead) return shared.get();
+    try {
+      Ptr value = make();
+      forget(key);
+      promise.set_value(value);
+      return value;
+    } catch (...) {
+      forget(key);
+      promise.set_exception(std::current_exception());
+      throw;
+    }
+  }
+
+  size_t in_flight() const {
+    std::lock_guard lock(mutex_);
+    return inflight_.size();
+  }
+
+ private:
+  void forget(const std::string& key) {
+    std::lock_guard lock(mutex_);
+    inflight_.erase(key);
+  }
+
+  mutable std::mutex mutex_;
+  std::unordered_map<std::string, std::shared_future<Ptr>> inflight_;
+};
+
+}  // namespace quadgrasp::server
