@@ -11,6 +11,10 @@ build_packages=(
   libssl-dev libqhull-dev libcli11-dev libgtest-dev libbenchmark-dev
   assimp-testmodels wrk
 )
+# What docker/Dockerfile's runtime stage needs: the packages of the libraries that
+# bin/quadgrasp and bin/quadgrasp-import link (readelf NEEDED; libc6, libstdc++6 and
+# libgcc-s1 come with them), and curl for the HEALTHCHECK. tests/docker_test.sh fails
+# when this list and the binaries disagree.
 runtime_packages=(
   libassimp5 libfcl0.7 libcpp-httplib0.11 libqhull-r8.0 libssl3 ca-certificates curl
 )

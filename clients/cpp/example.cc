@@ -1,0 +1,96 @@
+// quadgrasp-client-example [--url URL] [--unit U] [--api-key KEY] MESH
+//
+// Plans grasps on a mesh file through a running quadgrasp service, prints the best one,
+// then plans again by mesh id (served from the server's cache) to show the round trip.
+// Exit status: 0 answered, 2 the server refused the request (4xx), 1 anything else.
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+
+#include "clients/cpp/quadgrasp_client.h"
+
+namespace {
+
+// Help on stdout (status 0), a usage error on stderr (status 2).
+int usage(int status) {
+  (status == 0 ? std::cout : std::cerr)
+      << "usage: quadgrasp-client-example [--url URL] [--unit m|cm|mm|in] [--api-key KEY] MESH\n";
+  return status;
+}
+
+std::string vec(const quadgrasp::client::Json& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%.4f, %.4f, %.4f]", v[0].get<double>(), v[1].get<double>(),
+                v[2].get<double>());
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace quadgrasp::client;
+  ClientConfig config;
+  if (const char* key = std::getenv("QUADGRASP_API_KEY")) config.api_key = key;
+  PlanOptions options;
+  options.max_grasps = 5;
+  std::string path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--url" && has_value)
+      config.url = argv[++i];
+    else if (arg == "--unit" && has_value)
+      options.unit = argv[++i];
+    else if (arg == "--api-key" && has_value)
+      config.api_key = argv[++i];
+    else if (arg == "-h" || arg == "--help")
+      return usage(0);
+    else if (!arg.empty() && arg[0] != '-' && path.empty())
+      path = arg;
+    else
+      return usage(2);
+  }
+  if (path.empty()) return usage(2);
+
+  try {
+    Client client(config);
+    const Json answer = client.plan(MeshFile::read(path), options);
+    const Json& grasps = answer.at("grasps");
+    std::cout << "mesh_id " << answer.at("mesh_id").get<std::string>() << ": " << grasps.size()
+              << " grasps from " << answer.at("stats").at("candidates") << " candidates\n";
+    if (grasps.empty()) {
+      std::cout << "no grasp: " << answer.at("stats").dump() << '\n';
+      return 0;
+    }
+    const Json& best = grasps[0];
+    const Json& source = best.at("source");
+    std::cout << "best grasp: rank " << best.at("rank") << ", source "
+              << (source.is_null() ? std::string("none") : source.at("type").get<std::string>())
+              << "\n"
+              << "  stability_index " << best.at("stability_index").get<double>() << " m, epsilon "
+              << best.at("epsilon").get<double>() << ", width " << best.at("width").get<double>()
+              << " m\n"
+              << "  position " << vec(best.at("pose").at("position")) << " m, approach "
+              << vec(best.at("approach")) << ", closing " << vec(best.at("closing")) << "\n";
+    for (const Json& c : best.at("contacts"))
+      std::cout << "  contact " << vec(c.at("position")) << " "
+                << c.at("condition").get<std::string>() << ", e_n " << c.at("e_n").get<double>()
+                << " m, area " << c.at("area").get<double>() << " m²\n";
+
+    PlanOptions by_id;
+    by_id.max_grasps = 1;
+    const Json again = client.plan(MeshId{answer.at("mesh_id").get<std::string>()}, by_id);
+    std::cout << "again by mesh_id: cached " << (again.at("cached").get<bool>() ? "true" : "false")
+              << ", best stability_index "
+              << again.at("grasps").at(0).at("stability_index").get<double>() << " m\n";
+    return 0;
+  } catch (const Error& e) {
+    std::cerr << "quadgrasp-client-example: " << e.what();
+    if (!e.request_id().empty()) std::cerr << " (request " << e.request_id() << ")";
+    std::cerr << '\n';
+    return e.client_error() ? 2 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "quadgrasp-client-example: " << e.what() << '\n';
+    return 1;
+  }
+}

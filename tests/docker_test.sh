@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# Keeps docker/ honest where no container engine runs (issue 6):
+#  - scripts/install-deps.sh parses (bash -n) and knows its runtime list;
+#  - docker/Dockerfile installs through that script in both stages, and .ci/run reaches
+#    it through scripts/test.sh;
+#  - the runtime list is exactly right for the binaries: every shared library they
+#    need directly (readelf NEEDED) belongs to a runtime package or to one of its
+#    dependencies, and every lib* package on the list provides one of those libraries;
+#  - Dockerfile and compose.yaml have what the issue asks (non-root, EXPOSE 8080,
+#    HEALTHCHECK on /healthz, listening on 0.0.0.0, the same binaries side by side).
+#
+#   tests/docker_test.sh SOURCE_DIR BIN_DIR
+set -uo pipefail
+src=$1
+bin=$2
+failed=0
+fail() {
+  echo "FAIL: $*"
+  failed=1
+}
+has() {  # has FILE REGEX WHAT
+  grep -Eq "$2" "$1" || fail "$1: $3 (no line matching /$2/)"
+}
+
+deps=$src/scripts/install-deps.sh
+dockerfile=$src/docker/Dockerfile
+compose=$src/docker/compose.yaml
+
+bash -n "$deps" || fail "$deps does not parse"
+bash -n "$src/scripts/test.sh" || fail "scripts/test.sh does not parse"
+bash -n "$src/.ci/run" || fail ".ci/run does not parse"
+has "$src/.ci/run" 'scripts/test\.sh' ".ci/run must run scripts/test.sh"
+has "$src/scripts/test.sh" '^bash scripts/install-deps\.sh$' "scripts/test.sh must install through install-deps.sh"
+
+# Both stages through the same script.
+has "$dockerfile" '^FROM debian:bookworm(-slim)? AS build' "the build stage must be Debian 12"
+has "$dockerfile" '^FROM debian:bookworm(-slim)? AS runtime' "the runtime stage must be Debian 12"
+has "$dockerfile" '^RUN bash scripts/install-deps\.sh$' "the build stage must run scripts/install-deps.sh"
+has "$dockerfile" '^RUN bash scripts/install-deps\.sh runtime' "the runtime stage must run scripts/install-deps.sh runtime"
+[ "$(grep -c '^COPY scripts/install-deps\.sh scripts/install-deps\.sh$' "$dockerfile")" -eq 2 ] ||
+  fail "$dockerfile: each stage must COPY scripts/install-deps.sh"
+has "$dockerfile" 'COPY --from=build .*bin/quadgrasp .*bin/quadgrasp-import ' "quadgrasp and quadgrasp-import side by side"
+has "$dockerfile" '^USER [a-z0-9]+' "a non-root USER"
+grep -Eq '^USER (root|0)$' "$dockerfile" && fail "$dockerfile: USER must not be root"
+has "$dockerfile" '^EXPOSE 8080$' "EXPOSE 8080"
+has "$dockerfile" '^HEALTHCHECK .*' "a HEALTHCHECK"
+has "$dockerfile" 'curl -fsS http://127\.0\.0\.1:8080/healthz' "the HEALTHCHECK must curl /healthz"
+has "$dockerfile" '^CMD \["quadgrasp", "serve", "--listen", "0\.0\.0\.0:8080"\]$' "CMD serve on 0.0.0.0:8080"
+has "$compose" 'dockerfile: docker/Dockerfile' "compose must build docker/Dockerfile"
+has "$compose" '8080:8080' "compose must publish port 8080"
+has "$compose" 'healthcheck:' "compose must have a healthcheck"
+has "$compose" '/healthz' "compose's healthcheck must use /healthz"
+[ "$(grep -Ec '^  [a-z][a-z0-9_-]*:$' "$compose")" -eq 1 ] || fail "$compose: exactly one service"
+
+# The runtime list, as the script defines it (the array is evaluated on its own).
+runtime=$(bash -c "$(sed -n '/^runtime_packages=(/,/^)/p' "$deps")"'; echo "${runtime_packages[@]}"')
+[ -n "$runtime" ] || fail "$deps: no runtime_packages list"
+for p in curl; do
+  [[ " $runtime " == *" $p "* ]] || fail "runtime list: $p is needed by the HEALTHCHECK"
+done
+
+if ! command -v dpkg-query >/dev/null || ! command -v apt-cache >/dev/null || ! command -v readelf >/dev/null; then
+  echo "no dpkg, apt-cache or readelf: the runtime list is not checked against the binaries"
+elif [ ! -x "$bin/quadgrasp" ] || [ ! -x "$bin/quadgrasp-import" ]; then
+  fail "$bin/quadgrasp or quadgrasp-import is missing"
+else
+  # Every package the runtime list brings in (Depends and PreDepends, recursively).
+  closure=$(apt-cache depends --recurse --no-recommends --no-suggests --no-conflicts --no-breaks --no-replaces \
+    --no-enhances $runtime 2>/dev/null | grep -v '^ ' | sed 's/:.*//' | sort -u)
+  [ -n "$closure" ] || fail "apt-cache knows none of the runtime packages: $runtime"
+  needed_packages=""
+  for b in "$bin/quadgrasp" "$bin/quadgrasp-import"; do
+    for lib in $(readelf -d "$b" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
+      path=$(ldd "$b" | awk -v l="$lib" '$1 == l { print $3 }')
+      [ -n "$path" ] && [ -e "$path" ] || { fail "$(basename "$b") needs $lib, which is not found"; continue; }
+      real=$(readlink -f "$path")
+      # dpkg knows a file by the path its package installed it at (/lib or /usr/lib).
+      pkg=""
+      for candidate in "$path" "$real" "${path#/usr}" "${real#/usr}" "/usr${path#/usr}" "/usr${real#/usr}"; do
+        pkg=$(dpkg-query -S "$candidate" 2>/dev/null | head -n1 | sed 's/:.*//') && [ -n "$pkg" ] && break
+      done
+      [ -n "$pkg" ] || { fail "no Debian package owns $path ($lib, needed by $(basename "$b"))"; continue; }
+      needed_packages+=" $pkg"
+      grep -qx "$pkg" <<<"$closure" ||
+        fail "$(basename "$b") needs $lib from $pkg, which the runtime list ($runtime) does not bring in"
+    done
+  done
+  for p in $runtime; do
+    case "$p" in
+      lib*) [[ " $needed_packages " == *" $p "* ]] ||
+        fail "runtime list: $p provides no library the binaries need (needed: $(tr ' ' '\n' <<<"$needed_packages" | sort -u | xargs))" ;;
+    esac
+  done
+  echo "binaries need: $(tr ' ' '\n' <<<"$needed_packages" | sort -u | xargs)"
+fi
+
+[ "$failed" -eq 0 ] && echo "docker_test: passed"
+exit "$failed"
