@@ -50,8 +50,7 @@ void arrange(CanonicalForm& form, const Eigen::Matrix3d& R_cols, const Eigen::Ve
 CanonicalForm canonical_form(const QuadricCoefficients& f, const std::vector<Eigen::Vector3d>& points,
                              double rms_error_m) {
   CanonicalForm form;
-  Eigen::Matrix3d A;
-  A << f[0], f[3] / 2, f[5] / 2, f[3] / 2, f[1], f[4] / 2, f[5] / 2, f[4] / 2, f[2];
+  const Eigen::Matrix3d A = quadratic_part(f);
   const Eigen::Vector3d b = f.segment<3>(6);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A);
   const Eigen::Vector3d lambda = es.eigenvalues();

@@ -22,8 +22,7 @@ std::optional<Plane> fit_common_cutting_plane(const std::vector<Eigen::Vector3d>
 PlaneSection plane_section(const QuadricCoefficients& f, const Plane& plane) {
   PlaneSection out;
   const Eigen::Vector3d e1 = plane.normal.unitOrthogonal(), e2 = plane.normal.cross(e1);
-  Eigen::Matrix3d A;
-  A << f[0], f[3] / 2, f[5] / 2, f[3] / 2, f[1], f[4] / 2, f[5] / 2, f[4] / 2, f[2];
+  const Eigen::Matrix3d A = quadratic_part(f);
   const Eigen::Vector3d b = f.segment<3>(6);
   Eigen::Matrix<double, 3, 2> E;
   E << e1, e2;

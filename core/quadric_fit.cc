@@ -37,6 +37,16 @@ bool reduce(const QuadricMoments& moments, ReducedProblem& out) {
   return true;
 }
 
+// The patch's mean position and mean of x xᵀ (area-normalised), from its moments.
+void mean_moments(const QuadricMoments& moments, Eigen::Vector3d& mean, Eigen::Matrix3d& second) {
+  const double area = moments.area();
+  auto m = [&](int a, int b, int c) { return moments.m[monomial_index(a, b, c)] / area; };
+  mean = {m(1, 0, 0), m(0, 1, 0), m(0, 0, 1)};
+  second << m(2, 0, 0), m(1, 1, 0), m(1, 0, 1),  //
+      m(1, 1, 0), m(0, 2, 0), m(0, 1, 1),        //
+      m(1, 0, 1), m(0, 1, 1), m(0, 0, 2);
+}
+
 }  // namespace
 
 double quadric_fit_error_sq(const QuadricMoments& moments) {
@@ -63,12 +73,8 @@ PlaneFit fit_plane(const QuadricMoments& moments) {
   PlaneFit fit;
   const double area = moments.area();
   if (!(area > 0)) return fit;
-  auto m = [&](int a, int b, int c) { return moments.m[monomial_index(a, b, c)] / area; };
-  fit.centroid = {m(1, 0, 0), m(0, 1, 0), m(0, 0, 1)};
   Eigen::Matrix3d cov;
-  cov << m(2, 0, 0), m(1, 1, 0), m(1, 0, 1),  //
-      m(1, 1, 0), m(0, 2, 0), m(0, 1, 1),     //
-      m(1, 0, 1), m(0, 1, 1), m(0, 0, 2);
+  mean_moments(moments, fit.centroid, cov);
   cov -= fit.centroid * fit.centroid.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   // Eigen sorts ascending; report by decreasing spread, normal last.
@@ -84,11 +90,9 @@ PlaneFit fit_plane(const QuadricMoments& moments) {
 double plane_fit_error_sq(const QuadricMoments& moments) {
   const double area = moments.area();
   if (!(area > 0)) return 0;
-  auto m = [&](int a, int b, int c) { return moments.m[monomial_index(a, b, c)] / area; };
-  Eigen::Vector3d mu(m(1, 0, 0), m(0, 1, 0), m(0, 0, 1));
+  Eigen::Vector3d mu;
   Eigen::Matrix3d cov;
-  cov << m(2, 0, 0), m(1, 1, 0), m(1, 0, 1), m(1, 1, 0), m(0, 2, 0), m(0, 1, 1), m(1, 0, 1),
-      m(0, 1, 1), m(0, 0, 2);
+  mean_moments(moments, mu, cov);
   cov -= mu * mu.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(cov, Eigen::EigenvaluesOnly);
@@ -105,12 +109,10 @@ double residual_sq(const QuadricFit& fit, const QuadricMoments& part) {
 double residual_sq(const PlaneFit& fit, const QuadricMoments& part) {
   const double area = part.area();
   if (!(area > 0)) return 0;
-  auto m = [&](int a, int b, int c) { return part.m[monomial_index(a, b, c)] / area; };
   const Eigen::Vector3d n = fit.axes.col(2);
-  const Eigen::Vector3d mu(m(1, 0, 0), m(0, 1, 0), m(0, 0, 1));
+  Eigen::Vector3d mu;
   Eigen::Matrix3d second;
-  second << m(2, 0, 0), m(1, 1, 0), m(1, 0, 1), m(1, 1, 0), m(0, 2, 0), m(0, 1, 1), m(1, 0, 1),
-      m(0, 1, 1), m(0, 0, 2);
+  mean_moments(part, mu, second);
   // E[(n·(x - c))²] = nᵀE[xxᵀ]n - 2 (n·c)(n·μ) + (n·c)²
   const double nc = n.dot(fit.centroid);
   return std::max(0.0, n.dot(second * n) - 2 * nc * n.dot(mu) + nc * nc);
@@ -118,9 +120,7 @@ double residual_sq(const PlaneFit& fit, const QuadricMoments& part) {
 
 QuadricCoefficients to_object_frame(const QuadricCoefficients& f_N, const NormalizedFrame& frame) {
   // f_N(y) = yᵀA y + bᵀy + c with y = (x - x_c)/s.
-  Eigen::Matrix3d A;
-  A << f_N[0], f_N[3] / 2, f_N[5] / 2, f_N[3] / 2, f_N[1], f_N[4] / 2, f_N[5] / 2, f_N[4] / 2,
-      f_N[2];
+  const Eigen::Matrix3d A = quadratic_part(f_N);
   const Eigen::Vector3d b = f_N.segment<3>(6);
   const double s = frame.scale;
   const Eigen::Vector3d& xc = frame.center;
@@ -130,6 +130,14 @@ QuadricCoefficients to_object_frame(const QuadricCoefficients& f_N, const Normal
   QuadricCoefficients f;
   f << A_O(0, 0), A_O(1, 1), A_O(2, 2), 2 * A_O(0, 1), 2 * A_O(1, 2), 2 * A_O(0, 2), b_O, c_O;
   return f / f.norm();
+}
+
+Eigen::Matrix3d quadratic_part(const QuadricCoefficients& f) {
+  Eigen::Matrix3d A;
+  A << f[0], f[3] / 2, f[5] / 2,  //
+      f[3] / 2, f[1], f[4] / 2,   //
+      f[5] / 2, f[4] / 2, f[2];
+  return A;
 }
 
 double evaluate(const QuadricCoefficients& f, const Eigen::Vector3d& p) {

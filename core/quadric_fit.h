@@ -48,6 +48,9 @@ double residual_sq(const PlaneFit& fit, const QuadricMoments& part);
 // Coefficients of the same surface in object coordinates: f_O(x) = f_N((x - c) / s).
 QuadricCoefficients to_object_frame(const QuadricCoefficients& f_N, const NormalizedFrame& frame);
 
+// f = xᵀA x + bᵀx + c: the symmetric A of the quadratic terms.
+Eigen::Matrix3d quadratic_part(const QuadricCoefficients& f);
+
 double evaluate(const QuadricCoefficients& f, const Eigen::Vector3d& p);
 Eigen::Vector3d gradient(const QuadricCoefficients& f, const Eigen::Vector3d& p);
 
