@@ -215,13 +215,14 @@ void GuardedServer::drain() {
 bool GuardedServer::wait_for_request(socket_t sock, bool first, bool buffered) {
   if (buffered) return true;  // a pipelined request
   const auto limit = first ? std::max(limits_.io_timeout, limits_.keep_alive) : limits_.keep_alive;
-  const auto until = Clock::now() + limit;
+  const auto start = Clock::now(), until = start + limit;
   for (;;) {
     const auto left = std::chrono::duration_cast<milliseconds>(until - Clock::now());
     if (wait_for(sock, POLLIN, std::min(left, milliseconds(50)))) return true;
     if (draining_.load() || Clock::now() >= until) return false;
-    // An idle connection gives its thread up to one that waits for it.
-    if (!first && waiting_.load() > 0) return false;
+    // An idle connection gives its thread up to one that waits for it (a new one after a
+    // second of silence: it may just be slow to send its first request).
+    if (waiting_.load() > 0 && (!first || Clock::now() - start > std::chrono::seconds(1))) return false;
   }
 }
 

@@ -13,8 +13,8 @@
 //    after every read's own io_timeout. The request line and headers may take at most
 //    max_header_bytes (httplib 0.11 grows a line without limit).
 //  - Idle keep-alive connections end after keep_alive, at once when connections are
-//    waiting for a free HTTP thread (so idle clients cannot starve new ones), and at
-//    once on drain().
+//    waiting for a free HTTP thread (so idle clients cannot starve new ones; a new
+//    connection that sent nothing for a second yields too), and at once on drain().
 //  - TCP_NODELAY on every accepted socket (DESIGN §2: 287 vs 28,000 requests/s), a
 //    listen backlog of 1024 instead of httplib's compiled-in 5, and no SO_REUSEPORT
 //    (httplib's default: a second server could bind the same port).
