@@ -20,9 +20,10 @@
 
 namespace quadgrasp {
 
-// qhull in 6-D costs ~0.2 ms for 2 × 8 wrenches and several ms for 2 × 24 (tests/bench),
-// so 8; the planner computes epsilon only for the grasps it returns.
-constexpr int kLimitSurfaceEdges = 8;
+// qhull in 6-D costs ~70 µs for 2 × 6 wrenches, ~130-170 µs for 2 × 8 and milliseconds for
+// 2 × 16 (tests/bench/stability_bench), so 6; the planner computes epsilon only for the
+// grasps it returns.
+constexpr int kLimitSurfaceEdges = 6;
 
 struct SoftContact {
   Eigen::Vector3d p_O;  // contact point (the pad's centre of pressure), metres

@@ -11,7 +11,7 @@ void BM_FerrariCannyEpsilon(benchmark::State& state) {
   for (auto _ : state)
     benchmark::DoNotOptimize(ferrari_canny_epsilon(contacts, 0.5, Eigen::Vector3d::Zero(), 0.04, int(state.range(0))));
 }
-BENCHMARK(BM_FerrariCannyEpsilon)->Arg(8)->Arg(16)->Arg(24)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FerrariCannyEpsilon)->Arg(6)->Arg(8)->Arg(16)->Arg(24)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace quadgrasp
