@@ -123,11 +123,8 @@ std::string ply_header(const Mesh& mesh, std::string_view format) {
          std::to_string(mesh.faces.size()) +
          "\nproperty list uchar int vertex_indices\nend_header\n";
 }
-}  // namespace
-
-std::string to_ascii_ply(const Mesh& mesh, double units_per_metre) {
-  Writer w(units_per_metre);
-  w.text(ply_header(mesh, "ascii"));
+// ASCII PLY and OFF share their body: "x y z" lines, then "3 i j k" lines (0-based).
+void text_vertices_and_faces(Writer& w, const Mesh& mesh) {
   for (const Eigen::Vector3d& p : mesh.vertices) {
     w.point(w.scaled(p));
     w.text("\n");
@@ -140,6 +137,14 @@ std::string to_ascii_ply(const Mesh& mesh, double units_per_metre) {
     }
     w.text("\n");
   }
+}
+
+}  // namespace
+
+std::string to_ascii_ply(const Mesh& mesh, double units_per_metre) {
+  Writer w(units_per_metre);
+  w.text(ply_header(mesh, "ascii"));
+  text_vertices_and_faces(w, mesh);
   return w.take();
 }
 
@@ -158,18 +163,7 @@ std::string to_off(const Mesh& mesh, double units_per_metre) {
   Writer w(units_per_metre);
   w.text("OFF\n" + std::to_string(mesh.vertices.size()) + " " + std::to_string(mesh.faces.size()) +
          " 0\n");
-  for (const Eigen::Vector3d& p : mesh.vertices) {
-    w.point(w.scaled(p));
-    w.text("\n");
-  }
-  for (const Face& f : mesh.faces) {
-    w.text("3");
-    for (int32_t v : f) {
-      w.text(" ");
-      w.integer(v);
-    }
-    w.text("\n");
-  }
+  text_vertices_and_faces(w, mesh);
   return w.take();
 }
 
