@@ -47,6 +47,8 @@ Json stats_json(const PlanStats& s) {
             {"off_target", count(RejectReason::off_target)},
             {"collision", count(RejectReason::collision)},
             {"obstacle", count(RejectReason::obstacle)},
+            {"degenerate_contact", count(RejectReason::degenerate_contact)},
+            {"not_force_closure", count(RejectReason::not_force_closure)},
             {"duplicate", s.duplicates}}},
           {"limit_surface_edges", kLimitSurfaceEdges}};
 }

@@ -18,6 +18,8 @@ std::string_view to_string(RejectReason reason) {
     case RejectReason::off_target: return "off_target";
     case RejectReason::collision: return "collision";
     case RejectReason::obstacle: return "obstacle";
+    case RejectReason::degenerate_contact: return "degenerate_contact";
+    case RejectReason::not_force_closure: return "not_force_closure";
   }
   return "none";
 }

@@ -37,7 +37,10 @@ namespace quadgrasp {
 enum class ContactModelKind { quadric, mesh };
 std::string_view to_string(ContactModelKind kind);
 
-enum class RejectReason { none, width, no_contact, off_target, collision, obstacle };
+// degenerate_contact: a pad's figures cannot be computed (a sliver or speck of contact
+// whose e_n or area is not finite); not_force_closure: epsilon is 0 (the pads' wrenches
+// do not enclose the origin), returned only on request.
+enum class RejectReason { none, width, no_contact, off_target, collision, obstacle, degenerate_contact, not_force_closure };
 std::string_view to_string(RejectReason reason);
 
 // What a pose is evaluated against: the mesh (always), the face moments the quadric

@@ -186,7 +186,8 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
   result.stats.candidates = set.candidates.size() + set.duplicates;
   result.stats.duplicates = set.duplicates;
   for (RejectReason r : {RejectReason::width, RejectReason::no_contact, RejectReason::off_target,
-                         RejectReason::collision, RejectReason::obstacle})
+                         RejectReason::collision, RejectReason::obstacle, RejectReason::degenerate_contact,
+                         RejectReason::not_force_closure})
     result.stats.rejected[r] = 0;
   options.deadline.check();
 
