@@ -26,6 +26,9 @@ struct MeshInfo {
   std::string mesh_id;  // hex SHA-256 of the canonical binary form
   std::string unit = "m";  // the unit the input was written in (vertices are metres)
   size_t degenerate_faces_dropped = 0;
+  // Faces whose winding was reversed so that every closed component faces outward
+  // (positive signed volume); open components keep the winding they came with.
+  size_t faces_reoriented = 0;
   Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero();  // metres
   Eigen::Vector3d bbox_max = Eigen::Vector3d::Zero();
 };
