@@ -1,6 +1,7 @@
 #include "api/request_json.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -71,11 +72,18 @@ Json gripper_json(const GripperParams& g) {
           {"clearance", g.clearance}};
 }
 
-Eigen::Isometry3d parse_pose(const Json& j, const char* field) {
+Eigen::Isometry3d parse_pose(const Json& j, const char* field, PoseForms forms) {
   const std::string name = field;
-  if (!j.is_object()) bad(name + ": must be an object with position and orientation, or matrix");
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (j.contains("matrix") && !j.contains("position")) {
+  if (!j.is_object())
+    bad(name + ": must be an object {position, orientation} (both optional) or {matrix}");
+  for (const auto& [key, value] : j.items())
+    if (key != "position" && key != "orientation" && key != "matrix")
+      bad(name + "." + key + ": unknown field of a pose (known: position, orientation, matrix)");
+  const bool has_matrix = j.contains("matrix");
+  const bool has_parts = j.contains("position") || j.contains("orientation");
+
+  Eigen::Isometry3d X_matrix = Eigen::Isometry3d::Identity();
+  if (has_matrix) {
     const Eigen::VectorXd m = numbers(j["matrix"], name + ".matrix", 16);
     Eigen::Matrix4d M;
     for (int r = 0; r < 4; ++r)
@@ -84,18 +92,33 @@ Eigen::Isometry3d parse_pose(const Json& j, const char* field) {
     if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0 ||
         (M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
       bad(name + ".matrix: must be a rigid transform (orthonormal rotation, last row 0 0 0 1)");
-    X.linear() = R;
-    X.translation() = M.block<3, 1>(0, 3);
-    return X;
+    X_matrix.linear() = R;
+    X_matrix.translation() = M.block<3, 1>(0, 3);
+    if (!has_parts) return X_matrix;
+    if (forms == PoseForms::one)
+      bad(name + ": both matrix and position/orientation given; send one form of the pose, not both");
   }
-  if (!j.contains("position")) bad(name + ".position: missing");
-  X.translation() = numbers(j["position"], name + ".position", 3);
+
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (j.contains("position")) X.translation() = numbers(j["position"], name + ".position", 3);
   if (j.contains("orientation")) {
     const Eigen::VectorXd q = numbers(j["orientation"], name + ".orientation", 4);
     const double norm = q.norm();
-    if (!(norm > 1e-6)) bad(name + ".orientation: must be a unit quaternion (x, y, z, w)");
-    if (std::abs(norm - 1) > 1e-3) bad(name + ".orientation: must be a unit quaternion (x, y, z, w), its norm is " + std::to_string(norm));
+    if (!(norm > 1e-6))
+      bad(name + ".orientation: not a rotation: a quaternion (x, y, z, w) of norm 0 (the identity is [0, 0, 0, 1])");
+    if (std::abs(norm - 1) > kQuaternionNormTolerance)
+      bad(name + ".orientation: not a unit quaternion (x, y, z, w): its norm is " + std::to_string(norm) +
+          " (a norm within 1e-3 of 1 is normalised)");
     X.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
+  }
+  if (has_matrix) {  // PoseForms::agreeing: both forms, as in an answer's pose
+    const double dp = (X.translation() - X_matrix.translation()).norm();
+    const double da = Eigen::AngleAxisd(X.linear().transpose() * X_matrix.linear()).angle();
+    if (dp > 1e-6 || da > 1e-6) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "they are %.3g m and %.3g° apart", dp, da * 180 / M_PI);
+      bad(name + ": matrix and position/orientation disagree (" + buf + "); send one form of the pose");
+    }
   }
   return X;
 }

@@ -18,7 +18,15 @@ GripperParams parse_gripper(const Json& j);
 Json gripper_json(const GripperParams& g);
 
 // {position[3], orientation[4] (x, y, z, w)} or {matrix[16]} (row-major) -> X.
-Eigen::Isometry3d parse_pose(const Json& j, const char* field);
+// position defaults to the origin, orientation to the identity; a quaternion whose norm
+// is within kQuaternionNormTolerance of 1 is normalised, any other is refused ("not a
+// rotation" for norm 0). Unknown fields are refused. PoseForms::one refuses a matrix
+// together with position or orientation (one would silently win); PoseForms::agreeing
+// accepts all three when they agree within 1e-6 m and 1e-6 rad (a grasp's pose as a
+// plan answer gives it) and refuses them when they do not.
+enum class PoseForms { one, agreeing };
+constexpr double kQuaternionNormTolerance = 1e-3;
+Eigen::Isometry3d parse_pose(const Json& j, const char* field, PoseForms forms = PoseForms::one);
 Json pose_json(const Eigen::Isometry3d& X);
 
 // A plan answer's source {type, level, clusters[]}, checked against the segmentation.

@@ -1,6 +1,8 @@
 #include "api/scene_json.h"
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "api/request_json.h"
 #include "core/errors.h"
@@ -34,6 +36,18 @@ Scene parse_scene(const Json& obstacles, const Json& object_pose, const Obstacle
     if (!o.is_object() || !o.contains("type") || !o["type"].is_string())
       bad(name + ": must be an object with a type (plane, box or mesh)");
     const std::string type = o["type"].get<std::string>();
+    static const std::map<std::string, std::set<std::string>> fields = {
+        {"plane", {"type", "point", "normal"}}, {"box", {"type", "pose", "size"}}, {"mesh", {"type", "mesh_id", "mesh"}}};
+    const auto known = fields.find(type);
+    if (known == fields.end()) bad(name + ".type: '" + type + "' is not one of plane, box, mesh");
+    for (const auto& [key, value] : o.items())
+      if (!known->second.count(key)) {
+        std::string list;
+        for (const auto& k : known->second) list += (list.empty() ? "" : ", ") + k;
+        bad(name + "." + key + ": unknown field of a " + type + " obstacle (known: " + list + ")");
+      }
+    for (const auto& key : known->second)
+      if (type != "mesh" && !o.contains(key)) bad(name + "." + key + ": required for a " + type + " obstacle");
     if (type == "plane") {
       ObstaclePlane p;
       p.point_W = vector3(o.value("point", Json()), name + ".point");
@@ -43,7 +57,7 @@ Scene parse_scene(const Json& obstacles, const Json& object_pose, const Obstacle
       scene.obstacles.push_back(p);
     } else if (type == "box") {
       ObstacleBox b;
-      b.X_WB = parse_pose(o.value("pose", Json()), (name + ".pose").c_str());
+      b.X_WB = parse_pose(o["pose"], (name + ".pose").c_str());
       b.size = vector3(o.value("size", Json()), name + ".size");
       if (!(b.size.minCoeff() > 0) || b.size.maxCoeff() > 100) bad(name + ".size: must be 3 lengths in (0, 100] m");
       scene.obstacles.push_back(b);

@@ -223,7 +223,7 @@ ScoreRequest parse_score_request(const Json& body) {
   if (!grasp.is_object() || !grasp.contains("pose"))
     bad("grasp: required, an object with a pose {position, orientation} (a grasp of a plan answer "
         "will do)");
-  r.X_OG = parse_pose(grasp["pose"], "grasp.pose");
+  r.X_OG = parse_pose(grasp["pose"], "grasp.pose", PoseForms::agreeing);
   r.source = field(grasp, "source");
   r.obstacles = field(body, "obstacles");
   r.object_pose = field(body, "object_pose");
