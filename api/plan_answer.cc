@@ -54,22 +54,26 @@ Json stats_json(const PlanStats& s) {
 }
 
 Json plan_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const PlanResult& result,
-                 const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms) {
+                 const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms,
+                 const std::vector<std::string>& warnings) {
   Json grasps = Json::array();
   for (const Grasp& g : result.grasps) grasps.push_back(grasp_json(g, X_WO));
   return {{"mesh_id", mesh_id},         {"cached", cached},
           {"gripper", gripper_json(gripper)}, {"grasps", grasps},
-          {"stats", stats_json(result.stats)}, {"timing_ms", timing_ms}};
+          {"stats", stats_json(result.stats)}, {"warnings", warnings},
+          {"timing_ms", timing_ms}};
 }
 
 Json score_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const ScoreResult& result,
-                  const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms) {
+                  const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms,
+                  const std::vector<std::string>& warnings) {
   const bool held = result.reject == RejectReason::none;
   return {{"mesh_id", mesh_id},
           {"cached", cached},
           {"gripper", gripper_json(gripper)},
           {"grasp", grasp_json(result.grasp, X_WO)},
           {"rejected", held ? Json(nullptr) : Json(std::string(to_string(result.reject)))},
+          {"warnings", warnings},
           {"timing_ms", timing_ms}};
 }
 

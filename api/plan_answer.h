@@ -6,14 +6,17 @@
 // closing[3], width, contacts[2] {position[3], normal[3], condition, regions,
 // stress_model, e_n, area}, stability_index, epsilon}, stats {candidates, returned,
 // refined, rejected {width, no_contact, off_target, collision, obstacle, duplicate},
-// limit_surface_edges}, timing_ms.
+// limit_surface_edges}, warnings[] (api/warnings.h), timing_ms.
 // Score: mesh_id, cached, gripper, grasp (the same fields; source null unless the
-// request gave one), rejected (null, or why the pose holds nothing), timing_ms.
+// request gave one), rejected (null, or why the pose holds nothing), warnings[],
+// timing_ms.
 // Metres, m², object frame O unless named _world.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "api/json_geometry.h"
 #include "core/planner.h"
@@ -25,8 +28,10 @@ Json source_json(const std::optional<GraspSource>& source);
 Json stats_json(const PlanStats& stats);
 
 Json plan_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const PlanResult& result,
-                 const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms);
+                 const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms,
+                 const std::vector<std::string>& warnings);
 Json score_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const ScoreResult& result,
-                  const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms);
+                  const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms,
+                  const std::vector<std::string>& warnings);
 
 }  // namespace quadgrasp::api

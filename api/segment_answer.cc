@@ -1,6 +1,7 @@
 #include "api/segment_answer.h"
 
 #include "api/json_geometry.h"
+#include "api/warnings.h"
 
 namespace quadgrasp::api {
 
@@ -36,17 +37,19 @@ Json segment_answer(const ImportedMesh& imported, const Segmentation& segmentati
     levels.push_back({{"max_error", level.max_error_m}, {"clusters", clusters}, {"adjacency", adjacency}});
   }
   const MeshInfo& info = imported.info;
+  const std::string unit = options.unit.empty() ? info.unit : options.unit;
   return {
       {"mesh_id", info.mesh_id},
       {"cached", cached},
       {"mesh",
        {{"vertices", imported.mesh.vertices.size()},
         {"faces", imported.mesh.faces.size()},
-        {"unit", info.unit},
+        {"unit", unit},
         {"bbox_min", to_json(info.bbox_min)},
         {"bbox_max", to_json(info.bbox_max)},
         {"degenerate_faces_dropped", info.degenerate_faces_dropped}}},
       {"levels", levels},
+      {"warnings", answer_warnings({.info = &info, .unit = unit})},
       {"timing_ms", timing_ms},
   };
 }

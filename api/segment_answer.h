@@ -6,6 +6,7 @@
 //             center[3], axes[3][3] (rows), q[3], radii[3] (null where q ≈ 0),
 //             extent_min[3], extent_max[3], area, face_ids[] (on request)},
 //             adjacency[][2]},
+//   warnings[] (api/warnings.h: the object's size against its unit, faces reoriented),
 //   timing_ms {import, segment, total}
 // Lengths in metres, areas in m², coefficients over p = [x², y², z², xy, yz, zx, x, y, z, 1]
 // in the object frame, unit norm.
@@ -20,6 +21,9 @@ namespace quadgrasp::api {
 
 struct SegmentAnswerOptions {
   bool face_ids = false;
+  // The unit this request read the mesh in (a cached mesh remembers the unit it was
+  // first sent in); empty: MeshInfo::unit.
+  std::string unit = {};
 };
 
 Json segment_answer(const ImportedMesh& mesh, const Segmentation& segmentation, bool cached,

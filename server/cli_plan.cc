@@ -7,6 +7,7 @@
 #include "api/plan_answer.h"
 #include "api/request_json.h"
 #include "api/scene_json.h"
+#include "api/warnings.h"
 #include "core/errors.h"
 #include "core/mesh_canonical.h"
 #include "core/planner.h"
@@ -104,7 +105,14 @@ int run_plan(const PlanArgs& args) {
   const PlanResult result = run_in_pool(pool, [&] { return plan(context, options, &pool); });
   api::Json timing = {{"import", p.import_ms}, {"segment", p.segment_ms}, {"plan", elapsed_ms(plan_start)},
                       {"total", elapsed_ms(start)}};
-  print_json(api::plan_answer(p.imported.info.mesh_id, false, options.gripper, result, options.scene.X_WO, timing),
+  const auto warnings = api::answer_warnings({.info = &p.imported.info,
+                                              .mesh = &p.imported.mesh,
+                                              .scene = &options.scene,
+                                              .gripper = &options.gripper,
+                                              .segmentation = &p.segmentation,
+                                              .plan = &result});
+  print_json(api::plan_answer(p.imported.info.mesh_id, false, options.gripper, result, options.scene.X_WO, timing,
+                              warnings),
              args.mesh.pretty);
   return kExitOk;
 }
@@ -126,7 +134,7 @@ int run_score(const ScoreArgs& args) {
   if (grasp.is_object() && grasp.contains("grasp")) grasp = grasp["grasp"];
   if (!grasp.is_object() || !grasp.contains("pose"))
     throw InputError(InputErrorKind::invalid_argument, "--grasp: expected an object with a pose");
-  const Eigen::Isometry3d X_OG = api::parse_pose(grasp["pose"], "grasp.pose");
+  const Eigen::Isometry3d X_OG = api::parse_pose(grasp["pose"], "grasp.pose", api::PoseForms::agreeing);
   const Scene scene = scene_from(args.obstacles_path, args.object_pose_path);
   Prepared p = prepare(args.mesh, args.levels);
   const auto source = api::parse_source(grasp.value("source", api::Json()), p.segmentation);
@@ -135,7 +143,10 @@ int run_score(const ScoreArgs& args) {
   const ScoreResult result = score(context, X_OG, source, gripper, model_of(args.contact_model), scene);
   api::Json timing = {{"import", p.import_ms}, {"segment", p.segment_ms}, {"score", elapsed_ms(score_start)},
                       {"total", elapsed_ms(start)}};
-  print_json(api::score_answer(p.imported.info.mesh_id, false, gripper, result, scene.X_WO, timing), args.mesh.pretty);
+  const auto warnings = api::answer_warnings(
+      {.info = &p.imported.info, .mesh = &p.imported.mesh, .scene = &scene, .gripper = &gripper, .score = &result});
+  print_json(api::score_answer(p.imported.info.mesh_id, false, gripper, result, scene.X_WO, timing, warnings),
+             args.mesh.pretty);
   return kExitOk;
 }
 

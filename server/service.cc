@@ -8,6 +8,7 @@
 #include "api/request_json.h"
 #include "api/scene_json.h"
 #include "api/segment_answer.h"
+#include "api/warnings.h"
 #include "core/errors.h"
 #include "core/planner.h"
 #include "server/problem.h"
@@ -51,6 +52,11 @@ std::string source_digest(const api::MeshPayload& payload, LengthUnit unit) {
     hex += buf;
   }
   return hex;
+}
+
+// The unit this request read its mesh in; empty (the cached mesh's) for a mesh_id.
+std::string_view request_unit(const api::MeshRef& ref) {
+  return ref.payload ? to_string(ref.unit) : std::string_view();
 }
 
 }  // namespace
@@ -183,10 +189,10 @@ api::Json Service::segment(const api::SegmentRequest& request, const RequestCloc
   const Resolved r = resolve(request.mesh, request.levels, clock, trace);
   const api::Json timing = {
       {"import", r.import_ms}, {"segment", r.segment_ms}, {"total", ms_since(clock.start)}};
-  api::Json answer = api::segment_answer(*r.entry->imported, r.entry->segmentation, r.cached,
-                                         {request.face_ids}, timing);
   // The cached mesh remembers the unit it was first sent in; this request's is the one to report.
-  if (request.mesh.payload) answer["mesh"]["unit"] = std::string(to_string(request.mesh.unit));
+  const std::string unit = request.mesh.payload ? std::string(to_string(request.mesh.unit)) : "";
+  api::Json answer = api::segment_answer(*r.entry->imported, r.entry->segmentation, r.cached,
+                                         {request.face_ids, unit}, timing);
   answer["timing_ms"]["total"] = ms_since(clock.start);
   return answer;
 }
@@ -207,8 +213,16 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
                             {"segment", r.segment_ms},
                             {"plan", ms_since(start)},
                             {"total", ms_since(clock.start)}};
-  return api::plan_answer(r.entry->imported->info.mesh_id, r.cached, options.gripper, result,
-                          options.scene.X_WO, timing);
+  const ImportedMesh& imported = *r.entry->imported;
+  const auto warnings = api::answer_warnings({.info = &imported.info,
+                                              .unit = request_unit(request.mesh),
+                                              .mesh = &imported.mesh,
+                                              .scene = &options.scene,
+                                              .gripper = &options.gripper,
+                                              .segmentation = &r.entry->segmentation,
+                                              .plan = &result});
+  return api::plan_answer(imported.info.mesh_id, r.cached, options.gripper, result,
+                          options.scene.X_WO, timing, warnings);
 }
 
 api::Json Service::score(const api::ScoreRequest& request, const RequestClock& clock,
@@ -227,8 +241,15 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
                             {"segment", r.segment_ms},
                             {"score", ms_since(start)},
                             {"total", ms_since(clock.start)}};
-  return api::score_answer(r.entry->imported->info.mesh_id, r.cached, request.gripper, result,
-                           scene_W.X_WO, timing);
+  const ImportedMesh& imported = *r.entry->imported;
+  const auto warnings = api::answer_warnings({.info = &imported.info,
+                                              .unit = request_unit(request.mesh),
+                                              .mesh = &imported.mesh,
+                                              .scene = &scene_W,
+                                              .gripper = &request.gripper,
+                                              .score = &result});
+  return api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result,
+                           scene_W.X_WO, timing, warnings);
 }
 
 api::Json Service::mesh_status(const std::string& mesh_id) {

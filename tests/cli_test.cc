@@ -90,5 +90,77 @@ TEST(CommandLine, BadInputExitsTwoWithOneLine) {
   EXPECT_EQ(run("plan " + ok + " --contact-model magic").status, 2);
 }
 
+// issue 9: the command line's answers carry the same warnings as the server's.
+TEST(CommandLine, AnswersCarryWarningsThatNameTheCause) {
+  const std::string bottle = testing::write_temp_file("bottle_warn.stl", to_binary_stl(make_pet_bottle(0.5)));
+  const CliRun segment = run("segment " + bottle);
+  ASSERT_EQ(segment.status, 0) << segment.err;
+  EXPECT_EQ(nlohmann::json::parse(segment.out)["warnings"], nlohmann::json::array());
+
+  // The bottle (z from 0 to 230 mm) sunk 40 mm into a table, read in centimetres (2.3 mm tall).
+  const std::string table =
+      testing::write_temp_file("table.json", R"([{"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1]}])");
+  const std::string sunk = testing::write_temp_file("sunk.json", R"({"position": [0, 0, -0.04]})");
+  const CliRun plan = run("plan " + bottle + " --max-grasps 2 --obstacles " + table + " --object-pose " + sunk);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto answer = nlohmann::json::parse(plan.out);
+  ASSERT_TRUE(answer["warnings"].is_array());
+  bool below = false;
+  for (const auto& w : answer["warnings"])
+    below |= w.get<std::string>().rfind("the object lies up to 40 mm below obstacles[0] (a plane)", 0) == 0;
+  EXPECT_TRUE(below) << answer["warnings"];
+  if (answer["grasps"].empty()) {
+    EXPECT_EQ(answer["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u);
+  }
+
+  const CliRun tiny = run("plan " + bottle + " --unit cm");
+  ASSERT_EQ(tiny.status, 0) << tiny.err;
+  const auto small = nlohmann::json::parse(tiny.out);
+  EXPECT_TRUE(small["grasps"].empty());
+  ASSERT_GE(small["warnings"].size(), 2u) << small["warnings"];
+  EXPECT_EQ(small["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << small["warnings"];
+  EXPECT_EQ(small["warnings"][1],
+            "the object is 2.3 mm across (the largest side of its bounding box), under 5 mm: is the unit right? it was "
+            "read in cm; with unit m it would be 230 mm");
+
+  const std::string far = testing::write_temp_file("far.json", R"({"pose": {"position": [1, 1, 1]}})");
+  const CliRun score = run("score " + bottle + " --grasp " + far);
+  ASSERT_EQ(score.status, 0) << score.err;
+  const auto scored = nlohmann::json::parse(score.out);
+  ASSERT_FALSE(scored["warnings"].empty());
+  EXPECT_EQ(scored["warnings"][0].get<std::string>().rfind("no grasp: this pose is rejected (", 0), 0u);
+}
+
+// issue 9: the JSON files of the command line are checked as the server checks them.
+TEST(CommandLine, PosesAndGripperFilesAreCheckedAndNamed) {
+  const std::string bottle = testing::write_temp_file("bottle_pose.stl", to_binary_stl(make_pet_bottle(0.3)));
+  const struct {
+    std::string flag, json, message;  // message: empty = accepted
+  } cases[] = {
+      {"--object-pose", R"({"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], "position": [0, 0, 0]})",
+       "object_pose: both matrix and position/orientation given"},
+      {"--object-pose", R"({"orientation": [0, 0, 0, 0]})", "object_pose.orientation: not a rotation"},
+      {"--object-pose", R"({"orientation": [0, 0, 0.6, 0.8]})", ""},
+      {"--obstacles", R"([{"type": "box", "pose": {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], "orientation": [0,0,0,1]}, "size": [0.1, 0.1, 0.1]}])",
+       "obstacles[0].pose: both matrix and position/orientation given"},
+      {"--gripper", R"({"pad_width": 1e-6})", "pad_width (1e-06 m)"},
+      {"--grasp", R"({"pose": {"position": [0, 0, 0.1], "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.2, 0,0,0,1]}})",
+       "grasp.pose: matrix and position/orientation disagree"},
+      {"--grasp", R"({"pose": {"position": [0, 0, 0.1], "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.1, 0,0,0,1]}})", ""},
+  };
+  for (const auto& k : cases) {
+    const std::string path = testing::write_temp_file("input.json", k.json);
+    const std::string command = k.flag == "--grasp" ? "score " + bottle + " --grasp " + path
+                                                    : "plan " + bottle + " --max-grasps 1 " + k.flag + " " + path;
+    const CliRun r = run(command);
+    if (k.message.empty()) {
+      EXPECT_EQ(r.status, 0) << k.json << ": " << r.err;
+    } else {
+      EXPECT_EQ(r.status, 2) << k.json;
+      EXPECT_NE(r.err.find(k.message), std::string::npos) << k.json << ": " << r.err;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace quadgrasp

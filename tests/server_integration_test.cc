@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <future>
 #include <set>
 #include <thread>
@@ -547,6 +548,299 @@ TEST(ServerOpenApi, EveryFieldTheServerEmitsIsInTheDocument) {
                     c->Get(("/v1/meshes/" + std::string(64, '1')).c_str()));
   for (const auto& e : errors) ADD_FAILURE() << e;
   EXPECT_TRUE(json_of(plan)["grasps"][0].contains("pose_world"));
+}
+
+bool has_warning(const Json& answer, const std::string& text) {
+  for (const auto& w : answer.at("warnings"))
+    if (w.get<std::string>().find(text) != std::string::npos) return true;
+  return false;
+}
+
+// A mesh scaled about its origin so that its largest bounding-box side is `side_m`.
+Mesh scaled_to(const Mesh& mesh, double side_m) {
+  Eigen::Vector3d lo = mesh.vertices[0], hi = lo;
+  for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() *= side_m / (hi - lo).maxCoeff();
+  return transformed(mesh, X);
+}
+
+// issue 9: every answer has `warnings`; an empty plan says why, and a mesh in the wrong
+// unit or posed through the table says so.
+TEST(ServerWarnings, EveryAnswerHasWarningsAndEveryEmptyPlanNamesItsCause) {
+  ServerProcess server;
+  auto c = server.client();
+  const std::string small_bottle = to_binary_stl(make_pet_bottle(0.5));
+  const Json segment = json_of(c->Post("/v1/segment", small_bottle, "model/stl"));
+  ASSERT_TRUE(segment.contains("warnings")) << segment.dump().substr(0, 300);
+  EXPECT_EQ(segment["warnings"], Json::array());
+  const std::string id = segment["mesh_id"];
+  const Json plan = json_of(post_json(*c, "/v1/plan", {{"mesh_id", id}, {"max_grasps", 2}}));
+  ASSERT_GE(plan["grasps"].size(), 1u);
+  EXPECT_EQ(plan["warnings"], Json::array());
+
+  // A 2.3 m bottle, read in metres: no grasp, and the unit questioned.
+  const auto big = c->Post("/v1/plan", to_binary_stl(scaled_to(make_pet_bottle(0.5), 2.3)), "model/stl");
+  ASSERT_EQ(big->status, 200) << big->body;
+  const Json b = json_of(big);
+  EXPECT_TRUE(b["grasps"].empty());
+  ASSERT_GE(b["warnings"].size(), 2u) << b.dump().substr(0, 300);
+  EXPECT_EQ(b["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << b["warnings"];
+  EXPECT_TRUE(has_warning(b, "the object is 2.3 m across")) << b["warnings"];
+  EXPECT_TRUE(has_warning(b, "is the unit right? it was read in m")) << b["warnings"];
+
+  // The shipped bottle's numbers (metres) read as millimetres: 0.23 mm tall.
+  const Json tiny = json_of(c->Post("/v1/plan?unit=mm", small_bottle, "model/stl"));
+  EXPECT_TRUE(tiny["grasps"].empty());
+  EXPECT_EQ(tiny["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << tiny["warnings"];
+  EXPECT_TRUE(has_warning(tiny, "the object is 0.23 mm across (the largest side of its bounding box), under 5 mm: is "
+                                "the unit right? it was read in mm; with unit m it would be"))
+      << tiny["warnings"];
+
+  // A 200 mm cube: wider than the 85 mm stroke every way.
+  const Json cube = json_of(c->Post("/v1/plan", to_binary_stl(make_box({0.2, 0.2, 0.2}, 0.5)), "model/stl"));
+  EXPECT_TRUE(cube["grasps"].empty());
+  ASSERT_FALSE(cube["warnings"].empty());
+  EXPECT_EQ(cube["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << cube["warnings"];
+  EXPECT_TRUE(has_warning(cube, "max_opening 85 mm")) << cube["warnings"];
+
+  // The 12-triangle box: whatever it gets, an empty answer says why.
+  const Json box12 = json_of(c->Post("/v1/plan", testing::binary_stl(testing::tiny_box()), "model/stl"));
+  if (box12["grasps"].empty()) {
+    ASSERT_FALSE(box12["warnings"].empty());
+    EXPECT_EQ(box12["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << box12["warnings"];
+  }
+
+  // The bottle (z from 0 to 230 mm in O) placed 40 mm into a table at z_W = 0.
+  const Json table = {{"type", "plane"}, {"point", {0, 0, 0}}, {"normal", {0, 0, 1}}};
+  const Json sunk = json_of(post_json(
+      *c, "/v1/plan",
+      {{"mesh_id", id}, {"obstacles", {table}}, {"object_pose", {{"position", {0.5, 0, -0.04}}}}}));
+  EXPECT_TRUE(has_warning(sunk, "the object lies up to 40 mm below obstacles[0] (a plane)")) << sunk["warnings"];
+  EXPECT_TRUE(has_warning(sunk, "is object_pose right?")) << sunk["warnings"];
+  if (sunk["grasps"].empty()) {
+    EXPECT_EQ(sunk["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u);
+  }
+  // Standing on it: no warning.
+  const Json standing = json_of(post_json(
+      *c, "/v1/plan", {{"mesh_id", id}, {"obstacles", {table}}, {"max_grasps", 1}}));
+  EXPECT_FALSE(has_warning(standing, "below")) << standing["warnings"];
+
+  // Score: a pose that holds nothing says why; one that holds says nothing.
+  const Json held = json_of(post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", plan["grasps"][0]}}));
+  EXPECT_EQ(held["warnings"], Json::array());
+  const Json far =
+      json_of(post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", {{"pose", {{"position", {1, 1, 1}}}}}}}));
+  ASSERT_FALSE(far["rejected"].is_null());
+  ASSERT_FALSE(far["warnings"].empty());
+  EXPECT_EQ(far["warnings"][0].get<std::string>().rfind(
+                "no grasp: this pose is rejected (" + far["rejected"].get<std::string>() + ": ", 0),
+            0u)
+      << far["warnings"];
+}
+
+// issue 9: a pose in one form at a time, optional parts with defaults, quaternions
+// checked, and gripper messages that name the field the client sent.
+TEST(ServerInput, PosesQuaternionsAndGripperRulesAreCheckedAndNamed) {
+  ServerProcess server;
+  auto c = server.client();
+  const std::string id =
+      json_of(c->Post("/v1/segment", to_binary_stl(make_pet_bottle(0.5)), "model/stl"))["mesh_id"];
+  const Json identity_matrix = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  const Json shifted_matrix = {1, 0, 0, 0.1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  struct Case {
+    std::string name;
+    Json body;  // merged into {mesh_id}
+    int status;
+    std::string detail;  // a part of the problem's detail
+  };
+  const std::vector<Case> cases = {
+      {"object_pose matrix and position", {{"object_pose", {{"matrix", identity_matrix}, {"position", {0, 0, 0}}}}},
+       400, "object_pose: both matrix and position/orientation given"},
+      {"object_pose matrix and orientation",
+       {{"object_pose", {{"matrix", identity_matrix}, {"orientation", {0, 0, 0, 1}}}}}, 400,
+       "object_pose: both matrix and position/orientation given"},
+      {"box pose matrix and position",
+       {{"obstacles",
+         {{{"type", "box"},
+           {"pose", {{"matrix", shifted_matrix}, {"position", {0.1, 0, 0}}}},
+           {"size", {0.01, 0.01, 0.01}}}}}},
+       400, "obstacles[0].pose: both matrix and position/orientation given"},
+      {"object_pose without position", {{"object_pose", {{"orientation", {0, 0, 0.6, 0.8}}}}}, 200, ""},
+      {"object_pose empty", {{"object_pose", Json::object()}}, 200, ""},
+      {"object_pose misspelt", {{"object_pose", {{"positon", {0, 0, 1}}}}}, 400,
+       "object_pose.positon: unknown field of a pose"},
+      {"zero quaternion", {{"object_pose", {{"orientation", {0, 0, 0, 0}}}}}, 400,
+       "object_pose.orientation: not a rotation"},
+      {"zero quaternion with position", {{"object_pose", {{"position", {0, 0, 0}}, {"orientation", {0, 0, 0, 0}}}}},
+       400, "object_pose.orientation: not a rotation"},
+      {"quaternion of norm 2", {{"object_pose", {{"orientation", {0, 0, 0, 2}}}}}, 400,
+       "object_pose.orientation: not a unit quaternion (x, y, z, w): its norm is 2.0"},
+      {"quaternion of norm 1.0005 (normalised)", {{"object_pose", {{"orientation", {0, 0, 0, 1.0005}}}}}, 200, ""},
+      {"pad_width 1e-6", {{"gripper", {{"pad_width", 1e-6}}}}, 400, "pad_width (1e-06 m)"},
+      {"pad_length over finger_length", {{"gripper", {{"pad_length", 0.1}}}}, 400,
+       "pad_length (0.1 m) must not exceed finger_length (0.06 m)"},
+      {"min_opening over max_opening", {{"gripper", {{"min_opening", 0.1}}}}, 400,
+       "min_opening (0.1 m) must be below max_opening (0.085 m)"},
+      {"closing_depth out of range", {{"gripper", {{"closing_depth", 0.1}}}}, 400, "gripper.closing_depth: must be"},
+      {"box obstacle without pose", {{"obstacles", {{{"type", "box"}, {"size", {0.01, 0.01, 0.01}}}}}}, 400,
+       "obstacles[0].pose: required for a box obstacle"},
+      {"plane obstacle misspelt", {{"obstacles", {{{"type", "plane"}, {"point", {0, 0, 0}}, {"normall", {0, 0, 1}}}}}},
+       400, "obstacles[0].normall: unknown field of a plane obstacle"},
+  };
+  for (const Case& k : cases) {
+    Json body = k.body;
+    body["mesh_id"] = id;
+    body["max_grasps"] = 1;
+    const auto r = post_json(*c, "/v1/plan", body);
+    ASSERT_TRUE(r) << k.name;
+    EXPECT_EQ(r->status, k.status) << k.name << ": " << r->body;
+    if (!k.detail.empty()) {
+      EXPECT_NE(json_of(r)["detail"].get<std::string>().find(k.detail), std::string::npos)
+          << k.name << ": " << r->body;
+    }
+  }
+  // A pose without position is the origin; a quaternion alone rotates about it.
+  const auto rotated =
+      json_of(post_json(*c, "/v1/plan",
+                        {{"mesh_id", id}, {"max_grasps", 1}, {"object_pose", {{"orientation", {0, 0, 1, 0}}}}}));
+  ASSERT_FALSE(rotated["grasps"].empty());
+  const Json& g = rotated["grasps"][0];
+  for (int i = 0; i < 2; ++i)  // a half turn about z: x and y change sign, z stays
+    EXPECT_NEAR(g["pose_world"]["position"][i].get<double>(), -g["pose"]["position"][i].get<double>(), 1e-9);
+  EXPECT_NEAR(g["pose_world"]["position"][2].get<double>(), g["pose"]["position"][2].get<double>(), 1e-9);
+
+  // A grasp of a plan answer (position, orientation and matrix, agreeing) scores as it
+  // is; the same with a matrix that disagrees is refused.
+  Json grasp = g;
+  EXPECT_EQ(post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", grasp}})->status, 200);
+  grasp["pose"]["matrix"][3] = grasp["pose"]["matrix"][3].get<double>() + 0.01;
+  const auto conflict = post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", grasp}});
+  EXPECT_EQ(conflict->status, 400);
+  EXPECT_NE(json_of(conflict)["detail"].get<std::string>().find(
+                "grasp.pose: matrix and position/orientation disagree (they are 0.01 m"),
+            std::string::npos)
+      << conflict->body;
+  grasp["pose"].erase("position");
+  grasp["pose"].erase("orientation");
+  EXPECT_EQ(post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", grasp}})->status, 200);
+}
+
+// The OpenAPI document's `required` lists are what the server requires: a request with
+// only the required fields (of every object, at every depth) is answered, and one
+// missing any required field is refused naming it. `mesh` / `mesh_id` (exactly one of
+// them, which `required` cannot say) are kept throughout.
+TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
+  ServerProcess server;
+  auto c = server.client();
+  const Json doc_json = json_of(c->Get("/openapi.json"));
+  const OpenApi doc(doc_json);
+  const Mesh bottle = make_pet_bottle(0.5);
+  const std::string stl = to_binary_stl(bottle);
+  const Json planned = json_of(c->Post("/v1/plan?max_grasps=40", stl, "model/stl"));
+  const std::string id = planned["mesh_id"];
+  Json source;  // a constriction's, with its ccp, if there is one
+  for (const auto& g : planned["grasps"])
+    if (source.is_null() || g["source"].contains("ccp")) source = g["source"];
+  ASSERT_FALSE(source.is_null());
+  Json vertices = Json::array(), faces = Json::array();
+  const Mesh cube = make_box({0.02, 0.02, 0.02}, 0.3);
+  for (const auto& v : cube.vertices) vertices.push_back({v.x(), v.y(), v.z()});
+  for (const auto& f : cube.faces) faces.push_back({f[0], f[1], f[2]});
+  const Json obstacles = {
+      {{"type", "plane"}, {"point", {0, 0, -0.01}}, {"normal", {0, 0, 1}}},
+      {{"type", "box"}, {"pose", {{"position", {0.3, 0, 0}}, {"orientation", {0, 0, 0, 1}}}}, {"size", {0.1, 0.1, 0.1}}},
+      {{"type", "mesh"}, {"mesh", {{"vertices", vertices}, {"faces", faces}}}}};
+  const Json pose = {{"position", {0, 0, 0.01}}, {"orientation", {0, 0, 0, 1}}};
+  const Json gripper = {{"pad_width", 0.02}, {"friction", 0.6}};
+  struct Route {
+    std::string path, schema;
+    Json body;
+  };
+  const std::vector<Route> routes = {
+      {"/v1/segment", "SegmentRequest",
+       {{"mesh", {{"vertices", vertices}, {"faces", faces}}}, {"unit", "m"}, {"levels", {0.002}}, {"face_ids", true}}},
+      {"/v1/plan", "PlanRequest",
+       {{"mesh", mesh_file("stl", stl)},
+        {"unit", "m"},
+        {"levels", {0.001, 0.002, 0.004, 0.008}},
+        {"gripper", gripper},
+        {"obstacles", obstacles},
+        {"object_pose", pose},
+        {"max_grasps", 2},
+        {"contact_model", "quadric"}}},
+      {"/v1/score", "ScoreRequest",
+       {{"mesh_id", id},
+        {"gripper", gripper},
+        {"obstacles", obstacles},
+        {"object_pose", pose},
+        {"contact_model", "mesh"},
+        {"grasp", {{"pose", planned["grasps"][0]["pose"]}, {"source", source}}}}},
+  };
+  const std::set<std::string> always = {"mesh", "mesh_id"};
+  // The option of a oneOf that `value` matches.
+  auto chosen = [&](const Json& value, const Json& schema_in) -> const Json& {
+    const Json& schema = doc.resolve(schema_in);
+    if (!schema.contains("oneOf")) return schema;
+    for (const Json& option : schema["oneOf"]) {
+      std::vector<std::string> e;
+      doc.check(value, option, "", e);
+      if (e.empty()) return doc.resolve(option);
+    }
+    ADD_FAILURE() << value.dump().substr(0, 200) << " matches no option";
+    return schema;
+  };
+  // Every object in `value` with its schema and JSON pointer.
+  using Visit = std::function<void(const Json&, const Json&, const Json::json_pointer&)>;
+  std::function<void(const Json&, const Json&, const Json::json_pointer&, const Visit&)> walk =
+      [&](const Json& value, const Json& schema_in, const Json::json_pointer& at, const Visit& visit) {
+        const Json& schema = chosen(value, schema_in);
+        if (value.is_object() && schema.value("type", "") == "object") {
+          visit(value, schema, at);
+          const Json& props = schema.value("properties", Json::object());
+          for (const auto& [key, v] : value.items())
+            if (props.contains(key)) walk(v, props[key], at / key, visit);
+        } else if (value.is_array() && schema.value("type", "") == "array") {
+          for (size_t i = 0; i < value.size(); ++i) walk(value[i], schema["items"], at / i, visit);
+        }
+      };
+  for (const Route& route : routes) {
+    const Json& schema = doc_json["components"]["schemas"][route.schema];
+    auto full = post_json(*c, route.path, route.body);
+    ASSERT_EQ(full->status, 200) << route.path << ": " << full->body;
+    // Only the required fields, at every depth.
+    Json minimal = route.body;
+    std::vector<std::pair<Json::json_pointer, Json>> objects;
+    walk(route.body, schema, Json::json_pointer(),
+         [&](const Json&, const Json& s, const Json::json_pointer& at) { objects.push_back({at, s}); });
+    for (auto it = objects.rbegin(); it != objects.rend(); ++it) {  // deepest first
+      std::set<std::string> keep = always;
+      for (const auto& r : it->second.value("required", Json::array())) keep.insert(r.get<std::string>());
+      Json& object = minimal[it->first];
+      for (auto field = object.begin(); field != object.end();)
+        field = keep.count(field.key()) ? std::next(field) : object.erase(field);
+    }
+    auto only_required = post_json(*c, route.path, minimal);
+    EXPECT_EQ(only_required->status, 200) << route.path << " " << minimal.dump().substr(0, 400) << ": "
+                                          << only_required->body;
+    // Each required field left out.
+    size_t refused = 0;
+    for (const auto& [at, s] : objects)
+      for (const auto& r : s.value("required", Json::array())) {
+        Json without = route.body;
+        without[at].erase(r.get<std::string>());
+        auto answer = post_json(*c, route.path, without);
+        ++refused;
+        EXPECT_EQ(answer->status, 400) << route.path << " without " << at.to_string() << "/" << r << ": "
+                                       << answer->body.substr(0, 300);
+        if (answer->status == 400) {
+          EXPECT_NE(json_of(answer)["detail"].get<std::string>().find(r.get<std::string>()), std::string::npos)
+              << route.path << " without " << at.to_string() << "/" << r << ": " << answer->body;
+        }
+      }
+    std::printf("%s: %zu required fields left out, each refused\n", route.path.c_str(), refused);
+    EXPECT_GT(refused, route.schema == "SegmentRequest" ? 1u : 6u);
+  }
 }
 
 TEST(ServerMemory, PeakResidentMemoryStaysUnderOneGigabyte) {

@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
     const Json& grasps = answer.at("grasps");
     std::cout << "mesh_id " << answer.at("mesh_id").get<std::string>() << ": " << grasps.size()
               << " grasps from " << answer.at("stats").at("candidates") << " candidates\n";
+    for (const Json& w : answer.value("warnings", Json::array()))
+      std::cout << "warning: " << w.get<std::string>() << '\n';  // an empty plan's says why
     if (grasps.empty()) {
       std::cout << "no grasp: " << answer.at("stats").dump() << '\n';
       return 0;

@@ -145,9 +145,10 @@ expect "GET /openapi.json" 200 &&
 # --- segment: raw STL, then the same mesh as base64 JSON (same id, from the cache) -----
 req POST '/v1/segment?unit=m' "${stl[@]}" -H 'X-Request-Id: smoke-segment-raw'
 if expect "POST /v1/segment (raw STL)" 200; then
-  check "segment answer has mesh_id, mesh, levels" \
+  check "segment answer has mesh_id, mesh, levels, warnings" \
     "len(d['mesh_id']) == 64 and d['mesh']['faces'] > 0 and len(d['levels']) == 4
-     and all(len(l['clusters']) > 0 for l in d['levels'])"
+     and all(len(l['clusters']) > 0 for l in d['levels'])
+     and isinstance(d['warnings'], list) and all(isinstance(w, str) for w in d['warnings'])"
   check "X-Request-Id is echoed" "h.get('x-request-id') == 'smoke-segment-raw'"
   mesh_id=$(py "d['mesh_id']")
 fi
@@ -168,7 +169,8 @@ expect "POST /v1/plan (raw STL)" 200 &&
      and [g['rank'] for g in d['grasps']] == list(range(d['grasps'][0]['rank'], d['grasps'][0]['rank'] + len(d['grasps'])))
      and all(a['stability_index'] >= b['stability_index'] for a, b in zip(d['grasps'], d['grasps'][1:]))
      and len(d['grasps'][0]['contacts']) == 2
-     and len(d['grasps'][0]['pose']['matrix']) == 16 and d['stats']['returned'] == len(d['grasps'])"
+     and len(d['grasps'][0]['pose']['matrix']) == 16 and d['stats']['returned'] == len(d['grasps'])
+     and isinstance(d['warnings'], list) and not any(w.startswith('no grasp') for w in d['warnings'])"
 cp "$tmp/body" "$tmp/plan_raw.json"
 req POST /v1/plan "${json[@]}" --data-binary "@$tmp/plan_b64.json"
 expect "POST /v1/plan (JSON, base64)" 200 &&
@@ -199,7 +201,8 @@ index=$(cat "$tmp/index.json")
 req POST /v1/score "${json[@]}" --data-binary "@$tmp/score_id.json"
 expect "POST /v1/score (JSON, mesh_id)" 200 &&
   check "score of the top grasp reproduces its index" \
-    "d['rejected'] is None and abs(d['grasp']['stability_index'] - $index) <= 1e-6 + 1e-3 * $index"
+    "d['rejected'] is None and abs(d['grasp']['stability_index'] - $index) <= 1e-6 + 1e-3 * $index
+     and isinstance(d['warnings'], list)"
 req POST /v1/score "${json[@]}" --data-binary "@$tmp/score_b64.json"
 expect "POST /v1/score (JSON, base64)" 200 &&
   check "score (base64) has a grasp without source" "d['mesh_id'] == '$mesh_id' and d['grasp']['source'] is None"

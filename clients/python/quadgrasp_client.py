@@ -343,7 +343,8 @@ def _grasp_argument(path: str) -> Json:
     grasp = _read_json(path, "--grasp")
     if isinstance(grasp, dict) and "grasps" in grasp:  # a whole plan answer: its best grasp
         if not grasp["grasps"]:
-            raise _UsageError("--grasp %s: the plan answer has no grasps" % path)
+            raise _UsageError("--grasp %s: the plan answer has no grasps (%s)"
+                              % (path, "; ".join(grasp.get("warnings", [])) or "no warnings"))
         grasp = grasp["grasps"][0]
     elif isinstance(grasp, dict) and "grasp" in grasp:  # a score answer
         grasp = grasp["grasp"]

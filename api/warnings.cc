@@ -1,0 +1,182 @@
+#include "api/warnings.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+#include "core/mesh_import.h"
+
+namespace quadgrasp::api {
+namespace {
+
+std::string format(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+std::string format_area(double m2) {
+  if (m2 < 1e-4) return format("%.3g mm²", m2 * 1e6);
+  if (m2 < 1) return format("%.3g cm²", m2 * 1e4);
+  return format("%.3g m²", m2);
+}
+
+// "110 × 130 × 300 mm": one unit for the three sides, that of the largest.
+std::string format_box(const Eigen::Vector3d& size) {
+  const bool metres = size.maxCoeff() >= 1;
+  const double scale = metres ? 1 : 1000;
+  std::string out;
+  for (int i = 0; i < 3; ++i) out += (i ? " × " : "") + format("%.3g", size[i] * scale);
+  return out + (metres ? " m" : " mm");
+}
+
+std::string_view reject_explanation(RejectReason r) {
+  switch (r) {
+    case RejectReason::width: return "what lies between the pads is outside the stroke";
+    case RejectReason::no_contact: return "a pad touches nothing on its way in";
+    case RejectReason::off_target: return "a pad lands off the target surface";
+    case RejectReason::collision: return "the gripper hits the object";
+    case RejectReason::obstacle: return "the gripper hits an obstacle";
+    case RejectReason::degenerate_contact: return "a pad's contact is a sliver or a speck";
+    case RejectReason::not_force_closure: return "the grasp is not force closure (epsilon 0)";
+    case RejectReason::none: break;
+  }
+  return "";
+}
+
+std::string stroke(const GripperParams& g) {
+  return "[" + format_length(g.min_opening) + ", " + format_length(g.max_opening) + "]";
+}
+
+std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) {
+  const PlanStats& s = in.plan->stats;
+  const GripperParams& g = *in.gripper;
+  std::vector<std::pair<size_t, RejectReason>> reasons;
+  size_t rejected = 0;
+  for (const auto& [reason, count] : s.rejected)
+    if (count > 0) {
+      reasons.push_back({count, reason});
+      rejected += count;
+    }
+  if (rejected > 0) {
+    // By decreasing count; ties in the order of the enum (std::map's order).
+    std::stable_sort(reasons.begin(), reasons.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::string out = "no grasp: " + std::to_string(rejected) + " candidate" + (rejected == 1 ? "" : "s") +
+                      " rejected (";
+    for (size_t i = 0; i < reasons.size(); ++i)
+      out += (i ? ", " : "") + std::string(to_string(reasons[i].second)) + " " + std::to_string(reasons[i].first);
+    out += ")";
+    if (reasons[0].second == RejectReason::width)
+      out += "; the object is " + format_box(size) + " (bounding box), the stroke " + stroke(g);
+    return out;
+  }
+  if (s.candidates > 0)  // every candidate a repeat of another: cannot happen without a kept one
+    return "no grasp: " + std::to_string(s.candidates) + " candidates, none kept";
+  if (size.minCoeff() > g.max_opening)
+    return "no grasp: no candidate: the object is " + format_box(size) +
+           " (bounding box), wider than max_opening " + format_length(g.max_opening) + " along every side";
+  const Cluster* largest = nullptr;
+  size_t clusters = 0;
+  if (in.segmentation)
+    for (const auto& level : in.segmentation->levels)
+      for (const auto& c : level.clusters) {
+        ++clusters;
+        if (!largest || c.area_m2 > largest->area_m2) largest = &c;
+      }
+  if (!largest) return "no grasp: no candidate: the segmentation has no cluster";
+  return "no grasp: no candidate: no cluster is large enough to carry a pad (the largest has " +
+         std::to_string(largest->faces.size()) + " face" + (largest->faces.size() == 1 ? "" : "s") + " and " +
+         format_area(largest->area_m2) + "; the pad is " + format_length(g.pad_width) + " × " +
+         format_length(g.pad_length) + ")";
+}
+
+std::string unit_hint(double largest_side_m, std::string_view unit) {
+  const auto read_in = parse_length_unit(unit);
+  std::string out = "is the unit right? it was read in " + std::string(unit);
+  if (!read_in) return out;
+  // The other unit that brings the object nearest a hand-held 10 cm, if any fits.
+  const double numbers = largest_side_m / metres_per_unit(*read_in);
+  std::optional<LengthUnit> best;
+  double best_distance = INFINITY;
+  for (LengthUnit u : {LengthUnit::m, LengthUnit::cm, LengthUnit::mm, LengthUnit::in}) {
+    const double side = numbers * metres_per_unit(u);
+    if (u == *read_in || side > kLargeObject_m || side < kSmallObject_m) continue;
+    const double distance = std::abs(std::log(side / 0.1));
+    if (distance < best_distance) best_distance = distance, best = u;
+  }
+  if (best)
+    out += "; with unit " + std::string(to_string(*best)) + " it would be " +
+           format_length(numbers * metres_per_unit(*best));
+  return out;
+}
+
+std::vector<std::string> below_planes(const Mesh& mesh, const Scene& scene) {
+  std::vector<std::string> out;
+  const Eigen::Isometry3d X_WO = scene.object_pose();
+  for (size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const auto* plane = std::get_if<ObstaclePlane>(&scene.obstacles[i]);
+    if (!plane) continue;
+    double deepest = 0;
+    size_t behind = 0;
+    for (const Eigen::Vector3d& p_OV : mesh.vertices) {
+      const double depth = -plane->normal_W.dot(X_WO * p_OV - plane->point_W);
+      if (depth > kBelowPlane_m) ++behind;
+      deepest = std::max(deepest, depth);
+    }
+    if (deepest <= kBelowPlane_m) continue;
+    out.push_back("the object lies up to " + format_length(deepest) + " below obstacles[" + std::to_string(i) +
+                  "] (a plane): " + std::to_string(behind) + " of its " + std::to_string(mesh.vertices.size()) +
+                  " vertices are behind it; " +
+                  (scene.X_WO ? "is object_pose right?"
+                              : "is the plane right? (no object_pose was given: the world frame is the object's)"));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string format_length(double metres) {
+  const double a = std::abs(metres);
+  if (a == 0) return "0 mm";
+  if (a >= 1) return format("%.3g m", metres);
+  return format("%.3g mm", metres * 1000);
+}
+
+std::vector<std::string> answer_warnings(const WarningInputs& in) {
+  std::vector<std::string> out;
+  if (!in.info) return out;
+  const MeshInfo& info = *in.info;
+  const Eigen::Vector3d size = (info.bbox_max - info.bbox_min).cwiseMax(0.0);
+
+  if (in.plan && in.gripper && in.plan->grasps.empty()) out.push_back(plan_no_grasp(in, size));
+  if (in.score && in.score->reject != RejectReason::none) {
+    std::string why = "no grasp: this pose is rejected (" + std::string(to_string(in.score->reject)) + ": " +
+                      std::string(reject_explanation(in.score->reject));
+    if (in.score->reject == RejectReason::width && in.gripper) why += " " + stroke(*in.gripper);
+    out.push_back(why + ")");
+  }
+
+  const double largest = size.maxCoeff();
+  const std::string_view unit = in.unit.empty() ? std::string_view(info.unit) : in.unit;
+  if (largest > kLargeObject_m)
+    out.push_back("the object is " + format_length(largest) + " across (the largest side of its bounding box), over " +
+                  format_length(kLargeObject_m) + ": " + unit_hint(largest, unit));
+  else if (largest < kSmallObject_m)
+    out.push_back("the object is " + format_length(largest) +
+                  " across (the largest side of its bounding box), under " + format_length(kSmallObject_m) + ": " +
+                  unit_hint(largest, unit));
+
+  if (in.mesh && in.scene) {
+    auto planes = below_planes(*in.mesh, *in.scene);
+    out.insert(out.end(), planes.begin(), planes.end());
+  }
+
+  if (info.faces_reoriented > 0)
+    out.push_back(std::to_string(info.faces_reoriented) +
+                  (info.faces_reoriented == 1 ? " face was" : " faces were") + " reoriented to face outward");
+  return out;
+}
+
+}  // namespace quadgrasp::api
