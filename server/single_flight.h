@@ -4,7 +4,9 @@
 // run(key, make): if no call for `key` is in flight, this one is the leader and runs
 // make(); calls that arrive meanwhile wait and share its result, or its exception
 // (nothing failed is remembered: the next call after a failure tries again). Callers
-// wait on their own threads, never on a compute worker. Thread-safe.
+// wait on their own threads, never on a compute worker. waiting(key) counts the calls
+// that joined the one in flight for key (tests use it to know every caller has joined).
+// Thread-safe.
 #pragma once
 
 #include <functional>
@@ -29,10 +31,11 @@ class SingleFlight {
       std::lock_guard lock(mutex_);
       auto it = inflight_.find(key);
       if (it != inflight_.end()) {
-        shared = it->second;
+        shared = it->second.result;
+        ++it->second.waiting;
       } else {
         shared = promise.get_future().share();
-        inflight_.emplace(key, shared);
+        inflight_.emplace(key, InFlight{shared, 0});
         lead = true;
       }
     }
@@ -55,14 +58,25 @@ class SingleFlight {
     return inflight_.size();
   }
 
+  // Calls waiting for the leader of key's call in flight (0 when none is in flight).
+  size_t waiting(const std::string& key) const {
+    std::lock_guard lock(mutex_);
+    auto it = inflight_.find(key);
+    return it == inflight_.end() ? 0 : it->second.waiting;
+  }
+
  private:
   void forget(const std::string& key) {
     std::lock_guard lock(mutex_);
     inflight_.erase(key);
   }
 
+  struct InFlight {
+    std::shared_future<Ptr> result;
+    size_t waiting = 0;  // callers that joined the leader
+  };
   mutable std::mutex mutex_;
-  std::unordered_map<std::string, std::shared_future<Ptr>> inflight_;
+  std::unordered_map<std::string, InFlight> inflight_;
 };
 
 }  // namespace quadgrasp::server

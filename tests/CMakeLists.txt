@@ -59,3 +59,11 @@ foreach(src ${server_test_sources} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_cache_test.c
     add_dependencies(${name} quadgrasp quadgrasp-import)
   endif()
 endforeach()
+
+# Unit tests of the server's parts that need no running server: they link
+# quadgrasp_server alone.
+foreach(name single_flight_test compute_queue_test)
+  if(TARGET ${name})
+    target_link_libraries(${name} PRIVATE quadgrasp_server)
+  endif()
+endforeach()
