@@ -228,5 +228,26 @@ TEST_P(Constriction, APlaneThatMissesAQuadricOrCutsAHyperbolaIsRefused) {
   EXPECT_FALSE(plane_section(hyperboloid(0.02, 0.03, X), along_axis).ellipse);
 }
 
+// The verdicts must not depend on where the object stands: equal sections (a cylinder's,
+// at every shift) computed in a tilted frame differ by round-off, and that must not
+// read as growth.
+TEST(Constriction, CylinderVerdictsHoldInTwoHundredRandomPoses) {
+  std::srand(20240611);
+  int step = 0, funnel = 0, crease = 0;
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
+    X.translation() = 0.5 * Eigen::Vector3d::Random();
+    step += check_constriction(cylinder(0.04, X), cylinder(0.02, X), local_plane(0, X), 1, kPadHalfWidth).constriction;
+    funnel += check_constriction(cone(0.03, 0.5, X), cylinder(0.03, X), local_plane(0, X), 1, kPadHalfWidth).constriction;
+    const double z0 = (0.05 * 0.05 + 0.035 * 0.035 - 0.026 * 0.026) / (2 * 0.05);
+    crease += check_constriction(sphere(0.026, 0.05, X), sphere(0.035, 0, X), local_plane(z0, X), 1, kPadHalfWidth)
+                  .constriction;
+  }
+  EXPECT_EQ(step, 0) << "of 200 poses, a step between two cylinders called a constriction";
+  EXPECT_EQ(funnel, 0) << "of 200 poses, a cylinder meeting a widening cone called a constriction";
+  EXPECT_EQ(crease, 200) << "of 200 poses, the fused spheres' crease found a constriction";
+}
+
 }  // namespace
 }  // namespace quadgrasp
