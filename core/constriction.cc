@@ -60,7 +60,12 @@ ConstrictionCheck check_constriction(const QuadricCoefficients& f_a, const Quadr
   const Plane towards_a{ccp.point + a_side * shift_m * ccp.normal, ccp.normal};
   const Plane towards_b{ccp.point - a_side * shift_m * ccp.normal, ccp.normal};
   const PlaneSection a2 = plane_section(f_a, towards_a), b2 = plane_section(f_b, towards_b);
-  out.constriction = a2.ellipse && b2.ellipse && out.section_a.area < a2.area && out.section_b.area < b2.area;
+  // "Grows" means by more than round-off: a cylinder's sections are equal at every shift,
+  // and a strict < on two equal areas computed in a tilted frame said yes about a third
+  // of the time (tests/constriction_test.cc, CylinderMeetingAConeIsNotAConstriction...).
+  constexpr double kRoundOff = 1e-9;  // relative
+  auto grows = [](double s, double s_shifted) { return s_shifted > s * (1 + kRoundOff); };
+  out.constriction = a2.ellipse && b2.ellipse && grows(out.section_a.area, a2.area) && grows(out.section_b.area, b2.area);
   return out;
 }
 
