@@ -151,8 +151,14 @@ TEST(Planner, EveryCandidateIsAccountedFor) {
   size_t rejected = s.duplicates;
   for (const auto& [reason, n] : s.rejected) rejected += n;
   EXPECT_EQ(s.returned, p->result.grasps.size());
-  EXPECT_LE(s.returned + rejected, s.candidates);
-  EXPECT_GT(s.candidates, 0u);
+  // With max_grasps above the survivors every alive seed is refined and returned unless
+  // it repeats another: returned, rejected and duplicates add up to the candidates.
+  ASSERT_LT(s.returned, 1000u) << "max_grasps cut the list: the sum below would not close";
+  EXPECT_EQ(s.returned + rejected, s.candidates);
+  EXPECT_GT(s.returned, 0u);
+  std::printf("snowman: %zu candidates = %zu returned + %zu duplicates", s.candidates, s.returned, s.duplicates);
+  for (const auto& [reason, n] : s.rejected) std::printf(" + %zu %s", n, std::string(to_string(reason)).c_str());
+  std::printf("\n");
   for (size_t i = 1; i < p->result.grasps.size(); ++i)
     EXPECT_GE(p->result.grasps[i - 1].stability_index, p->result.grasps[i].stability_index);
 }
@@ -196,6 +202,20 @@ TEST(Planner, RepeatedPlansAreAnsweredFromTheMemoAndOptionsAreTheKey) {
   for (size_t i = 0; i < first.grasps.size(); ++i)
     EXPECT_EQ(first.grasps[i].X_OG.matrix(), again.grasps[i].X_OG.matrix());
   EXPECT_EQ(first.grasps.size(), plan_uncached(context, options).grasps.size());
+  // A hit, told apart from a recomputation: a copy of the context shares the memo, so
+  // with its segmentation swapped for an empty one (no candidates at all) the same
+  // options still get the remembered grasps, and only other options see the change.
+  ASSERT_FALSE(first.grasps.empty());
+  const Segmentation nothing;
+  PlanningContext emptied = context;
+  emptied.segmentation = &nothing;
+  const PlanResult hit = plan(emptied, options);
+  ASSERT_EQ(hit.grasps.size(), first.grasps.size()) << "not answered from the memo";
+  EXPECT_EQ(hit.grasps[0].X_OG.matrix(), first.grasps[0].X_OG.matrix());
+  EXPECT_TRUE(plan_uncached(emptied, options).grasps.empty());
+  PlanOptions tighter = options;
+  tighter.gripper.clearance += 0.001;
+  EXPECT_TRUE(plan(emptied, tighter).grasps.empty()) << "other options were answered from the memo";
   options.gripper.friction = 1.0;  // another question, another answer
   const PlanResult other = plan(context, options);
   ASSERT_FALSE(other.grasps.empty());

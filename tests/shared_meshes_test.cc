@@ -139,7 +139,8 @@ TEST(SharedMeshes, EveryRealMeshSegmentsAndPlansWithinTwentySeconds) {
     const PlanResult r = plan(context, PlanOptions{});
     with_grasps += !r.grasps.empty();
   }
-  EXPECT_GE(with_grasps, meshes / 2) << "most real meshes should get grasps";
+  if (meshes == 0) GTEST_SKIP() << *shared << "/meshes/real holds no mesh";
+  EXPECT_GE(2 * with_grasps, meshes) << "most real meshes should get grasps";
   std::printf("%d of %d real meshes get grasps\n", with_grasps, meshes);
 }
 

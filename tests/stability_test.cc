@@ -16,8 +16,23 @@ TEST(Stability, IndexIsFrictionTimesTheSumOfEccentricities) {
 }
 
 TEST(Stability, SoftPinchThroughTheCentreIsForceClosure) {
-  const double eps = ferrari_canny_epsilon(antipodal_pinch(0.04, 0.005), 0.5, Eigen::Vector3d::Zero(), 0.04);
+  const double mu = 0.5, e_n = 0.005, r = 0.04;
+  const double eps = ferrari_canny_epsilon(antipodal_pinch(r, e_n), mu, Eigen::Vector3d::Zero(), r);
   EXPECT_GT(eps, 0.0);
+  // Its weakest direction is the twist about the grasp axis: no sampled wrench has a
+  // torque about x beyond μ e_n per unit normal force (|d_z| ≤ 1 on the limit surface),
+  // so the ball inside the wrench space is at most μ e_n / r (scaled torque) in radius.
+  EXPECT_LE(eps, mu * e_n / r);
+  std::printf("epsilon %.5f; twist bound %.5f\n", eps, mu * e_n / r);
+}
+
+TEST(Stability, EpsilonIsDimensionlessScalingTheGraspLeavesItUnchanged) {
+  // Twice the size everywhere (contact offsets, e_n, torque scale): the same wrenches.
+  const double small = ferrari_canny_epsilon(antipodal_pinch(0.04, 0.005), 0.5, Eigen::Vector3d::Zero(), 0.04);
+  const double large = ferrari_canny_epsilon(antipodal_pinch(0.08, 0.010), 0.5, Eigen::Vector3d::Zero(), 0.08);
+  EXPECT_NEAR(large, small, 1e-12);
+  // Torques not divided by the scale would make a larger object score differently.
+  EXPECT_LT(ferrari_canny_epsilon(antipodal_pinch(0.04, 0.005), 0.5, Eigen::Vector3d::Zero(), 0.08), small);
 }
 
 TEST(Stability, PointContactsCannotResistTwistAboutTheGraspAxis) {
@@ -29,6 +44,7 @@ TEST(Stability, LargerTorsionalEccentricityNeverLowersEpsilon) {
   for (double e_n : {0.001, 0.003, 0.006, 0.012}) {
     const double eps = ferrari_canny_epsilon(antipodal_pinch(0.04, e_n), 0.5, Eigen::Vector3d::Zero(), 0.04);
     EXPECT_GE(eps, previous - 1e-12);
+    EXPECT_LE(eps, 0.5 * e_n / 0.04) << "above the twist the pads can resist, e_n " << e_n;
     previous = eps;
   }
 }
