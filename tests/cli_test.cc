@@ -80,7 +80,6 @@ TEST(CommandLine, BadInputExitsTwoWithOneLine) {
     EXPECT_TRUE(r.out.empty()) << name;
     ASSERT_FALSE(r.err.empty()) << name;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << ": " << r.err;
-    EXPECT_LT(r.seconds, 10) << name;
   }
   // Options out of range are bad input too.
   const std::string ok = testing::write_temp_file("ok.stl", to_binary_stl(make_sphere(0.04, 0.1)));

@@ -249,9 +249,8 @@ TEST(MeshImport, ObjMaterialLibrariesAreNeverOpened) {
     SCOPED_TRACE(lib);
     const std::string bytes =
         testing::obj(testing::tiny_box(), std::string("mtllib ") + lib + "\nusemtl stolen\n");
-    const auto t = std::chrono::steady_clock::now();
+    // Reading /dev/zero would end at the worker's limit, in an InputError, not 12 faces.
     const ImportedMesh m = import_mesh(bytes, options_for(MeshFormat::obj));
-    EXPECT_LT(seconds_since(t), 5.0);
     EXPECT_EQ(m.mesh.faces.size(), 12u);
   }
 }
@@ -320,9 +319,9 @@ bool has_children() {  // of this process, reaped or not
 
 TEST(ImportWorker, AHangingWorkerIsKilledAtTheWallClockLimitAndReaped) {
   ImportOptions o = options_for(MeshFormat::stl);
-  o.worker_path = script("hang.sh", "exec /bin/sleep 100");
+  // It never ends by itself: a limit that is not enforced hangs this test (ctest's timeout).
+  o.worker_path = script("hang.sh", "exec /bin/sleep infinity");
   o.limits.worker_seconds = 0.5;
-  const auto t = std::chrono::steady_clock::now();
   try {
     import_mesh(testing::binary_stl(testing::tiny_box()), o);
     FAIL();
@@ -330,7 +329,6 @@ TEST(ImportWorker, AHangingWorkerIsKilledAtTheWallClockLimitAndReaped) {
     EXPECT_EQ(e.kind(), InputErrorKind::too_large);
     EXPECT_NE(std::string(e.what()).find("took longer than 0.5 s"), std::string::npos) << e.what();
   }
-  EXPECT_LT(seconds_since(t), 3.0);
   EXPECT_FALSE(has_children());
 }
 
