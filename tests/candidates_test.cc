@@ -24,7 +24,8 @@ namespace {
 
 std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
-  moved.linear() = Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.4, -0.7, 0.6).normalized()).toRotationMatrix();
+  moved.linear() =
+      Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.4, -0.7, 0.6).normalized()).toRotationMatrix();
   moved.translation() = Eigen::Vector3d(0.31, -0.12, 0.77);
   return {{"identity", Eigen::Isometry3d::Identity()}, {"moved", moved}};
 }
@@ -38,13 +39,15 @@ INSTANTIATE_TEST_SUITE_P(Poses, Candidates, ::testing::Values(0, 1),
 
 Eigen::Vector3d face_normal(const Mesh& m, int32_t f) {
   const auto& F = m.faces[f];
-  return (m.vertices[F[1]] - m.vertices[F[0]]).cross(m.vertices[F[2]] - m.vertices[F[0]]).normalized();
+  return (m.vertices[F[1]] - m.vertices[F[0]])
+      .cross(m.vertices[F[2]] - m.vertices[F[0]])
+      .normalized();
 }
 
 // A cluster of the faces of mesh_L (a shape in its local frame L) that `keep` selects,
 // placed in O by X_OL, with the exact canonical form `form_L` (centre and axes in L).
-Cluster cluster_of(const Mesh& mesh_L, const Eigen::Isometry3d& X_OL, const std::function<bool(int32_t)>& keep,
-                   CanonicalForm form_L, int32_t id) {
+Cluster cluster_of(const Mesh& mesh_L, const Eigen::Isometry3d& X_OL,
+                   const std::function<bool(int32_t)>& keep, CanonicalForm form_L, int32_t id) {
   Cluster c;
   c.id = id;
   std::set<int32_t> vertices;
@@ -82,7 +85,8 @@ CanonicalForm form_of(QuadricType type, const Eigen::Vector3d& q) {
   CanonicalForm f;
   f.type = type;
   f.q = q;
-  for (int i = 0; i < 3; ++i) f.radii[i] = q[i] > 0 ? 1 / std::sqrt(q[i]) : std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 3; ++i)
+    f.radii[i] = q[i] > 0 ? 1 / std::sqrt(q[i]) : std::numeric_limits<double>::quiet_NaN();
   return f;
 }
 
@@ -106,7 +110,8 @@ std::vector<Eigen::Isometry3d> expected_poses(const std::vector<Eigen::Vector3d>
 // mirror images, each exactly once.
 void expect_poses_match(const CandidateSet& set, const std::vector<Eigen::Isometry3d>& expected,
                         GraspSourceType type) {
-  ASSERT_EQ(set.candidates.size() + set.duplicates, expected.size()) << "generated before the mirror images went";
+  ASSERT_EQ(set.candidates.size() + set.duplicates, expected.size())
+      << "generated before the mirror images went";
   ASSERT_EQ(set.candidates.size(), expected.size() / 2) << "one of each mirror pair";
   for (const GraspCandidate& c : set.candidates) {
     EXPECT_EQ(c.source.type, type);
@@ -126,24 +131,31 @@ void expect_poses_match(const CandidateSet& set, const std::vector<Eigen::Isomet
       // Exact, not merely within same_grasp_pose's 1 mm and 5°.
       EXPECT_LT((c.X_OG.translation() - X.translation()).norm(), 1e-6);
       EXPECT_NEAR(c.X_OG.linear().col(2).dot(X.linear().col(2)), 1.0, 1e-9);  // z = approach
-      EXPECT_NEAR(std::abs(c.X_OG.linear().col(0).dot(X.linear().col(0))), 1.0, 1e-9);  // x = closing
+      EXPECT_NEAR(std::abs(c.X_OG.linear().col(0).dot(X.linear().col(0))), 1.0,
+                  1e-9);  // x = closing
     }
     EXPECT_EQ(matches, 1) << "expected pose at " << X.translation().transpose() << " approach "
-                          << X.linear().col(2).transpose() << " closing " << X.linear().col(0).transpose();
+                          << X.linear().col(2).transpose() << " closing "
+                          << X.linear().col(0).transpose();
   }
 }
 
-Eigen::Vector3d col(const Eigen::Isometry3d& X, int i) { return X.linear().col(i); }
+Eigen::Vector3d col(const Eigen::Isometry3d& X, int i) {
+  return X.linear().col(i);
+}
 
 TEST_P(Candidates, EllipsoidGives24PosesAtItsCentreAlongItsAxes) {
   const Eigen::Isometry3d X = X_OL();
   const Eigen::Vector3d radii(0.05, 0.035, 0.025);
   const Mesh mesh_L = make_ellipsoid(radii);
-  const Cluster c = cluster_of(mesh_L, X, [](int32_t) { return true; },
-                               form_of(QuadricType::ellipsoid, radii.cwiseInverse().cwiseAbs2()), 0);
-  const CandidateSet set = generate_candidates(transformed(mesh_L, X), one_level({c}), GripperParams{});
-  expect_poses_match(set, expected_poses({X.translation()}, {col(X, 0), col(X, 1), col(X, 2)},
-                                         {col(X, 0), col(X, 1), col(X, 2)}),
+  const Cluster c = cluster_of(
+      mesh_L, X, [](int32_t) { return true; },
+      form_of(QuadricType::ellipsoid, radii.cwiseInverse().cwiseAbs2()), 0);
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({c}), GripperParams{});
+  expect_poses_match(set,
+                     expected_poses({X.translation()}, {col(X, 0), col(X, 1), col(X, 2)},
+                                    {col(X, 0), col(X, 1), col(X, 2)}),
                      GraspSourceType::ellipsoid);
   for (const GraspCandidate& g : set.candidates) {
     EXPECT_EQ(g.source.level, 0);
@@ -157,31 +169,37 @@ TEST_P(Candidates, EllipticCylinderGives24PosesAtTheMiddleAndAQuarterLengthEachW
   const double r1 = 0.03, r2 = 0.021, length = 0.12;
   Mesh mesh_L = make_cylinder(r1, length);
   for (auto& v : mesh_L.vertices) v.y() *= r2 / r1;  // elliptic: radii r1 along x, r2 along y
-  const Cluster side = cluster_of(mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.5; },
-                                  form_of(QuadricType::elliptic_cylinder, {1 / (r1 * r1), 1 / (r2 * r2), 0}), 0);
+  const Cluster side = cluster_of(
+      mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.5; },
+      form_of(QuadricType::elliptic_cylinder, {1 / (r1 * r1), 1 / (r2 * r2), 0}), 0);
   ASSERT_NEAR(side.form.extent_max[2] - side.form.extent_min[2], length, 1e-9);
-  const CandidateSet set = generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
   const Eigen::Vector3d axis = col(X, 2), middle = X.translation();
-  expect_poses_match(set,
-                     expected_poses({middle, middle + length / 4 * axis, middle - length / 4 * axis},
-                                    {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)}),
-                     GraspSourceType::elliptic_cylinder);
+  expect_poses_match(
+      set,
+      expected_poses({middle, middle + length / 4 * axis, middle - length / 4 * axis},
+                     {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)}),
+      GraspSourceType::elliptic_cylinder);
   for (const GraspCandidate& g : set.candidates)
-    EXPECT_NEAR(g.X_OG.linear().col(2).dot(axis), 0, 1e-12) << "an approach along the cylinder's axis";
+    EXPECT_NEAR(g.X_OG.linear().col(2).dot(axis), 0, 1e-12)
+        << "an approach along the cylinder's axis";
 }
 
 TEST_P(Candidates, HyperboloidWithItsWaistInsideGives8PosesAtTheWaistCentre) {
   const Eigen::Isometry3d X = X_OL();
   const double a = 0.02, c = 0.03, half_height = 0.05;
   const Mesh mesh_L = make_hourglass(a, c, half_height);
-  const Cluster side =
-      cluster_of(mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.9; },
-                 form_of(QuadricType::one_sheet_hyperboloid, {1 / (a * a), 1 / (a * a), -1 / (c * c)}), 0);
+  const Cluster side = cluster_of(
+      mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.9; },
+      form_of(QuadricType::one_sheet_hyperboloid, {1 / (a * a), 1 / (a * a), -1 / (c * c)}), 0);
   ASSERT_LT(side.form.extent_min[2], 0);
   ASSERT_GT(side.form.extent_max[2], 0);
-  const CandidateSet set = generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
-  expect_poses_match(set, expected_poses({X.translation()}, {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)}),
-                     GraspSourceType::one_sheet_hyperboloid);
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
+  expect_poses_match(
+      set, expected_poses({X.translation()}, {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)}),
+      GraspSourceType::one_sheet_hyperboloid);
 }
 
 TEST_P(Candidates, HyperboloidWithItsWaistOutsideTheClusterGivesNone) {
@@ -196,11 +214,14 @@ TEST_P(Candidates, HyperboloidWithItsWaistOutsideTheClusterGivesNone) {
       if (mesh_L.vertices[mesh_L.faces[f][k]].z() < 0.015) return false;
     return true;
   };
-  const Cluster upper =
-      cluster_of(mesh_L, X, above, form_of(QuadricType::one_sheet_hyperboloid, {1 / (a * a), 1 / (a * a), -1 / (c * c)}), 0);
+  const Cluster upper = cluster_of(
+      mesh_L, X, above,
+      form_of(QuadricType::one_sheet_hyperboloid, {1 / (a * a), 1 / (a * a), -1 / (c * c)}), 0);
   ASSERT_GT(upper.form.extent_min[2], 0.01);
-  ASSERT_GT(upper.area_m2, 10 * 0.022 * 0.022) << "big enough to hold a pad: refused for its waist only";
-  const CandidateSet set = generate_candidates(transformed(mesh_L, X), one_level({upper}), GripperParams{});
+  ASSERT_GT(upper.area_m2, 10 * 0.022 * 0.022)
+      << "big enough to hold a pad: refused for its waist only";
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({upper}), GripperParams{});
   EXPECT_EQ(set.candidates.size(), 0u);
   EXPECT_EQ(set.duplicates, 0u);
 }
@@ -221,7 +242,8 @@ std::vector<Cluster> box_faces(const Mesh& box_L, const Eigen::Isometry3d& X_OL)
           for (int k = 0; k < 3; ++k) centroid += box_L.vertices[box_L.faces[f][k]], ++count;
       CanonicalForm form = form_of(QuadricType::plane, Eigen::Vector3d::Zero());
       form.center = centroid / count;
-      form.axes.row(0) = u.transpose(), form.axes.row(1) = v.transpose(), form.axes.row(2) = n.transpose();
+      form.axes.row(0) = u.transpose(), form.axes.row(1) = v.transpose(),
+      form.axes.row(2) = n.transpose();
       out.push_back(cluster_of(box_L, X_OL, on_face, form, int32_t(out.size())));
     }
   return out;
@@ -231,13 +253,16 @@ TEST_P(Candidates, BoxGivesPlanePairsAcrossTheFacesThatFitTheStroke) {
   // 60 × 40 × 100 mm against an 85 mm stroke: the x and y pairs, not the z pair.
   const Eigen::Isometry3d X = X_OL();
   const Mesh box_L = make_box({0.06, 0.04, 0.10});
-  const CandidateSet set = generate_candidates(transformed(box_L, X), one_level(box_faces(box_L, X)), GripperParams{});
+  const CandidateSet set =
+      generate_candidates(transformed(box_L, X), one_level(box_faces(box_L, X)), GripperParams{});
   auto expected = expected_poses({X.translation()}, {col(X, 1), col(X, 2)}, {col(X, 0)});  // x pair
-  for (const auto& p : expected_poses({X.translation()}, {col(X, 0), col(X, 2)}, {col(X, 1)}))  // y pair
+  for (const auto& p :
+       expected_poses({X.translation()}, {col(X, 0), col(X, 2)}, {col(X, 1)}))  // y pair
     expected.push_back(p);
   expect_poses_match(set, expected, GraspSourceType::plane_pair);
   for (const GraspCandidate& g : set.candidates) {
-    EXPECT_NEAR(g.X_OG.linear().col(0).dot(col(X, 2)), 0, 1e-9) << "closing across the 100 mm faces";
+    EXPECT_NEAR(g.X_OG.linear().col(0).dot(col(X, 2)), 0, 1e-9)
+        << "closing across the 100 mm faces";
     ASSERT_EQ(g.source.clusters.size(), 2u);
   }
 }
@@ -252,14 +277,17 @@ TEST(Candidates, SegmentedBoxGivesTheSamePlanePairsOnceAcrossItsLevels) {
     generated += 16;  // two facing pairs × 8 poses per level
   }
   const CandidateSet set = generate_candidates(box, s, GripperParams{});
-  auto expected = expected_poses({Eigen::Vector3d::Zero()}, {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()},
+  auto expected = expected_poses({Eigen::Vector3d::Zero()},
+                                 {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()},
                                  {Eigen::Vector3d::UnitX()});
-  for (const auto& p : expected_poses({Eigen::Vector3d::Zero()}, {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()},
+  for (const auto& p : expected_poses({Eigen::Vector3d::Zero()},
+                                      {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()},
                                       {Eigen::Vector3d::UnitY()}))
     expected.push_back(p);
   EXPECT_EQ(set.candidates.size() + set.duplicates, generated);
   ASSERT_EQ(set.candidates.size(), expected.size() / 2);
-  for (const GraspCandidate& g : set.candidates) EXPECT_EQ(g.source.level, 0) << "the finest level's is kept";
+  for (const GraspCandidate& g : set.candidates)
+    EXPECT_EQ(g.source.level, 0) << "the finest level's is kept";
   for (const auto& X : expected) {
     int matches = 0;
     for (const GraspCandidate& g : set.candidates) matches += same_grasp_pose(g.X_OG, X);
@@ -281,20 +309,25 @@ TEST(GraspPose, ZIsTheApproachXTheClosingAxisAndTheFrameIsARotation) {
 TEST(SameGraspPose, MirrorImagesAreTheSameGraspWithinOneMillimetreAndFiveDegrees) {
   const Eigen::Isometry3d A = grasp_pose({0, 0, 0}, {0, 0, -1}, {1, 0, 0});
   EXPECT_TRUE(same_grasp_pose(A, A));
-  EXPECT_TRUE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, -1}, {-1, 0, 0}))) << "a half turn about the approach";
-  EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, 1}, {1, 0, 0}))) << "the opposite approach";
-  EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, -1}, {0, 1, 0}))) << "closing a quarter turn off";
+  EXPECT_TRUE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, -1}, {-1, 0, 0})))
+      << "a half turn about the approach";
+  EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, 1}, {1, 0, 0})))
+      << "the opposite approach";
+  EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, -1}, {0, 1, 0})))
+      << "closing a quarter turn off";
   EXPECT_TRUE(same_grasp_pose(A, grasp_pose({0.0009, 0, 0}, {0, 0, -1}, {1, 0, 0})));
   EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0.0011, 0, 0}, {0, 0, -1}, {1, 0, 0})));
   auto tilted = [](double deg) {
     const double t = deg * M_PI / 180;
-    return grasp_pose({0, 0, 0}, {0, std::sin(t), -std::cos(t)}, {1, 0, 0});  // approach tilted about x
+    return grasp_pose({0, 0, 0}, {0, std::sin(t), -std::cos(t)},
+                      {1, 0, 0});  // approach tilted about x
   };
   EXPECT_TRUE(same_grasp_pose(A, tilted(4)));
   EXPECT_FALSE(same_grasp_pose(A, tilted(6)));
   auto twisted = [](double deg) {
     const double t = deg * M_PI / 180;
-    return grasp_pose({0, 0, 0}, {0, 0, -1}, {std::cos(t), std::sin(t), 0});  // closing turned about z
+    return grasp_pose({0, 0, 0}, {0, 0, -1},
+                      {std::cos(t), std::sin(t), 0});  // closing turned about z
   };
   EXPECT_TRUE(same_grasp_pose(A, twisted(4)));
   EXPECT_FALSE(same_grasp_pose(A, twisted(6)));

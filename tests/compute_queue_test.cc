@@ -45,7 +45,9 @@ TEST(ComputeQueue, WithWorkersBusyAndTheQueueFullTheNextJobIsRefusedWithoutRunni
     }));
   running.wait();  // both workers are inside a job
   for (size_t i = 0; i < kQueue; ++i)
-    calls.push_back(std::async(std::launch::async, [&, i] { return queue.run([i] { return 200 + int(i); }, Deadline{}); }));
+    calls.push_back(std::async(std::launch::async, [&, i] {
+      return queue.run([i] { return 200 + int(i); }, Deadline{});
+    }));
   wait_until([&] { return queue.waiting() == kQueue; });
   EXPECT_EQ(queue.running(), size_t(kWorkers));
   EXPECT_TRUE(queue.full());
@@ -86,7 +88,8 @@ TEST(ComputeQueue, AJobWhoseDeadlinePassedWhileQueuedIsNotStarted) {
   // Admitted behind the blocker with a deadline that passes while it waits.
   const Deadline deadline(Deadline::Clock::now() + std::chrono::milliseconds(1));
   std::atomic<bool> started{false};
-  auto late = std::async(std::launch::async, [&] { return queue.run([&] { return started = true; }, deadline); });
+  auto late = std::async(std::launch::async,
+                         [&] { return queue.run([&] { return started = true; }, deadline); });
   wait_until([&] { return queue.waiting() == 1; });
   wait_until([&] { return deadline.expired(); });
   release.count_down();
@@ -96,7 +99,8 @@ TEST(ComputeQueue, AJobWhoseDeadlinePassedWhileQueuedIsNotStarted) {
   EXPECT_EQ(queue.running(), 0u);
   EXPECT_EQ(queue.waiting(), 0u);
   // Already expired when submitted: refused the same way, and the slot comes back.
-  EXPECT_THROW(queue.run([&] { return started = true; }, Deadline(Deadline::Clock::now())), DeadlineExceeded);
+  EXPECT_THROW(queue.run([&] { return started = true; }, Deadline(Deadline::Clock::now())),
+               DeadlineExceeded);
   EXPECT_FALSE(started.load());
   EXPECT_FALSE(queue.full());
 }
@@ -113,7 +117,8 @@ TEST(ComputeQueue, ResultsAndExceptionsPropagateToTheCaller) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "levels must be positive");
   }
-  EXPECT_THROW(queue.run([] { throw std::runtime_error("void job failed"); }, Deadline{}), std::runtime_error);
+  EXPECT_THROW(queue.run([] { throw std::runtime_error("void job failed"); }, Deadline{}),
+               std::runtime_error);
   // A failing job gives its slot back like any other.
   EXPECT_EQ(queue.running(), 0u);
   EXPECT_EQ(queue.waiting(), 0u);

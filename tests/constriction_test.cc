@@ -14,8 +14,8 @@ namespace quadgrasp {
 namespace {
 
 // f_O(x) = f_L(X_OL⁻¹ x) for f_L = xᵀ A x + bᵀ x + c given in a local frame L.
-QuadricCoefficients posed_quadric(const Eigen::Matrix3d& A_L, const Eigen::Vector3d& b_L, double c_L,
-                                  const Eigen::Isometry3d& X_OL) {
+QuadricCoefficients posed_quadric(const Eigen::Matrix3d& A_L, const Eigen::Vector3d& b_L,
+                                  double c_L, const Eigen::Isometry3d& X_OL) {
   const Eigen::Matrix3d R = X_OL.linear();
   const Eigen::Vector3d t = X_OL.translation();
   const Eigen::Matrix3d A = R * A_L * R.transpose();
@@ -33,17 +33,18 @@ QuadricCoefficients sphere(double r, double centre_z, const Eigen::Isometry3d& X
 }
 // x² + y² = r², axis the local z axis.
 QuadricCoefficients cylinder(double r, const Eigen::Isometry3d& X_OL) {
-  return posed_quadric(Eigen::Vector3d(1, 1, 0).asDiagonal(), Eigen::Vector3d::Zero(), -r * r, X_OL);
+  return posed_quadric(Eigen::Vector3d(1, 1, 0).asDiagonal(), Eigen::Vector3d::Zero(), -r * r,
+                       X_OL);
 }
 // x² + y² = (r0 + k z)²: radius r0 at z = 0, growing by k per metre of z.
 QuadricCoefficients cone(double r0, double k, const Eigen::Isometry3d& X_OL) {
-  return posed_quadric(Eigen::Vector3d(1, 1, -k * k).asDiagonal(), Eigen::Vector3d(0, 0, -2 * r0 * k), -r0 * r0,
-                       X_OL);
+  return posed_quadric(Eigen::Vector3d(1, 1, -k * k).asDiagonal(),
+                       Eigen::Vector3d(0, 0, -2 * r0 * k), -r0 * r0, X_OL);
 }
 // x²/a² + y²/a² - z²/c² = 1.
 QuadricCoefficients hyperboloid(double a, double c, const Eigen::Isometry3d& X_OL) {
-  return posed_quadric(Eigen::Vector3d(1 / (a * a), 1 / (a * a), -1 / (c * c)).asDiagonal(), Eigen::Vector3d::Zero(),
-                       -1, X_OL);
+  return posed_quadric(Eigen::Vector3d(1 / (a * a), 1 / (a * a), -1 / (c * c)).asDiagonal(),
+                       Eigen::Vector3d::Zero(), -1, X_OL);
 }
 
 // The plane z_L = z in O, normal +z_L.
@@ -53,7 +54,8 @@ Plane local_plane(double z, const Eigen::Isometry3d& X_OL) {
 
 std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
-  moved.linear() = Eigen::AngleAxisd(1.3, Eigen::Vector3d(0.3, -0.8, 0.5).normalized()).toRotationMatrix();
+  moved.linear() =
+      Eigen::AngleAxisd(1.3, Eigen::Vector3d(0.3, -0.8, 0.5).normalized()).toRotationMatrix();
   moved.translation() = Eigen::Vector3d(0.21, -0.37, 0.45);
   return {{"identity", Eigen::Isometry3d::Identity()}, {"moved", moved}};
 }
@@ -84,15 +86,16 @@ TEST_P(Constriction, CcpOfACircleOfPointsIsItsPlaneThroughItsCentre) {
 TEST(Constriction, CcpNeedsThreePointsThatAreNotCollinear) {
   EXPECT_FALSE(fit_common_cutting_plane({}));
   EXPECT_FALSE(fit_common_cutting_plane({{0, 0, 0}, {1, 0, 0}}));
-  EXPECT_FALSE(fit_common_cutting_plane({{0, 0, 0}, {0.01, 0.01, 0}, {0.02, 0.02, 0}, {0.05, 0.05, 0}}));
+  EXPECT_FALSE(
+      fit_common_cutting_plane({{0, 0, 0}, {0.01, 0.01, 0}, {0.02, 0.02, 0}, {0.05, 0.05, 0}}));
   EXPECT_TRUE(fit_common_cutting_plane({{0, 0, 0}, {0.01, 0, 0}, {0, 0.01, 0}}));
 }
 
 TEST_P(Constriction, EllipsoidCutThroughItsCentreGivesItsTwoRadiiAlongItsAxes) {
   const Eigen::Isometry3d X = X_OL();
-  const QuadricCoefficients f =
-      posed_quadric(Eigen::Vector3d(1 / (0.05 * 0.05), 1 / (0.03 * 0.03), 1 / (0.02 * 0.02)).asDiagonal(),
-                    Eigen::Vector3d::Zero(), -1, X);
+  const QuadricCoefficients f = posed_quadric(
+      Eigen::Vector3d(1 / (0.05 * 0.05), 1 / (0.03 * 0.03), 1 / (0.02 * 0.02)).asDiagonal(),
+      Eigen::Vector3d::Zero(), -1, X);
   const PlaneSection s = plane_section(f, local_plane(0, X));
   ASSERT_TRUE(s.ellipse);
   EXPECT_NEAR(s.radius_major, 0.05, 1e-9);
@@ -179,14 +182,16 @@ TEST_P(Constriction, CylinderMeetingAConeIsNotAConstriction) {
   const QuadricCoefficients pipe = cylinder(R, X);
   for (double slope : {k, -k}) {
     const QuadricCoefficients funnel = cone(R, slope, X);
-    const ConstrictionCheck check = check_constriction(funnel, pipe, local_plane(0, X), 1, kPadHalfWidth);
+    const ConstrictionCheck check =
+        check_constriction(funnel, pipe, local_plane(0, X), 1, kPadHalfWidth);
     ASSERT_TRUE(check.section_a.ellipse) << "slope " << slope;
     ASSERT_TRUE(check.section_b.ellipse) << "slope " << slope;
     EXPECT_NEAR(check.section_a.radius_major, R, 1e-9);
     EXPECT_NEAR(check.section_b.radius_major, R, 1e-9);
     const PlaneSection in_cone = plane_section(funnel, local_plane(kPadHalfWidth, X));
     const PlaneSection in_pipe = plane_section(pipe, local_plane(-kPadHalfWidth, X));
-    EXPECT_NEAR(in_cone.area, M_PI * std::pow(R + slope * kPadHalfWidth, 2), 1e-12) << "slope " << slope;
+    EXPECT_NEAR(in_cone.area, M_PI * std::pow(R + slope * kPadHalfWidth, 2), 1e-12)
+        << "slope " << slope;
     EXPECT_NEAR(in_pipe.area, M_PI * R * R, 1e-12);
     EXPECT_FALSE(check.constriction) << "slope " << slope;
   }
@@ -220,8 +225,8 @@ TEST_P(Constriction, APlaneThatMissesAQuadricOrCutsAHyperbolaIsRefused) {
   const Eigen::Isometry3d X = X_OL();
   // The plane z = 0.05 misses a sphere of radius 0.03 at the origin.
   EXPECT_FALSE(plane_section(sphere(0.03, 0, X), local_plane(0.05, X)).ellipse);
-  const ConstrictionCheck missing =
-      check_constriction(sphere(0.03, 0, X), sphere(0.03, 0.1, X), local_plane(0.05, X), -1, kPadHalfWidth);
+  const ConstrictionCheck missing = check_constriction(sphere(0.03, 0, X), sphere(0.03, 0.1, X),
+                                                       local_plane(0.05, X), -1, kPadHalfWidth);
   EXPECT_FALSE(missing.constriction);
   // A plane through a hyperboloid's axis cuts it in a hyperbola.
   const Plane along_axis{X.translation(), X.linear() * Eigen::Vector3d::UnitX()};
@@ -238,10 +243,15 @@ TEST(Constriction, CylinderVerdictsHoldInTwoHundredRandomPoses) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = Eigen::Quaterniond::UnitRandom().toRotationMatrix();
     X.translation() = 0.5 * Eigen::Vector3d::Random();
-    step += check_constriction(cylinder(0.04, X), cylinder(0.02, X), local_plane(0, X), 1, kPadHalfWidth).constriction;
-    funnel += check_constriction(cone(0.03, 0.5, X), cylinder(0.03, X), local_plane(0, X), 1, kPadHalfWidth).constriction;
+    step += check_constriction(cylinder(0.04, X), cylinder(0.02, X), local_plane(0, X), 1,
+                               kPadHalfWidth)
+                .constriction;
+    funnel += check_constriction(cone(0.03, 0.5, X), cylinder(0.03, X), local_plane(0, X), 1,
+                                 kPadHalfWidth)
+                  .constriction;
     const double z0 = (0.05 * 0.05 + 0.035 * 0.035 - 0.026 * 0.026) / (2 * 0.05);
-    crease += check_constriction(sphere(0.026, 0.05, X), sphere(0.035, 0, X), local_plane(z0, X), 1, kPadHalfWidth)
+    crease += check_constriction(sphere(0.026, 0.05, X), sphere(0.035, 0, X), local_plane(z0, X), 1,
+                                 kPadHalfWidth)
                   .constriction;
   }
   EXPECT_EQ(step, 0) << "of 200 poses, a step between two cylinders called a constriction";

@@ -24,14 +24,18 @@ struct CapOnDisc {
   int32_t cap_faces = 0;
   double crease_deg = 0;
 };
-CapOnDisc cap_on_disc(double R, double a, double disc_r, int cap_rings = 8, int disc_rings = 6, int segments = 32) {
+CapOnDisc cap_on_disc(double R, double a, double disc_r, int cap_rings = 8, int disc_rings = 6,
+                      int segments = 32) {
   CapOnDisc out;
   Mesh& m = out.mesh;
   const double z_rim = std::sqrt(R * R - a * a);
   std::vector<double> ring_r;
-  for (int k = 1; k <= cap_rings; ++k) ring_r.push_back(R * std::sin(std::asin(a / R) * k / cap_rings));  // even in angle
+  for (int k = 1; k <= cap_rings; ++k)
+    ring_r.push_back(R * std::sin(std::asin(a / R) * k / cap_rings));  // even in angle
   for (int k = 1; k <= disc_rings; ++k) ring_r.push_back(a + (disc_r - a) * k / disc_rings);
-  auto height = [&](double r) { return r <= a + 1e-12 ? std::sqrt(std::max(0.0, R * R - r * r)) - z_rim : 0.0; };
+  auto height = [&](double r) {
+    return r <= a + 1e-12 ? std::sqrt(std::max(0.0, R * R - r * r)) - z_rim : 0.0;
+  };
   m.vertices.push_back({0, 0, height(0)});
   for (double r : ring_r)
     for (int s = 0; s < segments; ++s) {
@@ -59,7 +63,8 @@ Mesh hinge(double deg, double side = 0.04, int n = 8) {
   for (int i = -n; i <= n; ++i)
     for (int j = 0; j <= n; ++j) {
       const double s = side * i / n, y = side * j / n;
-      m.vertices.push_back(i <= 0 ? Eigen::Vector3d(s, y, 0) : Eigen::Vector3d(s * std::cos(t), y, s * std::sin(t)));
+      m.vertices.push_back(i <= 0 ? Eigen::Vector3d(s, y, 0)
+                                  : Eigen::Vector3d(s * std::cos(t), y, s * std::sin(t)));
     }
   auto at = [&](int i, int j) { return int32_t((i + n) * (n + 1) + j); };
   for (int half : {0, 1})
@@ -98,16 +103,20 @@ std::set<int32_t> range(int32_t from, int32_t to) {
 }
 
 // Every cluster of `fine` lies inside one cluster of `coarse`.
-bool nests(const std::vector<std::set<int32_t>>& fine, const std::vector<std::set<int32_t>>& coarse) {
+bool nests(const std::vector<std::set<int32_t>>& fine,
+           const std::vector<std::set<int32_t>>& coarse) {
   for (const auto& f : fine) {
-    const auto owner = std::find_if(coarse.begin(), coarse.end(), [&](const auto& c) { return c.count(*f.begin()); });
-    if (owner == coarse.end() || !std::includes(owner->begin(), owner->end(), f.begin(), f.end())) return false;
+    const auto owner = std::find_if(coarse.begin(), coarse.end(),
+                                    [&](const auto& c) { return c.count(*f.begin()); });
+    if (owner == coarse.end() || !std::includes(owner->begin(), owner->end(), f.begin(), f.end()))
+      return false;
   }
   return true;
 }
 
 TEST(FaceClustering, CapOnADiscCutAtOneMillimetreIsExactlyTheCapAndTheDisc) {
-  const CapOnDisc shape = cap_on_disc(0.03, 0.015, 0.05);  // a 30° rim: merging across it is allowed
+  const CapOnDisc shape =
+      cap_on_disc(0.03, 0.015, 0.05);  // a 30° rim: merging across it is allowed
   ASSERT_LT(shape.crease_deg, 60);
   ClusteringOptions options;
   options.max_error_m = 0.05;
@@ -116,15 +125,17 @@ TEST(FaceClustering, CapOnADiscCutAtOneMillimetreIsExactlyTheCapAndTheDisc) {
   ASSERT_EQ(tree.cuts.size(), 1u);
   const auto clusters = clusters_after(tree, tree.cuts[0].merges);
   ASSERT_EQ(clusters.size(), 2u);
-  const std::set<int32_t> cap = range(0, shape.cap_faces), disc = range(shape.cap_faces, int32_t(shape.mesh.faces.size()));
-  EXPECT_TRUE((clusters[0] == cap && clusters[1] == disc) || (clusters[0] == disc && clusters[1] == cap));
+  const std::set<int32_t> cap = range(0, shape.cap_faces),
+                          disc = range(shape.cap_faces, int32_t(shape.mesh.faces.size()));
+  EXPECT_TRUE((clusters[0] == cap && clusters[1] == disc) ||
+              (clusters[0] == disc && clusters[1] == cap));
   // The cut keeps the moments of exactly its live clusters.
   EXPECT_EQ(tree.cuts[0].moments.size(), 2u);
   // The merge that joins them costs more than the threshold: the cap is no plane.
   ASSERT_GT(tree.merges.size(), tree.cuts[0].merges);
   EXPECT_GT(tree.merges[tree.cuts[0].merges].error_m, 0.001);
-  std::printf("cap + disc: %zu merges below 1 mm; the joining merge costs %.2f mm\n", tree.cuts[0].merges,
-              1e3 * tree.merges[tree.cuts[0].merges].error_m);
+  std::printf("cap + disc: %zu merges below 1 mm; the joining merge costs %.2f mm\n",
+              tree.cuts[0].merges, 1e3 * tree.merges[tree.cuts[0].merges].error_m);
 }
 
 TEST(FaceClustering, TheMergeOrderDoesNotDependOnTheThresholds) {
@@ -147,10 +158,12 @@ TEST(FaceClustering, TheMergeOrderDoesNotDependOnTheThresholds) {
   // Cutting the one tree at two thresholds nests the finer level in the coarser.
   ASSERT_EQ(a.cuts.size(), 2u);
   ASSERT_LT(a.cuts[0].merges, a.cuts[1].merges);
-  const auto fine = clusters_after(a, a.cuts[0].merges), coarse = clusters_after(a, a.cuts[1].merges);
+  const auto fine = clusters_after(a, a.cuts[0].merges),
+             coarse = clusters_after(a, a.cuts[1].merges);
   EXPECT_GT(fine.size(), coarse.size());
   EXPECT_TRUE(nests(fine, coarse));
-  for (size_t k = 0; k < a.cuts[0].merges; ++k) EXPECT_LE(a.merges[k].error_m, 0.000005) << "merge " << k;
+  for (size_t k = 0; k < a.cuts[0].merges; ++k)
+    EXPECT_LE(a.merges[k].error_m, 0.000005) << "merge " << k;
   // And past the last merge below the cap's cost, the two patches become one.
   EXPECT_EQ(clusters_after(a, a.merges.size()).size(), 1u);
 }
@@ -166,7 +179,8 @@ TEST(FaceClustering, ACreaseSharperThanSixtyDegreesIsNeverMerged) {
     const auto clusters = clusters_after(tree, tree.merges.size());
     const int32_t half = int32_t(m.faces.size() / 2);
     ASSERT_EQ(clusters.size(), 2u) << deg << "°";
-    EXPECT_TRUE(clusters[0] == range(0, half) || clusters[0] == range(half, 2 * half)) << deg << "°";
+    EXPECT_TRUE(clusters[0] == range(0, half) || clusters[0] == range(half, 2 * half))
+        << deg << "°";
     EXPECT_EQ(tree.merges.size(), m.faces.size() - 2) << deg << "°";
   }
   // The control: below 60° the same two planes do merge (into their pair-of-planes fit).

@@ -96,7 +96,8 @@ TEST(SingleFlight, AnExceptionReachesEveryWaiterAndTheNextCallTriesAgain) {
 
   // The failure is not remembered: the next call leads and makes it.
   bool leader = false;
-  const Flight::Ptr again = flight.run("mesh", [] { return std::make_shared<const std::string>("second try"); }, &leader);
+  const Flight::Ptr again = flight.run(
+      "mesh", [] { return std::make_shared<const std::string>("second try"); }, &leader);
   EXPECT_TRUE(leader);
   ASSERT_NE(again, nullptr);
   EXPECT_EQ(*again, "second try");
@@ -116,7 +117,8 @@ TEST(SingleFlight, DifferentKeysRunIndependently) {
   });
   a_inside.wait();
   bool b_leader = false;
-  const Flight::Ptr b = flight.run("b", [] { return std::make_shared<const std::string>("B"); }, &b_leader);
+  const Flight::Ptr b = flight.run(
+      "b", [] { return std::make_shared<const std::string>("B"); }, &b_leader);
   EXPECT_TRUE(b_leader);
   EXPECT_EQ(*b, "B");
   EXPECT_EQ(flight.in_flight(), 1u);  // a is still in flight

@@ -70,7 +70,8 @@ TEST(ThreadPool, RunInPoolReturnsTheValueAndRethrowsTheException) {
   const std::thread::id ran_on = run_in_pool(pool, [] { return std::this_thread::get_id(); });
   EXPECT_NE(ran_on, caller) << "run_in_pool ran on the caller's thread, not the pool's";
   EXPECT_EQ(run_in_pool(pool, [] { return std::string("answer"); }), "answer");
-  EXPECT_THROW(run_in_pool(pool, []() -> int { throw std::invalid_argument("bad"); }), std::invalid_argument);
+  EXPECT_THROW(run_in_pool(pool, []() -> int { throw std::invalid_argument("bad"); }),
+               std::invalid_argument);
   EXPECT_EQ(run_in_pool(pool, [] { return 42; }), 42);
 }
 
