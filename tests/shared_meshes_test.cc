@@ -121,7 +121,7 @@ TEST(SharedMeshes, MillimetreFileReadWithUnitMmGivesTheSameAnswer) {
   EXPECT_TRUE(has_waist(segment(mm.mesh, SegmentationOptions{}), 0.085, 0.028, 0.005, 0.10));
 }
 
-TEST(SharedMeshes, EveryRealMeshSegmentsAndPlansWithinTwentySeconds) {
+TEST(SharedMeshes, EveryRealMeshSegmentsAndPlans) {
   const auto shared = testing::shared_dir();
   if (!shared) GTEST_SKIP() << "../shared is absent";
   int with_grasps = 0, meshes = 0;
@@ -133,13 +133,14 @@ TEST(SharedMeshes, EveryRealMeshSegmentsAndPlansWithinTwentySeconds) {
     const ImportedMesh m = load(path);
     const Segmentation s = segment(m.mesh, SegmentationOptions{});
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    EXPECT_LT(seconds, 20.0) << path;
+    std::printf("%s: import and segment %.2f s\n", path.c_str(), seconds);  // timing: tests/bench
     EXPECT_FALSE(s.levels.empty()) << path;
     const PlanningContext context = make_planning_context(m.mesh, s);
     const PlanResult r = plan(context, PlanOptions{});
     with_grasps += !r.grasps.empty();
   }
-  EXPECT_GE(with_grasps, meshes / 2) << "most real meshes should get grasps";
+  if (meshes == 0) GTEST_SKIP() << *shared << "/meshes/real holds no mesh";
+  EXPECT_GE(2 * with_grasps, meshes) << "most real meshes should get grasps";
   std::printf("%d of %d real meshes get grasps\n", with_grasps, meshes);
 }
 
