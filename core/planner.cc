@@ -95,14 +95,18 @@ struct Checker {
   }
 
   // Slide along y_G to maximise the index: a coarse pass over ±w/2, then ±w/8 around
-  // the best. Keeps the seed when nothing collision-free beats it.
+  // the best. Keeps the seed when nothing collision-free beats it. The collision check
+  // runs only for a pose whose contact would beat the best so far (the same answer as
+  // checking every pose, for less).
   GraspEvaluation refine(const GraspEvaluation& seed, const GraspSurfaces& s) const {
     GraspEvaluation best = seed;
     auto try_offset = [&](const Eigen::Isometry3d& from, double dy) {
       Eigen::Isometry3d X = from;
       X.translation() += dy * from.linear().col(1);
-      GraspEvaluation e = evaluate(X, s);
-      if (e.reject == RejectReason::none && e.stability_index > best.stability_index) best = e;
+      GraspEvaluation e = evaluate_grasp(X, s, gripper);
+      if (e.reject != RejectReason::none || !(e.stability_index > best.stability_index)) return;
+      e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG, e.width_m, gripper);
+      if (e.reject == RejectReason::none) best = e;
     };
     const Eigen::Isometry3d origin = seed.X_OG;
     const double w = gripper.pad_width;
@@ -129,6 +133,56 @@ double epsilon_of(const PlanningContext& c, const Grasp& g, const GripperParams&
   return ferrari_canny_epsilon(contacts, gripper.friction, c.mass.centre_of_mass, c.mass.max_radius_m);
 }
 
+// What a grasp holds at its final pose. Refinement slides a constriction's pads along
+// its axis, sometimes off the crease onto one of its two clusters: the label then names
+// that cluster with its own type (and no cutting plane). Each pad's pressed region is
+// sampled on the mesh, an 11 × 7 lattice (about 2 mm across the pad's width, the
+// direction refinement slides in): a lattice point is pressed where the surface lies
+// within closing_depth of the pad's first touch, weighted by that indentation. A cluster
+// with under 2 % of the indentation of the source's clusters (a speck, as the contact
+// model counts them) is not pressed. Other sources, and a constriction whose pads
+// press both of its clusters, keep their label.
+std::optional<GraspSource> held_source(const PlanningContext& c, const GraspEvaluation& e, const GraspSource& source,
+                                       const GripperParams& g) {
+  if (source.type != GraspSourceType::constriction || source.clusters.size() != 2) return source;
+  constexpr int ny = 11, nz = 7;
+  const std::vector<int32_t>& cluster_of_face = c.cluster_of_face[source.level];
+  double pressed[2] = {0, 0};
+  for (int k : {1, -1}) {
+    const Eigen::Isometry3d X_OP = open_pad_frame(e.X_OG, k, g.max_opening);
+    const Eigen::Vector3d d_O = X_OP.linear().col(0);
+    RayHit hits[ny * nz];
+    double t_min = kNoHit;
+    for (int iy = 0; iy < ny; ++iy)
+      for (int iz = 0; iz < nz; ++iz) {
+        const double y = g.pad_width * (double(iy) / (ny - 1) - 0.5), z = g.pad_length * (double(iz) / (nz - 1) - 0.5);
+        RayHit& hit = hits[iy * nz + iz];
+        hit = first_front_hit(c.mesh_surface.bvh, X_OP * Eigen::Vector3d(0, y, z), d_O);
+        if (hit.face >= 0) t_min = std::min(t_min, hit.t);
+      }
+    for (const RayHit& hit : hits) {
+      if (hit.face < 0 || !(hit.t < t_min + g.closing_depth)) continue;
+      const int32_t cluster = cluster_of_face[hit.face];
+      for (int i = 0; i < 2; ++i)
+        if (cluster == source.clusters[i]) pressed[i] += g.closing_depth - (hit.t - t_min);
+    }
+  }
+  const double total = pressed[0] + pressed[1];
+  if (!(total > 0)) return source;
+  for (int i = 0; i < 2; ++i) {
+    if (pressed[1 - i] >= 0.02 * total) continue;
+    const Cluster& held = c.segmentation->levels[source.level].clusters[source.clusters[i]];
+    GraspSource single{GraspSourceType::ellipsoid, source.level, {held.id}, std::nullopt};
+    switch (held.form.type) {
+      case QuadricType::elliptic_cylinder: single.type = GraspSourceType::elliptic_cylinder; break;
+      case QuadricType::one_sheet_hyperboloid: single.type = GraspSourceType::one_sheet_hyperboloid; break;
+      default: break;  // a constriction joins quadrics only: ellipsoid
+    }
+    return single;
+  }
+  return source;
+}
+
 }  // namespace
 
 namespace {
@@ -141,7 +195,8 @@ std::optional<std::string> memo_key(const PlanOptions& o) {
   const GripperParams& g = o.gripper;
   for (double v : {g.max_opening, g.min_opening, g.pad_width, g.pad_length, g.finger_thickness, g.finger_length,
                    g.palm_size.x(), g.palm_size.y(), g.palm_size.z(), g.closing_depth, g.friction,
-                   g.pregrasp_distance, g.clearance, double(o.max_grasps), double(o.contact_model)})
+                   g.pregrasp_distance, g.clearance, double(o.max_grasps), double(o.contact_model),
+                   double(o.allow_non_force_closure)})
     put(v);
   const Eigen::Matrix4d X_WO = o.scene.object_pose().matrix();
   for (int i = 0; i < 16; ++i) put(X_WO(i));
@@ -208,36 +263,55 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
     if (seeds[i].reject == RejectReason::none) alive.push_back(i);
     else ++result.stats.rejected[seeds[i].reject];
   }
-  std::sort(alive.begin(), alive.end(),
-            [&](size_t a, size_t b) { return seeds[a].stability_index > seeds[b].stability_index; });
 
-  // Refine the best few.
-  const size_t pool_size = std::min(alive.size(), std::max<size_t>(12, 2 * options.max_grasps));
-  std::vector<GraspEvaluation> refined(pool_size);
-  parallel_for(pool, pool_size, [&](size_t j) {
-    options.deadline.check();
+  // Refine every survivor: no bound on what refinement gains is known that is tighter
+  // than the pads' own (μ·sqrt(w² + l²), about twice the best index on a bottle), so
+  // the only ranking that does not depend on max_grasps is the one of them all.
+  std::vector<GraspEvaluation> refined(alive.size());
+  parallel_for(pool, alive.size(), [&](size_t j) {
+    if ((j & 15) == 0) options.deadline.check();
     refined[j] = checker.refine(seeds[alive[j]], surfaces[alive[j]]);
   });
-  result.stats.refined = pool_size;
-  std::vector<size_t> order(pool_size);
-  for (size_t j = 0; j < pool_size; ++j) order[j] = j;
+  result.stats.refined = alive.size();
+  // The one ranking: by refined index, ties by candidate index (alive is in candidate
+  // order), so equal scores keep their order across runs and worker counts.
+  std::vector<size_t> order(alive.size());
+  for (size_t j = 0; j < order.size(); ++j) order[j] = j;
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return refined[a].stability_index > refined[b].stability_index; });
 
-  // Drop repeats (refinement can bring two seeds to one pose), keep the best max_grasps.
+  // Drop repeats (refinement can bring two seeds to one pose) over the whole ranking:
+  // a pose is a repeat of a better one, whatever max_grasps is.
+  std::vector<size_t> distinct;
   for (size_t j : order) {
-    const bool repeat = std::any_of(result.grasps.begin(), result.grasps.end(),
-                                    [&](const Grasp& kept) { return same_grasp_pose(kept.X_OG, refined[j].X_OG); });
-    if (repeat) {
-      ++result.stats.duplicates;
-      continue;
-    }
-    if (result.grasps.size() < options.max_grasps)
-      result.grasps.push_back(to_grasp(refined[j], set.candidates[alive[j]].source));
+    const bool repeat = std::any_of(distinct.begin(), distinct.end(),
+                                    [&](size_t kept) { return same_grasp_pose(refined[kept].X_OG, refined[j].X_OG); });
+    if (repeat) ++result.stats.duplicates;
+    else distinct.push_back(j);
   }
   options.deadline.check();
-  parallel_for(pool, result.grasps.size(),
-               [&](size_t k) { result.grasps[k].epsilon = epsilon_of(c, result.grasps[k], g); });
+
+  // Down the ranking until max_grasps are kept: epsilon (and the label of what the pads
+  // hold) for a batch of as many as are still missing, in parallel, then kept in order.
+  for (size_t next = 0; next < distinct.size() && result.grasps.size() < options.max_grasps;) {
+    const size_t batch = std::min(distinct.size() - next, options.max_grasps - result.grasps.size());
+    std::vector<Grasp> grasps(batch);
+    parallel_for(pool, batch, [&](size_t b) {
+      const size_t j = distinct[next + b];
+      const GraspEvaluation& e = refined[j];
+      grasps[b] = to_grasp(e, held_source(c, e, set.candidates[alive[j]].source, g));
+      grasps[b].epsilon = epsilon_of(c, grasps[b], g);
+    });
+    for (Grasp& grasp : grasps) {
+      if (!(grasp.epsilon > 0)) {
+        ++result.stats.rejected[RejectReason::not_force_closure];
+        if (!options.allow_non_force_closure) continue;
+      }
+      if (result.grasps.size() < options.max_grasps) result.grasps.push_back(std::move(grasp));
+    }
+    next += batch;
+    options.deadline.check();
+  }
   for (size_t k = 0; k < result.grasps.size(); ++k) result.grasps[k].id = result.grasps[k].rank = int(k);
   result.stats.returned = result.grasps.size();
   return result;

@@ -9,10 +9,23 @@
 // Cheap rejections run first. Every candidate's pads are closed at its seed pose
 // (no_contact, off_target, width); a survivor whose palm or finger roots hit the
 // object or an obstacle backs off along −z_G (DESIGN §1.4) until the whole gripper is
-// clear, or is rejected (collision, obstacle). The best survivors (2 × max_grasps, at
-// least 12) are refined by sliding along y_G (the pad-width direction: a waist's axis)
-// to maximise the index, staying collision-free; repeats are dropped, the best
-// max_grasps ranked and their epsilon computed. Candidate steps run on the pool.
+// clear, or is rejected (collision, obstacle). Every survivor is refined by sliding
+// along y_G (the pad-width direction: a waist's axis) to maximise the index, staying
+// collision-free. Candidate steps run on the pool.
+//
+// One ranking, whatever max_grasps is: the refined survivors by decreasing index, ties
+// by candidate order; a pose within same_grasp_pose() of a better one is dropped as a
+// repeat. Down that ranking epsilon is computed until max_grasps grasps are kept; one
+// with epsilon 0 (not force closure) is counted in rejected[not_force_closure] and
+// skipped unless allow_non_force_closure. So the answer for N grasps is the first N of
+// the answer for any larger N, and the same on any number of workers; the
+// not_force_closure count covers only the grasps ranked above the last one returned.
+//
+// A grasp's source says what its pads hold at the returned pose: a constriction whose
+// refined pads press only one of its two clusters (under 2 % of the pressed
+// indentation on the other, sampled on the mesh under each pad) is relabelled to that
+// cluster, with that cluster's type (ellipsoid, elliptic_cylinder or
+// one_sheet_hyperboloid) and no ccp; its figures are those computed at the pose.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -57,6 +70,7 @@ struct PlanOptions {
   GripperParams gripper;
   size_t max_grasps = 10;
   ContactModelKind contact_model = ContactModelKind::quadric;
+  bool allow_non_force_closure = false;  // also return grasps with epsilon 0
   Deadline deadline;
   Scene scene;  // object pose and obstacles; the default: no obstacle, W = O
 };
@@ -73,9 +87,9 @@ struct Grasp {
 
 struct PlanStats {
   size_t candidates = 0, returned = 0;
-  std::map<RejectReason, size_t> rejected;  // width, no_contact, off_target, collision, obstacle
+  std::map<RejectReason, size_t> rejected;  // width, ..., not_force_closure (see above)
   size_t duplicates = 0;
-  size_t refined = 0;
+  size_t refined = 0;  // every survivor of the seed checks
 };
 
 struct PlanResult {
