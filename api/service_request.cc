@@ -195,7 +195,7 @@ PlanRequest parse_plan_request(const Json& body) {
   require_object(body);
   refuse_unknown(body,
                  {"mesh", "mesh_id", "unit", "levels", "gripper", "obstacles", "object_pose",
-                  "max_grasps", "contact_model"},
+                  "max_grasps", "contact_model", "allow_non_force_closure"},
                  "a plan request");
   PlanRequest r;
   r.mesh = mesh_ref_from_json(body);
@@ -203,6 +203,9 @@ PlanRequest parse_plan_request(const Json& body) {
   r.gripper = parse_gripper(field(body, "gripper"));
   r.max_grasps = max_grasps_from_json(field(body, "max_grasps"));
   r.contact_model = contact_model_from_json(field(body, "contact_model"));
+  const Json& allow = field(body, "allow_non_force_closure");
+  if (!allow.is_null() && !allow.is_boolean()) bad("allow_non_force_closure: must be true or false");
+  r.allow_non_force_closure = allow.is_boolean() && allow.get<bool>();
   r.obstacles = field(body, "obstacles");
   r.object_pose = field(body, "object_pose");
   return r;
@@ -242,7 +245,7 @@ SegmentRequest segment_request_from_query(std::string bytes, std::optional<MeshF
 
 PlanRequest plan_request_from_query(std::string bytes, std::optional<MeshFormat> format,
                                     const QueryParams& params) {
-  const Query q(params, {"unit", "format", "levels", "max_grasps", "contact_model"});
+  const Query q(params, {"unit", "format", "levels", "max_grasps", "contact_model", "allow_non_force_closure"});
   PlanRequest r;
   r.mesh = mesh_ref_from_query(std::move(bytes), format, q);
   r.levels = levels_from_query(q);
@@ -254,6 +257,8 @@ PlanRequest plan_request_from_query(std::string bytes, std::optional<MeshFormat>
     r.max_grasps = size_t(n);
   }
   if (const auto v = q.get("contact_model")) r.contact_model = contact_model_from(*v);
+  if (const auto v = q.get("allow_non_force_closure"))
+    r.allow_non_force_closure = bool_from("allow_non_force_closure", *v);
   return r;
 }
 

@@ -4,12 +4,14 @@
 // JSON body (parse_request_json()): exactly one of `mesh` (see mesh_request.h) or
 // `mesh_id`, plus
 //   segment: unit, levels, face_ids
-//   plan:    unit, levels, gripper, obstacles, object_pose, max_grasps, contact_model
+//   plan:    unit, levels, gripper, obstacles, object_pose, max_grasps, contact_model,
+//            allow_non_force_closure
 //   score:   unit, levels, gripper, obstacles, object_pose, contact_model, grasp {pose,
 //            source?} (a grasp of a plan answer is accepted as it is)
 // Raw mesh body: the file itself; its format from the content type or `format`, and
 // the options above that are plain values as query parameters (unit, format, levels
-// "0.001,0.002", max_grasps, contact_model, face_ids). Score needs a JSON body.
+// "0.001,0.002", max_grasps, contact_model, allow_non_force_closure, face_ids; a
+// boolean as true/false or 1/0). Score needs a JSON body.
 // Unknown fields and parameters are refused, not ignored: a misspelt "max_grasp" must
 // not silently fall back to the default. Errors throw InputError naming the field.
 #pragma once
@@ -46,6 +48,7 @@ struct PlanRequest {
   GripperParams gripper;
   size_t max_grasps = 10;
   ContactModelKind contact_model = ContactModelKind::quadric;
+  bool allow_non_force_closure = false;  // also grasps with epsilon 0
   Json obstacles;    // null or the list, for parse_scene()
   Json object_pose;  // null or {position, orientation}
 };

@@ -1,5 +1,6 @@
 // quadgrasp plan MESH [--unit U] [--gripper G.json] [--obstacles O.json] [--object-pose P.json]
-//                     [--max-grasps N] [--contact-model quadric|mesh] [--workers N]
+//                     [--max-grasps N] [--contact-model quadric|mesh] [--allow-non-force-closure]
+//                     [--workers N]
 // quadgrasp score MESH --grasp GRASP.json [--gripper G.json] [--contact-model ...]
 #include "server/cli_plan.h"
 
@@ -86,6 +87,8 @@ void add_plan_command(CLI::App& root, PlanArgs& args) {
   app->add_option("--max-grasps", args.max_grasps, "How many grasps to return")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  app->add_flag("--allow-non-force-closure", args.allow_non_force_closure,
+                "Also return grasps that are not force closure (epsilon 0)");
   app->add_option("--workers", args.workers, "Compute threads")->check(CLI::Range(1, 256))->capture_default_str();
 }
 
@@ -96,6 +99,7 @@ int run_plan(const PlanArgs& args) {
                                               : api::parse_gripper(api::read_json_file(args.gripper_path, "--gripper"));
   options.max_grasps = args.max_grasps;
   options.contact_model = model_of(args.contact_model);
+  options.allow_non_force_closure = args.allow_non_force_closure;
   options.scene = scene_from(args.obstacles_path, args.object_pose_path);
   Prepared p = prepare(args.mesh, args.levels);
   const auto plan_start = std::chrono::steady_clock::now();

@@ -12,6 +12,7 @@ struct PlanArgs {
   std::string obstacles_path;
   size_t max_grasps = 10;
   std::string contact_model = "quadric";
+  bool allow_non_force_closure = false;
   int workers = 2;
 };
 void add_plan_command(CLI::App& root, PlanArgs& args);

@@ -197,6 +197,7 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
   options.gripper = request.gripper;
   options.max_grasps = request.max_grasps;
   options.contact_model = request.contact_model;
+  options.allow_non_force_closure = request.allow_non_force_closure;
   options.deadline = clock.deadline;
   options.scene = scene(request.obstacles, request.object_pose, clock.deadline);
   const Resolved r = resolve(request.mesh, request.levels, clock, trace);

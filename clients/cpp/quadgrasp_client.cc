@@ -244,6 +244,7 @@ Json Client::plan(const MeshInput& mesh, const PlanOptions& o) {
   if (!o.levels.empty()) options["levels"] = o.levels;
   if (o.max_grasps) options["max_grasps"] = *o.max_grasps;
   if (o.contact_model) options["contact_model"] = *o.contact_model;
+  if (o.allow_non_force_closure) options["allow_non_force_closure"] = true;
   if (!o.gripper.is_null()) json_only["gripper"] = o.gripper;
   if (!o.obstacles.is_null()) json_only["obstacles"] = o.obstacles;
   if (!o.object_pose.is_null()) json_only["object_pose"] = o.object_pose;

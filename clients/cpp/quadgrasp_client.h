@@ -70,6 +70,7 @@ struct PlanOptions {
   Json object_pose;  // null or {position, orientation} (X_WO)
   std::optional<int> max_grasps;
   std::optional<std::string> contact_model;  // quadric or mesh
+  bool allow_non_force_closure = false;      // also grasps with epsilon 0
   Upload upload = Upload::automatic;
 };
 struct ScoreOptions {

@@ -27,7 +27,7 @@ status 0.
 As a command line (prints the JSON answer; exit 0, 2 on a 4xx answer, 1 otherwise)::
 
     python3 -S quadgrasp_client.py --url URL plan MESH [--unit U] [--gripper G.json]
-        [--max-grasps N] [--contact-model quadric|mesh]
+        [--max-grasps N] [--contact-model quadric|mesh] [--allow-non-force-closure]
     python3 -S quadgrasp_client.py --url URL segment MESH [--unit U] [--levels 0.001,0.002]
     python3 -S quadgrasp_client.py --url URL score MESH --grasp GRASP.json
     python3 -S quadgrasp_client.py --url URL mesh ID | delete ID | health | ready | version
@@ -154,9 +154,12 @@ class Client:
     def plan(self, mesh: Mesh, unit: Optional[str] = None, levels: Optional[Sequence[float]] = None,
              gripper: Optional[Dict[str, Json]] = None, obstacles: Optional[List[Json]] = None,
              object_pose: Optional[Dict[str, Json]] = None, max_grasps: Optional[int] = None,
-             contact_model: Optional[str] = None, upload: str = "auto") -> Json:
-        """POST /v1/plan: ranked grasps (best first)."""
+             contact_model: Optional[str] = None, allow_non_force_closure: bool = False,
+             upload: str = "auto") -> Json:
+        """POST /v1/plan: ranked grasps (best first); only force-closure ones unless allowed."""
         options = {"levels": _levels(levels), "max_grasps": max_grasps, "contact_model": contact_model}
+        if allow_non_force_closure:
+            options["allow_non_force_closure"] = True
         json_only = {"gripper": gripper, "obstacles": obstacles, "object_pose": object_pose}
         return self._mesh_request("/v1/plan", mesh, unit, options, json_only, upload)
 
@@ -393,6 +396,8 @@ def _parser() -> argparse.ArgumentParser:
         c.add_argument("--contact-model", choices=("quadric", "mesh"))
         if name == "plan":
             c.add_argument("--max-grasps", type=int, metavar="N")
+            c.add_argument("--allow-non-force-closure", action="store_true",
+                           help="also return grasps that are not force closure (epsilon 0)")
         else:
             c.add_argument("--grasp", metavar="GRASP.json", required=True,
                            help="{\"pose\": ...}, a grasp of a plan answer, or a plan answer (its best grasp)")
@@ -430,7 +435,8 @@ def _run(args: argparse.Namespace) -> Json:
                       obstacles=_read_json(args.obstacles, "--obstacles") if args.obstacles else None,
                       object_pose=_read_json(args.object_pose, "--object-pose") if args.object_pose else None)
         if cmd == "plan":
-            return client.plan(mesh, max_grasps=args.max_grasps, upload=args.upload, **common)
+            return client.plan(mesh, max_grasps=args.max_grasps, upload=args.upload,
+                               allow_non_force_closure=args.allow_non_force_closure, **common)
         if args.upload == "raw":
             raise _UsageError("score takes its mesh in a JSON body only (--upload json or auto)")
         return client.score(mesh, grasp=_grasp_argument(args.grasp), **common)
