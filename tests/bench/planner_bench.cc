@@ -5,9 +5,13 @@
 //   build/bin/planner_bench
 #include <benchmark/benchmark.h>
 
+#include <ctime>
+
 #include "core/collision_filter.h"
 #include "core/mesh_generators.h"
+#include "core/mesh_import.h"
 #include "core/planner.h"
+#include "tests/support/test_meshes.h"
 
 namespace quadgrasp {
 namespace {
@@ -69,13 +73,16 @@ void BM_PlanSegmentedBottle(benchmark::State& state) {
   ThreadPool pool(int(state.range(0)));
   PlanOptions options;
   if (state.range(1)) options.scene = table();
-  size_t candidates = 0;
+  size_t candidates = 0, refined = 0;
+  const std::clock_t cpu_start = std::clock();  // all threads: the plan's cost whatever the load
   for (auto _ : state) {
     const PlanResult r = run_in_pool(pool, [&] { return plan_uncached(b.context, options, &pool); });
-    candidates = r.stats.candidates;
+    candidates = r.stats.candidates, refined = r.stats.refined;
     benchmark::DoNotOptimize(r.grasps.data());
   }
   state.counters["candidates"] = double(candidates);
+  state.counters["refined"] = double(refined);
+  state.counters["cpu_ms"] = 1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
   state.SetLabel(std::to_string(state.range(0)) + " workers" + (state.range(1) ? ", table" : ""));
 }
 BENCHMARK(BM_PlanSegmentedBottle)
@@ -85,6 +92,51 @@ BENCHMARK(BM_PlanSegmentedBottle)
     ->Args({2, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// A real scan (../shared/meshes/real, skipped without it): a 16k-face YCB bottle
+// with many more surviving candidates than the generated bottle.
+struct Scan {
+  Mesh mesh;
+  Segmentation segmentation;
+  PlanningContext context;
+};
+const Scan* scan() {
+  static const std::unique_ptr<Scan> s = []() -> std::unique_ptr<Scan> {
+    const auto shared = testing::shared_dir();
+    if (!shared) return nullptr;
+    const std::string path = *shared + "/meshes/real/ycb_windex_spray_bottle.ply";
+    ImportOptions options;
+    options.format = MeshFormat::ply;
+    auto out = std::make_unique<Scan>();
+    out->mesh = import_mesh(testing::read_file(path), options).mesh;
+    out->segmentation = segment(out->mesh, SegmentationOptions{});
+    out->context = make_planning_context(out->mesh, out->segmentation);
+    return out;
+  }();
+  return s.get();
+}
+
+void BM_PlanSegmentedScan(benchmark::State& state) {
+  const Scan* s = scan();
+  if (!s) {
+    state.SkipWithError("../shared is absent");
+    return;
+  }
+  ThreadPool pool(int(state.range(0)));
+  PlanOptions options;
+  size_t candidates = 0, refined = 0;
+  const std::clock_t cpu_start = std::clock();  // all threads: the plan's cost whatever the load
+  for (auto _ : state) {
+    const PlanResult r = run_in_pool(pool, [&] { return plan_uncached(s->context, options, &pool); });
+    candidates = r.stats.candidates, refined = r.stats.refined;
+    benchmark::DoNotOptimize(r.grasps.data());
+  }
+  state.counters["candidates"] = double(candidates);
+  state.counters["refined"] = double(refined);
+  state.counters["cpu_ms"] = 1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
+  state.SetLabel("ycb_windex_spray_bottle, " + std::to_string(state.range(0)) + " workers");
+}
+BENCHMARK(BM_PlanSegmentedScan)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PlanningContext(benchmark::State& state) {
   const auto& b = bottle();
