@@ -211,13 +211,16 @@ PressureStats integrate_pressure(const PressureGrid& grid, double min_region_fra
   // r·mean(s) by (h_y²(2 r_y s_y + s r_yy) + h_z²(2 r_z s_z + s r_zz))/24, with
   // r_y = Δy/r, r_yy = Δz²/r³ (and y ↔ z). Skipped within a cell of the centre of
   // pressure, where r has its cone point.
+  // 1/r is bounded by 1/near: the correction is off within `near` anyway, and a select by
+  // multiplication needs finite operands (0 · inf is NaN). A carrier exactly at the centre
+  // of pressure is common, not rare: a speck of one pressed cell, a sliver one cell wide.
   double sum_r = 0;
-  const double near2 = dy_m * dy_m + dz_m * dz_m;
+  const double near2 = dy_m * dy_m + dz_m * dz_m, near = std::sqrt(near2);
   for (int k = 0; k < count; ++k) {
     const double w = cs.w[k], dy = cs.y[k] - stats.cop_y_m, dz = cs.z[k] - stats.cop_z_m;
     const double r2 = dy * dy + dz * dz, r = std::sqrt(r2);
     const double on = cs.interior[k] > 0 && r2 > near2 ? 1.0 : 0.0;  // a select, not a branch
-    const double inv_r = 1 / std::max(r, 1e-300), inv_r3 = inv_r * inv_r * inv_r;
+    const double inv_r = 1 / std::max(r, near), inv_r3 = inv_r * inv_r * inv_r;
     sum_r += w * r + on *
                          (2 * inv_r * (dy * cs.gy[k] * dy_m + dz * cs.gz[k] * dz_m) +
                           w * inv_r3 * (dy_m * dy_m * dz * dz + dz_m * dz_m * dy * dy)) *

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "core/pad_pressure.h"
@@ -88,6 +89,41 @@ TEST(PadPressure, TwoPatchesAreTwoRegionsAndSpecksAreNot) {
   EXPECT_EQ(
       integrate_pressure(sample_indentation(g, -0.011, 0.011, -0.019, 0.019, 110, 190), 0).regions,
       3);
+}
+
+// A speck: one pressed cell among cells that press nothing (the tip of a needle
+// narrower than a cell, next to a surface 6 mm further away, or next to rays that miss).
+// Its one carrier sits at the centre of pressure, r = 0 there: e_n must still be a
+// number, between 0 and the cell's size.
+TEST(PadPressure, OnePressedCellHasAFiniteEccentricity) {
+  for (const double around : {-0.006, -std::numeric_limits<double>::infinity()}) {
+    const double cell = 0.0006;
+    const auto g = [&](double y, double z) {
+      return std::abs(y) < cell / 2 && std::abs(z) < cell / 2 ? 0.0017 : around;
+    };
+    const PressureStats stats = integrate_pressure(
+        sample_indentation(g, -4.5 * cell, 4.5 * cell, -4.5 * cell, 4.5 * cell, 9, 9));
+    EXPECT_GT(stats.force, 0) << around;
+    EXPECT_TRUE(std::isfinite(stats.e_n)) << around;
+    EXPECT_GE(stats.e_n, 0) << around;
+    EXPECT_LT(stats.e_n, cell) << around;
+    EXPECT_GT(stats.area, 0) << around;
+    EXPECT_LE(stats.area, cell * cell * 1.0001) << around;
+    EXPECT_EQ(stats.regions, 1) << around;
+  }
+}
+
+// A sliver one cell wide (a thin fin along z): its carriers lie on a line through the
+// centre of pressure, one of them on it. Uniform along its length L (37 cells), e_n is L/4.
+TEST(PadPressure, SliverOneCellWideHasTheEccentricityOfItsLength) {
+  const double cell = 0.0005, L = 37 * cell;
+  const auto g = [&](double y, double z) {
+    return std::abs(y) < cell / 2 && std::abs(z) < L / 2 ? 0.002 : -0.004;
+  };
+  const PressureStats stats = integrate_pressure(
+      sample_indentation(g, -5.5 * cell, 5.5 * cell, -38.5 * cell, 38.5 * cell, 11, 77));
+  ASSERT_TRUE(std::isfinite(stats.e_n));
+  EXPECT_NEAR(stats.e_n, L / 4, 0.05 * L / 4);
 }
 
 TEST(PadPressure, NothingPressedIsZero) {
