@@ -57,7 +57,11 @@ StressModel classify_stress_model(const PressureGrid& grid, const PressureStats&
     for (int j = i; j < 6; ++j) A(i, j) = A(j, i) = M[i][j];
     b[i] = rhs[i];
   }
-  const Eigen::Matrix<double, 6, 1> c = A.ldlt().solve(b);
+  // Samples on one line (a sliver one cell wide) leave the fit underdetermined: no shape.
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(A);
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return StressModel::general;
+  const Eigen::Matrix<double, 6, 1> c = ldlt.solve(b);
+  if (!c.allFinite()) return StressModel::general;
   // Least squares: Σe² = Σh² − cᵀb.
   const double tolerance = kShapeTolerance * depth_m;
   if (std::sqrt(std::max(0.0, hh - c.dot(b)) / n) > tolerance) return StressModel::general;
@@ -98,10 +102,13 @@ StressModel classify_stress_model(const PressureGrid& grid, const PressureStats&
 // [−w/2, w/2] × [−l/2, l/2]: along each axis in turn, a parabola through three samples
 // a step apart (shifted inwards at the pad's edge, so a minimum on an edge or a corner
 // is found too), three rounds with the steps shrinking 4×: at most 24 rays. Never
-// returns more than t.
+// returns more than t; y_m, z_m say where it is.
+struct FirstTouch {
+  double t_m, y_m, z_m;
+};
 template <class Cast>
-double refine_first_touch(const Cast& cast, double w, double l, double y, double z, double t,
-                          double hy, double hz) {
+FirstTouch refine_first_touch(const Cast& cast, double w, double l, double y, double z, double t,
+                              double hy, double hz) {
   double step[2] = {std::min(hy, w / 2), std::min(hz, l / 2)};
   const double lim[2] = {w / 2, l / 2};
   double at[2] = {y, z};
@@ -136,7 +143,7 @@ double refine_first_touch(const Cast& cast, double w, double l, double y, double
     step[0] /= 4;
     step[1] /= 4;
   }
-  return t;
+  return {t, at[0], at[1]};
 }
 
 // The pressing proper. cast(y, z, t_max) is the entry distance of the pad ray from
@@ -177,51 +184,88 @@ PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, doub
   const double y_lo = -w / 2 + std::max(0, i0 - 1) * hy, y_hi = -w / 2 + std::min(cy, i1 + 1) * hy;
   const double z_lo = -l / 2 + std::max(0, j0 - 1) * hz, z_hi = -l / 2 + std::min(cz, j1 + 1) * hz;
 
-  // Fine cells: square-ish, about N of them over the box (at least 4 across it), on a
+  // Fine cells: square-ish, about N of them over a box (at least 4 across it), on a
   // lattice that starts at the pad's edges so that the pad's edges are cell edges (s
   // jumps there; the midpoint rule does not mind a jump on a cell edge). One more cell
   // on each side of the box that is not a pad edge, so that the region's edge never
   // falls in the grid's outermost cells (it needs a neighbour beyond to be seen).
-  const double Ly = y_hi - y_lo, Lz = z_hi - z_lo;
-  const double side = std::min({std::sqrt(Ly * Lz / sampling.fine_cells), Ly / 4, Lz / 4});
-  const int My = std::max(1, static_cast<int>(std::lround(w / side)));
-  const int Mz = std::max(1, static_cast<int>(std::lround(l / side)));
-  const double dy = w / My, dz = l / Mz;
-  const int iy0 = std::max(0, static_cast<int>(std::floor((y_lo + w / 2) / dy)) - 1);
-  const int iy1 = std::min(My, static_cast<int>(std::ceil((y_hi + w / 2) / dy)) + 1);
-  const int iz0 = std::max(0, static_cast<int>(std::floor((z_lo + l / 2) / dz)) - 1);
-  const int iz1 = std::min(Mz, static_cast<int>(std::ceil((z_hi + l / 2) / dz)) + 1);
-  const int ny = iy1 - iy0, nz = iz1 - iz0;
-  thread_local PressureGrid tls_grid;
-  PressureGrid& grid = tls_grid;
-  grid.y0_m = -w / 2 + iy0 * dy, grid.z0_m = -l / 2 + iz0 * dz;
-  grid.ny = ny, grid.nz = nz;
-  grid.dy_m = dy, grid.dz_m = dz;
-  grid.g.resize(static_cast<size_t>(ny) * nz);
   // Rays may stop a further δ past the cut: the cells just outside the region keep a
   // finite (negative) indentation, which places the region's edge inside the edge cells.
+  // The grid holds t (+inf: no contact) until converted to g below.
+  thread_local PressureGrid tls_grid;
+  PressureGrid& grid = tls_grid;
   const double t_far = t_cut + depth;
-  double t_fine = kInf;
-  int k_fine = -1;
-  for (int iz = 0; iz < nz; ++iz)
-    cast.row(grid.y_at(0), grid.dy_m, ny, grid.z_at(iz), t_far, &grid.g[iz * ny]);
-  for (int k = 0; k < ny * nz; ++k) {
-    double& t = grid.g[k];
-    if (!(t < t_far)) t = kInf;
-    if (t < t_fine) t_fine = t, k_fine = k;
-  }
-  // Refine from the better seed, with that grid's spacing as the first step.
-  double t_min;
-  if (k_fine >= 0 && t_fine < t_coarse) {
-    t_min = refine_first_touch(cast, w, l, grid.y_at(k_fine % ny), grid.z_at(k_fine / ny), t_fine,
-                               grid.dy_m, grid.dz_m);
-  } else {
-    t_min = refine_first_touch(cast, w, l, -w / 2 + (k_coarse % (cy + 1)) * hy,
-                               -l / 2 + (k_coarse / (cy + 1)) * hz, t_coarse, hy, hz);
-  }
-  for (double& v : grid.g) v = depth - (v - t_min);  // +inf → −inf: no contact
+  const auto sample_grid = [&](double y_lo, double y_hi, double z_lo, double z_hi) {
+    const double Ly = y_hi - y_lo, Lz = z_hi - z_lo;
+    const double side = std::min({std::sqrt(Ly * Lz / sampling.fine_cells), Ly / 4, Lz / 4});
+    const int My = std::max(1, static_cast<int>(std::lround(w / side)));
+    const int Mz = std::max(1, static_cast<int>(std::lround(l / side)));
+    const double dy = w / My, dz = l / Mz;
+    const int iy0 = std::max(0, static_cast<int>(std::floor((y_lo + w / 2) / dy)) - 1);
+    const int iy1 = std::min(My, static_cast<int>(std::ceil((y_hi + w / 2) / dy)) + 1);
+    const int iz0 = std::max(0, static_cast<int>(std::floor((z_lo + l / 2) / dz)) - 1);
+    const int iz1 = std::min(Mz, static_cast<int>(std::ceil((z_hi + l / 2) / dz)) + 1);
+    const int ny = iy1 - iy0, nz = iz1 - iz0;
+    grid.y0_m = -w / 2 + iy0 * dy, grid.z0_m = -l / 2 + iz0 * dz;
+    grid.ny = ny, grid.nz = nz;
+    grid.dy_m = dy, grid.dz_m = dz;
+    grid.g.resize(static_cast<size_t>(ny) * nz);
+    for (int iz = 0; iz < nz; ++iz)
+      cast.row(grid.y_at(0), grid.dy_m, ny, grid.z_at(iz), t_far, &grid.g[iz * ny]);
+    for (double& t : grid.g)
+      if (!(t < t_far)) t = kInf;
+  };
+  const auto grid_minimum = [&] {
+    int k_min = -1;
+    for (int k = 0; k < static_cast<int>(grid.g.size()); ++k)
+      if (k_min < 0 ? grid.g[k] < kInf : grid.g[k] < grid.g[k_min]) k_min = k;
+    return k_min;
+  };
+  const auto to_indentation = [&](double t_min) {
+    for (double& v : grid.g) v = depth - (v - t_min);  // +inf → −inf: no contact
+  };
 
-  const PressureStats stats = integrate_pressure(grid);
+  sample_grid(y_lo, y_hi, z_lo, z_hi);
+  // Refine from the better seed, with that grid's spacing as the first step.
+  const int k_fine = grid_minimum();
+  const FirstTouch touch =
+      k_fine >= 0 && grid.g[k_fine] < t_coarse
+          ? refine_first_touch(cast, w, l, grid.y_at(k_fine % grid.ny), grid.z_at(k_fine / grid.ny),
+                               grid.g[k_fine], grid.dy_m, grid.dz_m)
+          : refine_first_touch(cast, w, l, -w / 2 + (k_coarse % (cy + 1)) * hy,
+                               -l / 2 + (k_coarse / (cy + 1)) * hz, t_coarse, hy, hz);
+  double t_min = touch.t_m;
+  to_indentation(t_min);
+  PressureStats stats = integrate_pressure(grid);
+
+  // A speck or a short sliver (a needle's tip, a thin rib, a sharp edge met end-on) is
+  // smaller than the box the coarse lattice gave: its few cells resolve neither e_n nor
+  // the area (one cell has e_n = 0), and one narrower than a cell is not seen at all
+  // although the pad is δ into it at the first touch. Sample again over the cells that
+  // are pressed and the first touch, grown by a cell, until enough cells carry it (or
+  // the passes run out: then it is integrated as it is, a finite speck).
+  // An eighth of the cells asked for: a region that fills less of its box than that is a
+  // speck to the grid (the shape fit wants 12 samples, the area's edge a few rows).
+  constexpr int kMaxResamplings = 3;
+  const int min_pressed_cells = std::max(16, sampling.fine_cells / 8);
+  for (int pass = 0; pass < kMaxResamplings && stats.pressed_cells < min_pressed_cells; ++pass) {
+    double lo_y = touch.y_m, hi_y = touch.y_m, lo_z = touch.z_m, hi_z = touch.z_m;
+    for (int iz = 0; iz < grid.nz; ++iz)
+      for (int iy = 0; iy < grid.ny; ++iy)
+        if (grid.g[static_cast<size_t>(iz) * grid.ny + iy] > 0) {
+          lo_y = std::min(lo_y, grid.y_at(iy)), hi_y = std::max(hi_y, grid.y_at(iy));
+          lo_z = std::min(lo_z, grid.z_at(iz)), hi_z = std::max(hi_z, grid.z_at(iz));
+        }
+    const double grow_y = 1.5 * grid.dy_m, grow_z = 1.5 * grid.dz_m;
+    sample_grid(std::max(-w / 2, lo_y - grow_y), std::min(w / 2, hi_y + grow_y),
+                std::max(-l / 2, lo_z - grow_z), std::min(l / 2, hi_z + grow_z));
+    // The finer grid may see the surface closer than the first touch did.
+    const int k = grid_minimum();
+    if (k >= 0) t_min = std::min(t_min, grid.g[k]);
+    to_indentation(t_min);
+    stats = integrate_pressure(grid);
+  }
+
   out.touched = true;
   out.first_touch_m = t_min;
   out.force_integral_m3 = stats.force;

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "core/contact_model.h"
@@ -293,6 +294,54 @@ TEST(ContactModel, AnyRayCasterWorksToo) {
   const PadContact b = press_pad(s, pad_on_minus_x(), kW, kL, 0.001);
   EXPECT_NEAR(a.e_n, b.e_n, 1e-12);
   EXPECT_NEAR(a.first_touch_m, b.first_touch_m, 1e-12);
+}
+
+// A spike standing 6 mm proud of a flat face, the pad closing on its tip, narrower than
+// a fine cell of the box the coarse lattice gives (0.4 mm cells over 6 mm). Before, the
+// tip was one pressed cell whose e_n came out NaN (Wuson.stl at unit cm, issue 9), or
+// no cell at all. A sharp paraboloid tip h = r²/2R (R = 20 µm) is pressed on a disc of
+// radius a = sqrt(2Rδ) = 0.28 mm: e_n = 8a/15, area πa², force πa²δ/2 (DESIGN §1.5's
+// closed form with b = a). A flat-topped needle of radius a carries δ uniformly:
+// e_n = 2a/3, area πa², force πa²δ; its rim is a 6 mm step in h, which the edge cells'
+// smooth model blurs: 10 % on the area there.
+TEST(ContactModel, SpikeTipNarrowerThanACellIsResolved) {
+  const double depth = 0.002, x_tip = -0.05, x_face = x_tip + 0.006;
+  struct Spike {
+    const char* name;
+    double a, e_n, force, area_tolerance;
+    std::function<double(double r)> h;
+  };
+  const double R = 20e-6, a_tip = std::sqrt(2 * R * depth);
+  std::vector<Spike> spikes = {
+      {"paraboloid tip", a_tip, 8 * a_tip / 15, kPi * a_tip * a_tip * depth / 2, 0.02,
+       [&](double r) { return std::min(r * r / (2 * R), x_face - x_tip); }}};
+  for (const double a : {0.0001, 0.00015, 0.0003})
+    spikes.push_back({"flat needle", a, 2 * a / 3, kPi * a * a * depth, 0.10,
+                      [=](double r) { return r < a ? 0 : x_face - x_tip; }});
+  for (const Spike& spike : spikes) {
+    // On a coarse node of the default lattice (8 × 13 nodes on the 22 × 38 mm pad; one
+    // between nodes can be missed, contact_model.h), and off the node by half a radius.
+    const double y_node = -kW / 2 + 3 * kW / 7;
+    for (const Eigen::Vector2d& c :
+         {Eigen::Vector2d(y_node, 0), Eigen::Vector2d(y_node + spike.a / 2, -spike.a / 2)}) {
+      const RayCaster cast = [&](const Eigen::Vector3d& p, const Eigen::Vector3d&, double) {
+        return x_tip + spike.h((Eigen::Vector2d(p.y(), p.z()) - c).norm()) - p.x();
+      };
+      const PadContact pad = press_pad(cast, pad_on_minus_x(), kW, kL, depth);
+      const std::string what = std::string(spike.name) + ", a = " + std::to_string(spike.a) +
+                               ", at " + std::to_string(c.x()) + " " + std::to_string(c.y());
+      ASSERT_TRUE(pad.touched) << what;
+      EXPECT_NEAR(pad.first_touch_m, x_tip + 0.1, 1e-6) << what;
+      ASSERT_TRUE(std::isfinite(pad.e_n)) << what;
+      EXPECT_NEAR(pad.e_n, spike.e_n, 0.05 * spike.e_n) << what;
+      EXPECT_NEAR(pad.area, kPi * spike.a * spike.a, spike.area_tolerance * kPi * spike.a * spike.a)
+          << what;
+      EXPECT_NEAR(pad.force_integral_m3, spike.force, spike.area_tolerance * spike.force) << what;
+      EXPECT_NEAR(pad.cop_y_m, c.x(), 0.05 * spike.a) << what;
+      EXPECT_NEAR(pad.cop_z_m, c.y(), 0.05 * spike.a) << what;
+      EXPECT_EQ(pad.regions, 1) << what;
+    }
+  }
 }
 
 // The mesh model is the reference for the quadric one (DESIGN §5: within 5 %).
