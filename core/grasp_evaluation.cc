@@ -141,6 +141,13 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   return surface;
 }
 
+// Every figure a pad reports is a number (press_pad keeps them finite on any surface it
+// can sample; this is the guard for whatever it cannot).
+bool figures_finite(const PadContact& pad) {
+  return std::isfinite(pad.force_integral_m3) && std::isfinite(pad.e_n) && pad.e_n >= 0 &&
+         std::isfinite(pad.area) && pad.area >= 0 && pad.p_O.allFinite() && pad.n_O.allFinite();
+}
+
 }  // namespace
 
 GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s, const GripperParams& g,
@@ -176,6 +183,10 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
       out.reject = RejectReason::no_contact;
       return out;
     }
+    if (!figures_finite(pad)) {
+      out.reject = RejectReason::degenerate_contact;
+      return out;
+    }
     t[i] = pad.first_touch_m;
     // A pad that starts inside the object: the object is wider than the stroke there.
     if (t[i] <= 0 || inside_mesh(s.mesh_surface->bvh, X_OP.translation(), -X_OP.linear().col(0))) {
@@ -190,6 +201,9 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
   }
   out.X_OG.translation() = X_OG * Eigen::Vector3d((t[1] - t[0]) / 2, 0, 0);
   out.stability_index = stability_index(g.friction, out.pads[0].e_n, out.pads[1].e_n);
+  if (!std::isfinite(out.stability_index) || !std::isfinite(out.width_m) ||
+      !out.X_OG.matrix().allFinite())
+    out.reject = RejectReason::degenerate_contact;
   return out;
 }
 

@@ -14,6 +14,8 @@
 //   no_contact  a pad touches nothing
 //   off_target  another surface is touched at least closing_depth before the target
 //               (or the target not at all)
+//   degenerate_contact  a pad's figures (force, e_n, area, centre of pressure) or the
+//               index are not finite numbers: nothing that cannot be computed is ranked
 //   width       a pad starts inside the object (it is wider than the stroke there) or
 //               the pads would close below min_opening
 // Thread-safe; allocation-light (the hot path of planning).
