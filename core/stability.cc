@@ -46,6 +46,7 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
       const Eigen::Vector3d f = n + friction * (d.x() * t1 + d.y() * t2);
       const Eigen::Vector3d tau = r.cross(f) + friction * c.e_n_m * d.z() * n;
       const Eigen::Vector3d tau_scaled = tau / torque_scale_m;
+      if (!f.allFinite() || !tau_scaled.allFinite()) return 0;  // no hull of non-numbers
       points.insert(points.end(), {f.x(), f.y(), f.z(), tau_scaled.x(), tau_scaled.y(), tau_scaled.z()});
     }
   }
@@ -83,20 +84,36 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
 
 MassProperties mass_properties(const Mesh& mesh) {
   MassProperties out;
+  if (mesh.vertices.empty()) return out;
+  // Sum the signed tetrahedra about a point of the mesh (its bounding box's centre), not
+  // about the origin: a 20 cm object 1 km from the origin has tetrahedra of ~1e9 m³
+  // that cancel to its ~1e-3 m³, losing all but a few digits (its centroid moved by
+  // centimetres, and epsilon with it). About the box's centre each term is of the
+  // object's own size, so the centroid is as exact wherever the object sits.
+  Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
+  for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Eigen::Vector3d p_OR = (lo + hi) / 2;  // the reference point R
   double volume = 0, area = 0;
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero(), area_moment = Eigen::Vector3d::Zero();
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero(),
+                  area_moment = Eigen::Vector3d::Zero();  // about R
   for (const Face& f : mesh.faces) {
-    const Eigen::Vector3d &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
-    const double v = a.dot(b.cross(c)) / 6.0;  // signed tetrahedron with the origin
+    const Eigen::Vector3d a = mesh.vertices[f[0]] - p_OR, b = mesh.vertices[f[1]] - p_OR,
+                          c = mesh.vertices[f[2]] - p_OR;
+    const double v = a.dot(b.cross(c)) / 6.0;  // signed tetrahedron with R
     volume += v;
     moment += v * (a + b + c) / 4.0;
     const double t = 0.5 * (b - a).cross(c - a).norm();
     area += t;
     area_moment += t * (a + b + c) / 3.0;
   }
-  if (std::abs(volume) > 1e-12 * std::pow(std::max(area, 1e-30), 1.5)) out.centre_of_mass = moment / volume;
-  else if (area > 0) out.centre_of_mass = area_moment / area;
-  for (const auto& v : mesh.vertices) out.max_radius_m = std::max(out.max_radius_m, (v - out.centre_of_mass).norm());
+  Eigen::Vector3d p_RC = Eigen::Vector3d::Zero();
+  if (std::abs(volume) > 1e-12 * std::pow(std::max(area, 1e-30), 1.5))
+    p_RC = moment / volume;
+  else if (area > 0)
+    p_RC = area_moment / area;
+  out.centre_of_mass = p_OR + p_RC;
+  for (const auto& v : mesh.vertices)
+    out.max_radius_m = std::max(out.max_radius_m, ((v - p_OR) - p_RC).norm());
   return out;
 }
 

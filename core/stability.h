@@ -38,7 +38,8 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
                              int edges = kLimitSurfaceEdges);
 
 // Volume centroid of a closed mesh (area centroid when it encloses no volume) and the
-// largest distance from it to a vertex.
+// largest distance from it to a vertex. Summed about the mesh's bounding-box centre, so
+// it is as exact 1 km from the origin as at it (and so is the epsilon taken about it).
 struct MassProperties {
   Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
   double max_radius_m = 0;

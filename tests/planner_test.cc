@@ -204,5 +204,33 @@ TEST(Planner, RepeatedPlansAreAnsweredFromTheMemoAndOptionsAreTheKey) {
   EXPECT_EQ(plan(context, options).grasps.size(), 1u);
 }
 
+// The same grasp on the same bottle 1 km from the origin (in each axis): the same index
+// and the same epsilon (before: 0.0202 at the origin, 0.0026 far away, its torques taken
+// about a centre of mass lost to cancellation).
+TEST(Planner, EpsilonAndIndexDoNotDependOnWhereTheMeshSits) {
+  Mesh bottle;
+  for (auto& [n, m] : example_meshes())
+    if (n == "pet_bottle") bottle = m;
+  auto here = plan_on(bottle, ContactModelKind::quadric, 3);
+  ASSERT_FALSE(here->result.grasps.empty());
+  Eigen::Isometry3d X_FO = Eigen::Isometry3d::Identity();  // F: the far frame
+  X_FO.translation() = Eigen::Vector3d(1000, 1000, 1000);
+  const Mesh far = transformed(bottle, X_FO);
+  const Segmentation far_segmentation = segment(far, SegmentationOptions{});
+  const PlanningContext far_context = make_planning_context(far, far_segmentation);
+  for (const Grasp& g : here->result.grasps) {
+    const ScoreResult a =
+        score(here->context, g.X_OG, std::nullopt, GripperParams{}, ContactModelKind::quadric);
+    const ScoreResult b =
+        score(far_context, X_FO * g.X_OG, std::nullopt, GripperParams{}, ContactModelKind::quadric);
+    ASSERT_EQ(a.reject, RejectReason::none);
+    ASSERT_EQ(b.reject, RejectReason::none);
+    EXPECT_GT(a.grasp.epsilon, 0);
+    EXPECT_NEAR(b.grasp.epsilon, a.grasp.epsilon, 0.01 * a.grasp.epsilon) << "grasp " << g.id;
+    EXPECT_NEAR(b.grasp.stability_index, a.grasp.stability_index, 0.01 * a.grasp.stability_index)
+        << "grasp " << g.id;
+  }
+}
+
 }  // namespace
 }  // namespace quadgrasp

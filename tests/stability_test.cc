@@ -51,5 +51,19 @@ TEST(Stability, MassPropertiesOfASphereAndAnOffsetBox) {
   EXPECT_NEAR(box.max_radius_m, 0.5 * std::sqrt(0.06 * 0.06 + 0.04 * 0.04 + 0.1 * 0.1), 1e-9);
 }
 
+// The centroid is found about the mesh's own box, not the origin: 1 km away, signed
+// tetrahedra about the origin are ~1e9 m³ each and cancel to the bottle's ~1e-3 m³.
+TEST(Stability, MassPropertiesDoNotDependOnWhereTheMeshSits) {
+  const Mesh bottle = make_pet_bottle(2.0);
+  const auto here = mass_properties(bottle);
+  for (const double d : {100.0, 1000.0, -1e4}) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(d, d, d);
+    const auto there = mass_properties(transformed(bottle, X));
+    EXPECT_LT((there.centre_of_mass - X.translation() - here.centre_of_mass).norm(), 1e-9) << d;
+    EXPECT_NEAR(there.max_radius_m, here.max_radius_m, 1e-9) << d;
+  }
+}
+
 }  // namespace
 }  // namespace quadgrasp
