@@ -65,10 +65,16 @@ Json plan_answer(const std::string& mesh_id, bool cached, const GripperParams& g
 Json score_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const ScoreResult& result,
                   const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms) {
   const bool held = result.reject == RejectReason::none;
+  Json grasp = grasp_json(result.grasp, X_WO);
+  // A rejected pose holds nothing: its figures are null, not zeros that read as a grasp
+  // (a width of 0, contacts at the origin, an index without an epsilon). The pose stays.
+  if (!held)
+    for (const char* key : {"width", "contacts", "stability_index", "epsilon"})
+      grasp[key] = nullptr;
   return {{"mesh_id", mesh_id},
           {"cached", cached},
           {"gripper", gripper_json(gripper)},
-          {"grasp", grasp_json(result.grasp, X_WO)},
+          {"grasp", grasp},
           {"rejected", held ? Json(nullptr) : Json(std::string(to_string(result.reject)))},
           {"timing_ms", timing_ms}};
 }

@@ -8,7 +8,9 @@
 // refined, rejected {width, no_contact, off_target, collision, obstacle, duplicate},
 // limit_surface_edges}, timing_ms.
 // Score: mesh_id, cached, gripper, grasp (the same fields; source null unless the
-// request gave one), rejected (null, or why the pose holds nothing), timing_ms.
+// request gave one), rejected (null, or why the pose holds nothing), timing_ms. A
+// rejected grasp keeps its pose, approach and closing; width, contacts, stability_index
+// and epsilon are null. A plan's grasps, and a held score's, have no null figure.
 // Metres, m², object frame O unless named _world.
 #pragma once
 

@@ -4,8 +4,11 @@
 #include <sys/wait.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "core/mesh_generators.h"
 #include "tests/support/test_meshes.h"
@@ -62,6 +65,98 @@ TEST(CommandLine, PlanAndScoreFromStandardInputInMillimetres) {
   const auto scored = nlohmann::json::parse(score.out);
   EXPECT_NEAR(scored["grasp"]["stability_index"].get<double>(), answer["grasps"][0]["stability_index"].get<double>(),
               0.01 * answer["grasps"][0]["stability_index"].get<double>());
+}
+
+// Every number anywhere in a JSON answer, with where it is; NaN and ±inf print as null.
+void expect_all_numbers_finite(const nlohmann::json& j, const std::string& path = "") {
+  if (j.is_number()) {
+    EXPECT_TRUE(std::isfinite(j.get<double>())) << path;
+  } else if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) expect_all_numbers_finite(value, path + "." + key);
+  } else if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i)
+      expect_all_numbers_finite(j[i], path + "[" + std::to_string(i) + "]");
+  }
+}
+// A grasp that holds: no field null, every number finite.
+void expect_grasp_complete(const nlohmann::json& g, const std::string& what) {
+  for (const char* key : {"width", "stability_index", "epsilon"}) {
+    ASSERT_TRUE(g.contains(key)) << what << " " << key;
+    EXPECT_TRUE(g[key].is_number()) << what << " " << key << ": " << g[key];
+  }
+  ASSERT_EQ(g["contacts"].size(), 2u) << what;
+  for (const auto& c : g["contacts"])
+    for (const char* key : {"e_n", "area"})
+      EXPECT_TRUE(c[key].is_number()) << what << " " << key << ": " << c[key];
+  expect_all_numbers_finite(g, what);
+}
+
+// Wuson.stl at unit cm (Debian's assimp test models): three of its eight grasps had a pad
+// on a needle-thin feature pressed in one cell, e_n and the index NaN (null in JSON),
+// ranked among the valid ones (issue 9). Plan with both contact models, score each grasp.
+TEST(CommandLine, EveryNumberOfAPlanOnWusonIsFinite) {
+  const std::string wuson = "/usr/share/assimp/models/STL/Wuson.stl";
+  if (!std::ifstream(wuson)) GTEST_SKIP() << wuson << " is absent (assimp-testmodels)";
+  for (const char* model : {"quadric", "mesh"}) {
+    const CliRun plan = run("plan " + wuson + " --unit cm --contact-model " + std::string(model));
+    ASSERT_EQ(plan.status, 0) << plan.err;
+    const auto answer = nlohmann::json::parse(plan.out);
+    ASSERT_FALSE(answer["grasps"].empty()) << model;
+    expect_all_numbers_finite(answer, model);
+    double previous = INFINITY;
+    for (const auto& g : answer["grasps"]) {
+      const std::string what = std::string(model) + " grasp " + g["id"].dump();
+      expect_grasp_complete(g, what);
+      if (!g["stability_index"].is_number()) continue;
+      EXPECT_LE(g["stability_index"].get<double>(), previous) << what << ": ranked by the index";
+      previous = g["stability_index"].get<double>();
+      const std::string grasp = testing::write_temp_file("wuson_grasp.json", g.dump());
+      const CliRun score =
+          run("score " + wuson + " --unit cm --contact-model " + model + " --grasp " + grasp);
+      ASSERT_EQ(score.status, 0) << score.err;
+      const auto scored = nlohmann::json::parse(score.out);
+      EXPECT_TRUE(scored["rejected"].is_null()) << what << ": " << scored["rejected"];
+      expect_grasp_complete(scored["grasp"], what + " (score)");
+    }
+  }
+}
+
+// A rejected score holds nothing: no width, no contacts, no index, no epsilon (null, not
+// placeholders of zeros at the origin); the pose that was asked about stays.
+TEST(CommandLine, RejectedScoreHasNullFiguresAndKeepsItsPose) {
+  const std::string path =
+      testing::write_temp_file("bottle_rejected.stl", to_binary_stl(make_pet_bottle(2.0)));
+  const CliRun plan = run("plan " + path + " --max-grasps 1");
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto top = nlohmann::json::parse(plan.out)["grasps"][0];
+  auto far = top;
+  far["pose"] = {{"position", {1, 1, 1}}};
+  // The palm's side of the grasp is solid: a plane through the TCP facing along approach.
+  const std::string table = testing::write_temp_file(
+      "solid_behind.json",
+      nlohmann::json::array(
+          {{{"type", "plane"}, {"point", top["pose"]["position"]}, {"normal", top["approach"]}}})
+          .dump());
+  const std::vector<std::tuple<std::string, nlohmann::json, std::string, std::string>> cases = {
+      {"no_contact", far, "", "no_contact"},
+      {"obstacle", top, " --obstacles " + table, "obstacle"}};
+  for (const auto& [name, grasp, extra, reason] : cases) {
+    const std::string grasp_path = testing::write_temp_file("rejected_grasp.json", grasp.dump());
+    const CliRun r = run("score " + path + " --grasp " + grasp_path + extra);
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+    const auto answer = nlohmann::json::parse(r.out);
+    EXPECT_EQ(answer["rejected"], reason) << name;
+    const auto& g = answer["grasp"];
+    for (const char* key : {"width", "contacts", "stability_index", "epsilon"}) {
+      ASSERT_TRUE(g.contains(key)) << name << " " << key;
+      EXPECT_TRUE(g[key].is_null()) << name << " " << key << ": " << g[key];
+    }
+    ASSERT_TRUE(g["pose"]["position"].is_array()) << name;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(g["pose"]["position"][i].get<double>(),
+                  grasp["pose"]["position"][i].get<double>(), 1e-6)
+          << name;
+  }
 }
 
 TEST(CommandLine, BadInputExitsTwoWithOneLine) {

@@ -110,7 +110,9 @@ class Client {
 
   Json segment(const MeshInput& mesh, const SegmentOptions& options = {});
   Json plan(const MeshInput& mesh, const PlanOptions& options = {});
-  // grasp: {"pose": {position, orientation}} or a grasp of a plan answer.
+  // grasp: {"pose": {position, orientation}} or a grasp of a plan answer. When the answer's
+  // "rejected" is not null, its grasp's width, contacts, stability_index and epsilon are
+  // null (read them only from a held score, or check is_null()).
   Json score(const MeshInput& mesh, const Json& grasp, const ScoreOptions& options = {});
   Json get_mesh(const std::string& mesh_id);
   Json delete_mesh(const std::string& mesh_id);  // null when the server answers 204

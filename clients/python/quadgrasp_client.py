@@ -164,7 +164,10 @@ class Client:
               levels: Optional[Sequence[float]] = None, gripper: Optional[Dict[str, Json]] = None,
               obstacles: Optional[List[Json]] = None, object_pose: Optional[Dict[str, Json]] = None,
               contact_model: Optional[str] = None) -> Json:
-        """POST /v1/score: one pose ({"pose": {position, orientation}} or a plan's grasp)."""
+        """POST /v1/score: one pose ({"pose": {position, orientation}} or a plan's grasp).
+
+        When answer["rejected"] is not None the pose holds nothing: answer["grasp"] keeps its
+        pose, and its width, contacts, stability_index and epsilon are None."""
         options = {"levels": _levels(levels), "contact_model": contact_model}
         json_only = {"grasp": grasp, "gripper": gripper, "obstacles": obstacles, "object_pose": object_pose}
         return self._mesh_request("/v1/score", mesh, unit, options, json_only, "json")
