@@ -9,7 +9,9 @@
 // limit_surface_edges}, warnings[] (api/warnings.h), timing_ms.
 // Score: mesh_id, cached, gripper, grasp (the same fields; source null unless the
 // request gave one), rejected (null, or why the pose holds nothing), warnings[],
-// timing_ms.
+// timing_ms. A rejected grasp keeps its pose, approach and closing; width, contacts,
+// stability_index and epsilon are null. A plan's grasps, and a held score's, have no
+// null figure.
 // Metres, m², object frame O unless named _world.
 #pragma once
 
