@@ -45,10 +45,6 @@ void add_perpendicular_pairs(std::vector<GraspCandidate>& out, const GraspSource
       for (double sc : {1.0, -1.0}) out.push_back({source, grasp_pose(p, sa * approach, sc * closing)});
 }
 
-// A cluster must be able to carry a pad's contact at all.
-bool big_enough(const Cluster& c, const GripperParams& g) {
-  return c.faces.size() >= 12 && c.area_m2 >= 0.25 * g.pad_width * g.pad_width;
-}
 
 void ellipsoid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
   const Eigen::Vector3d p = extent_centre(c.form);
@@ -104,10 +100,10 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, c
                            int level_index, const GripperParams& g) {
   const double cos_facing = std::cos(10.0 * M_PI / 180.0);
   for (const Cluster& p : level.clusters) {
-    if (p.form.type != QuadricType::plane || !big_enough(p, g)) continue;
+    if (p.form.type != QuadricType::plane || !cluster_can_hold_a_pad(p, g)) continue;
     const Eigen::Vector3d n_p = axis(p.form, 2), u = axis(p.form, 0), v = axis(p.form, 1);
     for (const Cluster& q : level.clusters) {
-      if (q.id <= p.id || q.form.type != QuadricType::plane || !big_enough(q, g)) continue;
+      if (q.id <= p.id || q.form.type != QuadricType::plane || !cluster_can_hold_a_pad(q, g)) continue;
       const Eigen::Vector3d n_q = axis(q.form, 2);
       if (n_p.dot(n_q) > -cos_facing) continue;
       // The object lies between them: each outward normal points away from the other.
@@ -137,6 +133,12 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, c
 
 }  // namespace
 
+bool cluster_can_hold_a_pad(const Cluster& c, const GripperParams& g) {
+  Eigen::Vector3d extent = c.form.extent_max - c.form.extent_min;
+  std::sort(extent.data(), extent.data() + 3);
+  return c.area_m2 >= 0.25 * g.pad_width * g.pad_width && extent[1] >= 0.25 * g.pad_width;
+}
+
 bool same_grasp_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   const double cos5 = std::cos(5.0 * M_PI / 180.0);
   return (a.translation() - b.translation()).norm() <= 1e-3 && a.linear().col(2).dot(b.linear().col(2)) > cos5 &&
@@ -148,7 +150,7 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
   for (size_t li = 0; li < segmentation.levels.size(); ++li) {
     const SegmentationLevel& level = segmentation.levels[li];
     for (const Cluster& c : level.clusters) {
-      if (!big_enough(c, gripper)) continue;
+      if (!cluster_can_hold_a_pad(c, gripper)) continue;
       const GraspSource source{GraspSourceType::ellipsoid, int(li), {c.id}, std::nullopt};
       switch (c.form.type) {
         case QuadricType::ellipsoid: ellipsoid_candidates(all, source, c); break;
@@ -162,7 +164,9 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
       }
     }
     for (const ClusterBoundary& b : level.boundaries) {
-      if (!big_enough(level.clusters[b.a], gripper) || !big_enough(level.clusters[b.b], gripper)) continue;
+      if (!cluster_can_hold_a_pad(level.clusters[b.a], gripper) ||
+          !cluster_can_hold_a_pad(level.clusters[b.b], gripper))
+        continue;
       constriction_candidates(all, mesh, level, int(li), b, gripper);
     }
     plane_pair_candidates(all, mesh, level, int(li), gripper);

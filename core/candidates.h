@@ -12,7 +12,8 @@
 //   plane_pair             two facing planar clusters: mid-plane, centre of their
 //                          overlap, approach along the overlap's axes, closing along
 //                          the normal                                                 8
-// Every level contributes; clusters too small to hold a pad are skipped.
+// Every level contributes; clusters too small to hold a pad are skipped
+// (cluster_can_hold_a_pad: by area and extent, never by face count).
 // Candidates that repeat another (same source type and same_grasp_pose: from another
 // level, or the mirror image a half turn about the approach) are dropped and counted.
 // Pure function.
@@ -51,6 +52,14 @@ struct CandidateSet {
   std::vector<GraspCandidate> candidates;
   size_t duplicates = 0;  // dropped as repeats across levels
 };
+
+// Whether a cluster is big enough to carry a pad's contact: its area is at least a
+// quarter of the pad's square (pad_width²/4) and its bounded extent (DESIGN §1.3) is at
+// least a quarter pad wide in its second-largest direction (a 3 mm chamfer or fillet
+// strip is not, however long). Judged on the geometry only: a flat side of a CAD box,
+// two triangles, is as good as the same side cut into hundreds (a quadric type needs
+// enough faces to be fitted at all: segmentation.h calls smaller clusters planes).
+bool cluster_can_hold_a_pad(const Cluster& cluster, const GripperParams& gripper);
 
 CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation, const GripperParams& gripper);
 
