@@ -22,6 +22,8 @@ struct NotANumber : std::runtime_error {
   explicit NotANumber(Parts&&...) : std::runtime_error("not a number") {}
 };
 
+float positive_zero(float x) { return x == 0 ? 0.0f : x; }
+
 struct Both {
   float assimp, exact;
 };
@@ -50,10 +52,15 @@ std::optional<Both> parse(std::string_view token, bool doubles) {
     return std::nullopt;
   }
   if (!std::isfinite(out.assimp) || !std::isfinite(out.exact)) return std::nullopt;
+  // "-0" is 0: the worker's node transform (1·x + 0·y + 0·z + 0) already turns -0 into
+  // +0 in every corner, and the canonical form welds the two. Keyed with its sign, a
+  // vertex like (-0, 4.90962993e-05, 0.01) would never find its corner again.
+  out.assimp = positive_zero(out.assimp);
+  out.exact = positive_zero(out.exact);
   return out;
 }
 
-// Bitwise order: -0 and +0 are different keys, as they are different corners.
+// Bitwise order (keys hold no -0: see parse()).
 template <class A>
 bool bits_less(const A& a, const A& b) {
   for (int k = 0; k < 3; ++k) {
@@ -101,8 +108,9 @@ void AssimpNumberFix::apply(std::vector<Eigen::Vector3d>& corners) {
   fixes_.swap(unambiguous);
 
   for (Eigen::Vector3d& p : corners) {
-    const Floats key{static_cast<float>(p.x()), static_cast<float>(p.y()),
-                     static_cast<float>(p.z())};
+    const Floats key{positive_zero(static_cast<float>(p.x())),
+                     positive_zero(static_cast<float>(p.y())),
+                     positive_zero(static_cast<float>(p.z()))};
     // Text formats place no node transform, so every corner is exactly a float.
     if (key[0] != p.x() || key[1] != p.y() || key[2] != p.z()) continue;
     const auto it =

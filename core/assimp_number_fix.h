@@ -13,6 +13,23 @@
 // says (std::from_chars, correctly rounded to float). apply() then puts the exact
 // values into the worker's triangles. Only vertices where the two differ are kept.
 // Not thread-safe; one per import.
+//
+// The rule: a decimal in a text file means the float32 nearest to it, the value a
+// binary STL or PLY holding that number stores. Not a quantized form (rounding to a
+// grid of, say, 1 µm): any grid has boundaries, and two readings one float apart that
+// straddle one would still get two ids, while distinct geometry would share one. With
+// this rule, %.9g of each float32 (nine digits name a float exactly) gives the float
+// itself, so an OBJ, OFF or ASCII PLY printed that way gets its binary STL's id. A file
+// printed from float64 with more digits (../shared/meshes/analytic/*.obj) names the
+// float nearest to each double: about 1 % of those lie on the other side of a float
+// midpoint from the float the STL writer rounded to, so those files are one float
+// away at those coordinates, other geometry at the last bit, and get another id.
+//
+// Zeros are keyed without their sign (the worker's node transform and the canonical
+// form make every -0 a +0). OBJ "v x y z w" is corrected when w is 1. Not corrected:
+// "v x y z w" with another w, and a file holding both a vertex and its one-float
+// neighbour that assimp reads onto it (the correct one cannot be told from the
+// misread one by value).
 #pragma once
 
 #include <array>

@@ -40,10 +40,13 @@ class ObjChecker {
     const std::string_view key = t.next();
     if (key == "v") {
       Tokens xyz = t;
-      // x y z, or x y z r g b; assimp divides x y z w by w, so those are left alone.
-      if (numbers(t, 3, 7, "a vertex") % 3 == 0 && fix_) {
+      // x y z, x y z r g b, or x y z w with w = 1 (assimp divides by w, and x / 1 is
+      // x); another w leaves no float a binary format would store, so it is left alone.
+      const int n = numbers(t, 3, 7, "a vertex");
+      if (fix_ && n >= 3 && n <= 6) {
         const std::string_view x = xyz.next(), y = xyz.next(), z = xyz.next();
-        fix_->add_vertex(x, y, z);
+        const std::string_view w = n == 4 ? xyz.next() : std::string_view{};
+        if (n % 3 == 0 || parse_real(w) == 1.0) fix_->add_vertex(x, y, z);
       }
       ++count_[kPosition];
     } else if (key == "vt") {
