@@ -1,7 +1,9 @@
 // The indexed triangle mesh every stage of quadgrasp works on.
 //
 // Plain data: vertices in metres in the object frame O, faces as counter-clockwise
-// (outward) vertex index triples. A Mesh that came out of import_mesh() or
+// (outward) vertex index triples: canonical_mesh() turns every closed component so
+// that its signed volume is positive, whatever winding the file used
+// (mesh_canonical.h says what happens to open components). A Mesh that came out of import_mesh() or
 // canonical_mesh() is welded (no two vertices share a position), has no degenerate
 // face, every index is in range and every coordinate is finite.
 #pragma once
@@ -27,7 +29,9 @@ struct MeshInfo {
   std::string unit = "m";  // the unit the input was written in (vertices are metres)
   size_t degenerate_faces_dropped = 0;
   // Faces whose winding was reversed so that every closed component faces outward
-  // (positive signed volume); open components keep the winding they came with.
+  // (positive signed volume, neighbours agreeing); open components keep the winding
+  // they came with, unless the file's closed components were inside out for most of
+  // their area, when they are reversed with them (mesh_canonical.h).
   size_t faces_reoriented = 0;
   Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero();  // metres
   Eigen::Vector3d bbox_max = Eigen::Vector3d::Zero();

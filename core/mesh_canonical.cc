@@ -145,6 +145,133 @@ class Sha256LittleEndian {
   size_t used_ = 0;
 };
 
+// Turns every closed component outward; returns how many faces it reversed.
+//
+// Components are the faces joined by manifold edges (edges of exactly two faces). A
+// breadth-first walk over them makes each component's winding consistent with its
+// first face: a neighbour that runs a shared edge the same way as its face disagrees,
+// and is flipped. A component is closed when each of its edges has exactly two faces;
+// a closed component whose walk found no contradiction (it is orientable) is then
+// turned as a whole so its signed volume is positive. The other components (open,
+// non-manifold, non-orientable, or closed with no volume) have no inside of their own
+// and keep their faces' winding as it came, each face as it is; only when the closed
+// components had to be turned for most of their area (the file was written inside out)
+// are they all reversed with them, so that a mesh and its reversed copy still come out
+// the same. The result depends on the faces and positions only, not on their order, so
+// it can come before the canonical sort.
+//
+// Cost: one sort of the 3f half-edges (O(f log f)) and a linear walk.
+size_t orient_faces_outward(std::vector<Face>& faces, const std::vector<Eigen::Vector3d>& vertices) {
+  const size_t n = faces.size();
+  struct HalfEdge {
+    uint64_t key;   // (smaller vertex, larger vertex)
+    uint32_t slot;  // 3 * face + corner; the edge runs from corner to corner + 1
+  };
+  std::vector<HalfEdge> half(3 * n);
+  for (size_t f = 0; f < n; ++f)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t v = static_cast<uint32_t>(faces[f][k]),
+               w = static_cast<uint32_t>(faces[f][(k + 1) % 3]);
+      if (v > w) std::swap(v, w);
+      half[3 * f + k] = {(uint64_t{v} << 32) | w, static_cast<uint32_t>(3 * f + k)};
+    }
+  std::sort(half.begin(), half.end(), [](const HalfEdge& a, const HalfEdge& b) {
+    return a.key != b.key ? a.key < b.key : a.slot < b.slot;
+  });
+  // Per half-edge slot: the face across a manifold edge, -1 on a border or
+  // non-manifold edge (which also marks the face's component open).
+  constexpr int32_t kNone = -1;
+  std::vector<int32_t> across(3 * n, kNone);
+  std::vector<char> open(n, 0);
+  for (size_t i = 0; i < half.size();) {
+    size_t j = i + 1;
+    while (j < half.size() && half[j].key == half[i].key) ++j;
+    if (j - i == 2) {
+      across[half[i].slot] = static_cast<int32_t>(half[i + 1].slot / 3);
+      across[half[i + 1].slot] = static_cast<int32_t>(half[i].slot / 3);
+    } else {
+      for (size_t k = i; k < j; ++k) open[half[k].slot / 3] = 1;
+    }
+    i = j;
+  }
+  half = {};
+  // The shared edge (a, b) runs a -> b in face f; it agrees with g when g runs b -> a.
+  const auto runs = [&](int32_t f, int32_t a, int32_t b) {
+    for (int k = 0; k < 3; ++k)
+      if (faces[f][k] == a && faces[f][(k + 1) % 3] == b) return true;
+    return false;
+  };
+
+  const auto area2 = [&](int32_t f) {  // twice the area
+    const Eigen::Vector3d& a = vertices[faces[f][0]];
+    return (vertices[faces[f][1]] - a).cross(vertices[faces[f][2]] - a).norm();
+  };
+
+  std::vector<char> flip(n, 0), seen(n, 0);
+  std::vector<int32_t> component, loose;  // loose: faces of components without an inside
+  double turned_area2 = 0, kept_area2 = 0;  // of the closed components' faces
+  size_t reversed = 0;
+  for (size_t seed = 0; seed < n; ++seed) {
+    if (seen[seed]) continue;
+    component.clear();
+    component.push_back(static_cast<int32_t>(seed));
+    seen[seed] = 1;
+    bool closed = true, orientable = true;
+    for (size_t head = 0; head < component.size(); ++head) {
+      const int32_t f = component[head];
+      closed = closed && !open[f];
+      for (int k = 0; k < 3; ++k) {
+        const int32_t g = across[3 * size_t(f) + k];
+        if (g == kNone) continue;
+        const int32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
+        // With f as it will be (flipped or not), g must run a -> b reversed.
+        const char g_flip = flip[f] ^ static_cast<char>(runs(g, a, b));
+        if (!seen[g]) {
+          seen[g] = 1;
+          flip[g] = g_flip;
+          component.push_back(g);
+        } else if (flip[g] != g_flip) {
+          orientable = false;  // a Moebius strip, or a Klein bottle's triangulation
+        }
+      }
+    }
+    if (!closed || !orientable) {
+      for (int32_t f : component) flip[f] = 0;
+      loose.insert(loose.end(), component.begin(), component.end());
+      continue;
+    }
+    // Signed volume of the consistently wound component, about one of its vertices
+    // (translation-free for a closed surface, and less cancellation far from 0).
+    const Eigen::Vector3d& r = vertices[faces[seed][0]];
+    double volume6 = 0, magnitude6 = 0;
+    for (int32_t f : component) {
+      const Eigen::Vector3d a = vertices[faces[f][0]] - r, b = vertices[faces[f][1]] - r,
+                            c = vertices[faces[f][2]] - r;
+      const double det = a.dot(b.cross(c));
+      volume6 += flip[f] ? -det : det;
+      magnitude6 += std::abs(det);
+    }
+    // A closed surface of no volume (a sheet welded to its own back) has no outside.
+    if (std::abs(volume6) <= 1e-9 * magnitude6) {
+      for (int32_t f : component) flip[f] = 0;
+      loose.insert(loose.end(), component.begin(), component.end());
+      continue;
+    }
+    for (int32_t f : component) {
+      if (volume6 < 0) flip[f] ^= 1;
+      (flip[f] ? turned_area2 : kept_area2) += area2(f);
+    }
+  }
+  if (turned_area2 > kept_area2)
+    for (int32_t f : loose) flip[f] = 1;
+  for (size_t f = 0; f < n; ++f)
+    if (flip[f]) {
+      std::swap(faces[f][1], faces[f][2]);
+      ++reversed;
+    }
+  return reversed;
+}
+
 }  // namespace
 
 std::string mesh_hash(const Mesh& mesh) {
@@ -261,6 +388,9 @@ ImportedMesh canonical_mesh(const std::vector<Eigen::Vector3d>& vertices_in_unit
     if (new_index[r] >= 0) out.mesh.vertices.push_back(unique[order[r]]);
   for (Face& f : kept)
     for (int32_t& i : f) i = new_index[i];
+  // Before the sort and the hash: a mesh and its mirror-wound copy are one geometry.
+  // Swapping the last two corners keeps the smallest index first.
+  out.info.faces_reoriented = orient_faces_outward(kept, out.mesh.vertices);
   std::sort(kept.begin(), kept.end());
 
   out.info.bbox_min = out.info.bbox_max = out.mesh.vertices.front();
