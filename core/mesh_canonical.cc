@@ -160,41 +160,53 @@ class Sha256LittleEndian {
 // the same. The result depends on the faces and positions only, not on their order, so
 // it can come before the canonical sort.
 //
-// Cost: one sort of the 3f half-edges (O(f log f)) and a linear walk.
+// Cost: linear (half-edges bucketed by vertex, then a walk): measured on a 100k-face
+// bottle, 6-7 ms of CPU here (the rest of the canonical form: 18-23 ms).
 size_t orient_faces_outward(std::vector<Face>& faces, const std::vector<Eigen::Vector3d>& vertices) {
   const size_t n = faces.size();
+  // Half-edges bucketed by their smaller vertex (a counting sort: the indices are
+  // dense), each bucket sorted by the larger one; a bucket holds ~6 entries.
+  const size_t n_vertices = vertices.size();
+  std::vector<uint32_t> start(n_vertices + 1, 0);
+  for (const Face& f : faces)
+    for (int k = 0; k < 3; ++k) ++start[std::min(f[k], f[(k + 1) % 3]) + 1];
+  for (size_t v = 0; v < n_vertices; ++v) start[v + 1] += start[v];
   struct HalfEdge {
-    uint64_t key;   // (smaller vertex, larger vertex)
+    int32_t other;  // the larger vertex
     uint32_t slot;  // 3 * face + corner; the edge runs from corner to corner + 1
+    bool operator<(const HalfEdge& h) const { return other != h.other ? other < h.other : slot < h.slot; }
   };
   std::vector<HalfEdge> half(3 * n);
-  for (size_t f = 0; f < n; ++f)
-    for (int k = 0; k < 3; ++k) {
-      uint32_t v = static_cast<uint32_t>(faces[f][k]),
-               w = static_cast<uint32_t>(faces[f][(k + 1) % 3]);
-      if (v > w) std::swap(v, w);
-      half[3 * f + k] = {(uint64_t{v} << 32) | w, static_cast<uint32_t>(3 * f + k)};
-    }
-  std::sort(half.begin(), half.end(), [](const HalfEdge& a, const HalfEdge& b) {
-    return a.key != b.key ? a.key < b.key : a.slot < b.slot;
-  });
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < n; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int32_t v = faces[f][k], w = faces[f][(k + 1) % 3];
+        half[fill[std::min(v, w)]++] = {std::max(v, w), static_cast<uint32_t>(3 * f + k)};
+      }
+  }
   // Per half-edge slot: the face across a manifold edge, -1 on a border or
   // non-manifold edge (which also marks the face's component open).
   constexpr int32_t kNone = -1;
   std::vector<int32_t> across(3 * n, kNone);
   std::vector<char> open(n, 0);
-  for (size_t i = 0; i < half.size();) {
-    size_t j = i + 1;
-    while (j < half.size() && half[j].key == half[i].key) ++j;
-    if (j - i == 2) {
-      across[half[i].slot] = static_cast<int32_t>(half[i + 1].slot / 3);
-      across[half[i + 1].slot] = static_cast<int32_t>(half[i].slot / 3);
-    } else {
-      for (size_t k = i; k < j; ++k) open[half[k].slot / 3] = 1;
+  for (size_t v = 0; v < n_vertices; ++v) {
+    const auto first = half.begin() + start[v], last = half.begin() + start[v + 1];
+    std::sort(first, last);
+    for (auto i = first; i != last;) {
+      auto j = i + 1;
+      while (j != last && j->other == i->other) ++j;
+      if (j - i == 2) {
+        across[i->slot] = static_cast<int32_t>((i + 1)->slot / 3);
+        across[(i + 1)->slot] = static_cast<int32_t>(i->slot / 3);
+      } else {
+        for (auto k = i; k != j; ++k) open[k->slot / 3] = 1;
+      }
+      i = j;
     }
-    i = j;
   }
   half = {};
+  start = {};
   // The shared edge (a, b) runs a -> b in face f; it agrees with g when g runs b -> a.
   const auto runs = [&](int32_t f, int32_t a, int32_t b) {
     for (int k = 0; k < 3; ++k)

@@ -1,0 +1,59 @@
+// The canonical form (mesh_canonical.h) on a ~100k-face bottle: welding, orientation,
+// sorting and hashing, from a triangle soup as the import worker sends it (three
+// corners per face, as STL holds them) and from an indexed mesh, outward and inside out.
+#include <benchmark/benchmark.h>
+
+#include "core/mesh_canonical.h"
+#include "core/mesh_generators.h"
+
+namespace quadgrasp {
+namespace {
+
+Mesh bottle(int faces) { return make_pet_bottle(faces / 19008.0); }  // as segmentation_bench
+
+struct Input {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Face> faces;
+};
+
+Input soup(const Mesh& m, bool inside_out) {
+  Input in;
+  for (const Face& f : m.faces) {
+    const auto i = static_cast<int32_t>(in.vertices.size());
+    for (int k : {0, inside_out ? 2 : 1, inside_out ? 1 : 2}) in.vertices.push_back(m.vertices[f[k]]);
+    in.faces.push_back({i, i + 1, i + 2});
+  }
+  return in;
+}
+
+Input indexed(const Mesh& m, bool inside_out) {
+  Input in{m.vertices, m.faces};
+  if (inside_out)
+    for (Face& f : in.faces) std::swap(f[1], f[2]);
+  return in;
+}
+
+void run(benchmark::State& state, const Input& in) {
+  size_t reoriented = 0;
+  for (auto _ : state) {
+    const ImportedMesh m = canonical_mesh(in.vertices, in.faces, LengthUnit::m, ImportLimits{});
+    reoriented = m.info.faces_reoriented;
+    benchmark::DoNotOptimize(m.mesh.faces.data());
+  }
+  state.counters["faces"] = double(in.faces.size());
+  state.counters["faces_reoriented"] = double(reoriented);
+}
+
+void BM_CanonicalSoup(benchmark::State& state) {
+  run(state, soup(bottle(int(state.range(0))), state.range(1) != 0));
+}
+void BM_CanonicalIndexed(benchmark::State& state) {
+  run(state, indexed(bottle(int(state.range(0))), state.range(1) != 0));
+}
+BENCHMARK(BM_CanonicalSoup)->Args({100000, 0})->Args({100000, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CanonicalIndexed)->Args({100000, 0})->Args({100000, 1})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace quadgrasp
+
+BENCHMARK_MAIN();
