@@ -179,10 +179,18 @@ TEST(CanonicalMesh, VertexAndFaceOrderAndRotationDoNotChangeTheId) {
         a.mesh.vertices[i - 1].data(), a.mesh.vertices[i - 1].data() + 3, a.mesh.vertices[i].data(),
         a.mesh.vertices[i].data() + 3));
 
-  // A flipped face is other geometry.
+  // A face flipped against its neighbours on the closed box is turned back
+  // (mesh_canonical.h); on an open mesh (the box without its last face) it is other
+  // geometry.
   std::vector<Face> flipped = f;
   std::swap(flipped[0][1], flipped[0][2]);
-  EXPECT_NE(canonical_mesh(v, flipped, LengthUnit::m, {}).info.mesh_id, a.info.mesh_id);
+  const ImportedMesh turned = canonical_mesh(v, flipped, LengthUnit::m, {});
+  EXPECT_EQ(turned.info.mesh_id, a.info.mesh_id);
+  EXPECT_EQ(turned.info.faces_reoriented, 1u);
+  f.pop_back();
+  flipped.pop_back();
+  EXPECT_NE(canonical_mesh(v, flipped, LengthUnit::m, {}).info.mesh_id,
+            canonical_mesh(v, f, LengthUnit::m, {}).info.mesh_id);
 }
 
 TEST(CanonicalMesh, MinusZeroWeldsWithZero) {
