@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "core/errors.h"
+#include "core/common/errors.h"
 
 namespace quadgrasp::api {
 namespace {

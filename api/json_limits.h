@@ -25,7 +25,7 @@
 #include <Eigen/Core>
 
 #include "api/json_geometry.h"
-#include "core/mesh.h"
+#include "core/common/mesh.h"
 
 namespace quadgrasp::api {
 

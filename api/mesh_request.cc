@@ -2,8 +2,8 @@
 
 #include "api/base64.h"
 #include "api/json_limits.h"
-#include "core/errors.h"
-#include "core/mesh_canonical.h"
+#include "core/common/errors.h"
+#include "core/import/mesh_canonical.h"
 
 namespace quadgrasp::api {
 namespace {

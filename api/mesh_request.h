@@ -15,8 +15,8 @@
 #include <Eigen/Core>
 
 #include "api/json_geometry.h"
-#include "core/mesh.h"
-#include "core/mesh_import.h"
+#include "core/common/mesh.h"
+#include "core/import/mesh_import.h"
 
 namespace quadgrasp::api {
 

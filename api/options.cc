@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/errors.h"
+#include "core/common/errors.h"
 
 namespace quadgrasp::api {
 

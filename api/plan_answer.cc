@@ -1,7 +1,7 @@
 #include "api/plan_answer.h"
 
 #include "api/request_json.h"
-#include "core/stability.h"
+#include "core/mechanics/stability.h"
 
 namespace quadgrasp::api {
 

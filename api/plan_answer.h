@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "api/json_geometry.h"
-#include "core/planner.h"
+#include "core/planning/planner.h"
 
 namespace quadgrasp::api {
 

@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/errors.h"
+#include "core/common/errors.h"
 
 namespace quadgrasp::api {
 namespace {

@@ -8,8 +8,8 @@
 #include <optional>
 
 #include "api/json_geometry.h"
-#include "core/candidates.h"
-#include "core/gripper.h"
+#include "core/planning/candidates.h"
+#include "core/planning/gripper.h"
 
 namespace quadgrasp::api {
 

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "api/request_json.h"
-#include "core/errors.h"
+#include "core/common/errors.h"
 
 namespace quadgrasp::api {
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "api/json_geometry.h"
-#include "core/scene.h"
+#include "core/planning/scene.h"
 
 namespace quadgrasp::api {
 

@@ -14,8 +14,8 @@
 
 #include "api/json_geometry.h"
 
-#include "core/mesh.h"
-#include "core/segmentation.h"
+#include "core/common/mesh.h"
+#include "core/segmentation/segmentation.h"
 
 namespace quadgrasp::api {
 

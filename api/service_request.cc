@@ -7,8 +7,8 @@
 
 #include "api/options.h"
 #include "api/request_json.h"
-#include "core/errors.h"
-#include "core/segmentation.h"
+#include "core/common/errors.h"
+#include "core/segmentation/segmentation.h"
 
 namespace quadgrasp::api {
 namespace {

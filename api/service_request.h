@@ -24,8 +24,8 @@
 
 #include "api/json_geometry.h"
 #include "api/mesh_request.h"
-#include "core/grasp_evaluation.h"
-#include "core/gripper.h"
+#include "core/planning/grasp_evaluation.h"
+#include "core/planning/gripper.h"
 
 namespace quadgrasp::api {
 

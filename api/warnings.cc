@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <utility>
 
-#include "core/mesh_import.h"
+#include "core/import/mesh_import.h"
 
 namespace quadgrasp::api {
 namespace {

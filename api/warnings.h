@@ -21,11 +21,11 @@
 #include <string_view>
 #include <vector>
 
-#include "core/gripper.h"
-#include "core/mesh.h"
-#include "core/planner.h"
-#include "core/scene.h"
-#include "core/segmentation.h"
+#include "core/planning/gripper.h"
+#include "core/common/mesh.h"
+#include "core/planning/planner.h"
+#include "core/planning/scene.h"
+#include "core/segmentation/segmentation.h"
 
 namespace quadgrasp::api {
 

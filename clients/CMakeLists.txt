@@ -17,7 +17,7 @@ add_executable(quadgrasp-client-example cpp/example.cc)
 target_link_libraries(quadgrasp-client-example PRIVATE quadgrasp_client)
 
 add_executable(quadgrasp-make-examples make_examples.cc)
-target_link_libraries(quadgrasp-make-examples PRIVATE quadgrasp_core)
+target_link_libraries(quadgrasp-make-examples PRIVATE quadgrasp_core quadgrasp_shapes)
 
 add_executable(quadgrasp-render-svg render_svg.cc)
 target_link_libraries(quadgrasp-render-svg PRIVATE quadgrasp_core)

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "core/mesh_generators.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace {
 

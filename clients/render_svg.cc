@@ -25,11 +25,11 @@
 #include <string>
 #include <vector>
 
-#include "core/collision_filter.h"
-#include "core/mesh_import.h"
-#include "core/planner.h"
-#include "core/segmentation.h"
-#include "core/triangle_bvh.h"
+#include "core/planning/collision_filter.h"
+#include "core/import/mesh_import.h"
+#include "core/planning/planner.h"
+#include "core/segmentation/segmentation.h"
+#include "core/geometry/triangle_bvh.h"
 
 namespace {
 

@@ -1,8 +1,18 @@
-# quadgrasp_core: geometry and mechanics. No HTTP, no JSON.
-file(GLOB core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(quadgrasp_core STATIC ${core_sources})
-target_include_directories(quadgrasp_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(quadgrasp_core PUBLIC Eigen3::Eigen Threads::Threads
-                      PRIVATE assimp::assimp OpenSSL::Crypto Qhull::qhull_r fcl)
-target_compile_definitions(quadgrasp_core PRIVATE
-  QUADGRASP_VERSION="${PROJECT_VERSION}")
+# The geometry and mechanics library: no HTTP, no JSON. One folder and one target per
+# subsystem, in pipeline order; a folder includes only the folders before it
+# (scripts/check-layering.sh enforces it, and so do the targets' link lists):
+#   common        mesh, errors, deadline, thread pool
+#   import        bytes -> canonical Mesh and its id (the assimp worker itself lives in
+#                 server/import_worker)
+#   geometry      quadric moments and fits, canonical forms, BVH, ray surfaces
+#   segmentation  face clustering into quadric patches, levels
+#   mechanics     soft-pad pressing, closed forms, stability scores
+#   planning      gripper, candidates, contact of a pose, collision filter, planner
+#   shapes        test-only mesh generators and writers (tests, examples, benchmarks)
+foreach(dir common import geometry segmentation mechanics planning shapes)
+  add_subdirectory(${dir})
+endforeach()
+
+# What a program that plans links: the product subsystems, not the test shapes.
+add_library(quadgrasp_core INTERFACE)
+target_link_libraries(quadgrasp_core INTERFACE quadgrasp_import quadgrasp_planning)

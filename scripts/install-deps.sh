@@ -9,7 +9,7 @@ build_packages=(
   g++ cmake make pkg-config ca-certificates curl python3
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcpp-httplib-dev libfcl-dev
   libssl-dev libqhull-dev libcli11-dev libgtest-dev libbenchmark-dev
-  assimp-testmodels wrk
+  assimp-testmodels wrk clang-format
 )
 # What docker/Dockerfile's runtime stage needs: the packages of the libraries that
 # bin/quadgrasp and bin/quadgrasp-import link (readelf NEEDED; libc6, libstdc++6 and

@@ -1,24 +1,36 @@
-# One test executable per *_test.cc so a test can be built and run alone.
+# One test executable per *_test.cc, in folders that mirror the source tree
+# (tests/core/planning/planner_test.cc tests core/planning/planner.h), so a test can be
+# built and run alone; tests/bench holds the benchmarks.
 include(GoogleTest)
 set(QUADGRASP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared folder beside the checkout (meshes with known answers); tests that need it skip when it is absent")
 
 add_library(quadgrasp_test_support STATIC support/test_meshes.cc support/referee.cc)
-target_link_libraries(quadgrasp_test_support PUBLIC quadgrasp_core GTest::gtest)
+target_link_libraries(quadgrasp_test_support PUBLIC quadgrasp_core quadgrasp_shapes GTest::gtest)
 target_compile_definitions(quadgrasp_test_support PUBLIC
   QUADGRASP_SHARED_DIR="${QUADGRASP_SHARED_DIR}"
   QUADGRASP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   QUADGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+list(FILTER test_sources EXCLUDE REGEX "/tests/bench/")
 if(NOT QUADGRASP_BUILD_CLIENTS)
-  list(FILTER test_sources EXCLUDE REGEX "/cpp_client_test\\.cc$")
+  list(FILTER test_sources EXCLUDE REGEX "/tests/clients/")
 endif()
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE quadgrasp_api quadgrasp_test_support GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Tests of the server's parts link them; those that start the real `quadgrasp serve`
+  # (tests/support/server_process.h) also need the binaries built first.
+  if(src MATCHES "/tests/server/")
+    target_link_libraries(${name} PRIVATE quadgrasp_server)
+    if(name MATCHES "^server_" OR name STREQUAL "mesh_cache_test")
+      target_sources(${name} PRIVATE support/server_process.cc)
+      add_dependencies(${name} quadgrasp quadgrasp-import)
+    endif()
+  endif()
 endforeach()
 
 # The clients against a real `quadgrasp serve` on a free loopback port (each test starts
@@ -30,40 +42,26 @@ if(QUADGRASP_BUILD_CLIENTS)
 endif()
 foreach(mode ${client_modes})
   add_test(NAME clients_${mode}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/clients_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    ${PROJECT_SOURCE_DIR} ${mode})
   set_tests_properties(clients_${mode} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
 add_test(NAME docker_files
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/docker_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(docker_files PROPERTIES TIMEOUT 120)
 if(QUADGRASP_BUILD_CLIENTS)
   add_test(NAME example_meshes_up_to_date
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/example_meshes_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/example_meshes_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(example_meshes_up_to_date PROPERTIES TIMEOUT 300)
-  # The C++ client library against a real server (tests/cpp_client_test.cc).
+  # The C++ client library against a real server (tests/clients/cpp_client_test.cc).
   target_sources(cpp_client_test PRIVATE support/server_process.cc)
   target_link_libraries(cpp_client_test PRIVATE quadgrasp_client PkgConfig::HTTPLIB)
   add_dependencies(cpp_client_test quadgrasp quadgrasp-import)
 endif()
 
-# The HTTP server's tests start the real `quadgrasp serve` (tests/support/server_process.h)
-# and talk to it with cpp-httplib's client; mesh_cache_test links the server's parts.
-file(GLOB server_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server_*_test.cc)
-foreach(src ${server_test_sources} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_cache_test.cc)
-  get_filename_component(name ${src} NAME_WE)
-  if(TARGET ${name})
-    target_sources(${name} PRIVATE support/server_process.cc)
-    target_link_libraries(${name} PRIVATE quadgrasp_server)
-    add_dependencies(${name} quadgrasp quadgrasp-import)
-  endif()
-endforeach()
-
-# Unit tests of the server's parts that need no running server: they link
-# quadgrasp_server alone.
-foreach(name single_flight_test compute_queue_test)
-  if(TARGET ${name})
-    target_link_libraries(${name} PRIVATE quadgrasp_server)
-  endif()
-endforeach()
+# The layering rule of core/ and server/ (a folder includes only the folders before it)
+# and the formatting of every C++ file.
+add_test(NAME layering COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME formatting COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(formatting PROPERTIES SKIP_RETURN_CODE 77)

@@ -3,8 +3,8 @@
 // corners per face, as STL holds them) and from an indexed mesh, outward and inside out.
 #include <benchmark/benchmark.h>
 
-#include "core/mesh_canonical.h"
-#include "core/mesh_generators.h"
+#include "core/import/mesh_canonical.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {

@@ -7,10 +7,10 @@
 
 #include <ctime>
 
-#include "core/collision_filter.h"
-#include "core/mesh_generators.h"
-#include "core/mesh_import.h"
-#include "core/planner.h"
+#include "core/planning/collision_filter.h"
+#include "core/shapes/mesh_generators.h"
+#include "core/import/mesh_import.h"
+#include "core/planning/planner.h"
 #include "tests/support/test_meshes.h"
 
 namespace quadgrasp {

@@ -5,10 +5,10 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
-#include "core/face_clustering.h"
-#include "core/mesh_generators.h"
-#include "core/quadric_fit.h"
-#include "core/segmentation.h"
+#include "core/segmentation/face_clustering.h"
+#include "core/shapes/mesh_generators.h"
+#include "core/geometry/quadric_fit.h"
+#include "core/segmentation/segmentation.h"
 
 namespace quadgrasp {
 namespace {

@@ -1,7 +1,7 @@
 // Scoring benchmarks: the soft-contact Ferrari-Canny epsilon (qhull in 6-D).
 #include <benchmark/benchmark.h>
 
-#include "core/stability.h"
+#include "core/mechanics/stability.h"
 
 namespace quadgrasp {
 namespace {

@@ -8,8 +8,8 @@
 #include <Eigen/Geometry>
 #include <array>
 
-#include "core/gripper.h"
-#include "core/mesh.h"
+#include "core/planning/gripper.h"
+#include "core/common/mesh.h"
 
 namespace quadgrasp::testing {
 

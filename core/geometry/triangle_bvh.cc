@@ -1,0 +1,232 @@
+#include "core/geometry/triangle_bvh.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace quadgrasp {
+namespace {
+
+constexpr int kBins = 12;
+constexpr int kLeafSize = 4;
+// SAH may split unevenly; past this depth the builder splits at the median instead,
+// which bounds the depth by kSahDepth + log2(faces) and so the query stack.
+constexpr int kSahDepth = 48;
+constexpr int kMaxDepth = kSahDepth + 40;
+
+struct Box {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  void grow(const Eigen::Vector3d& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  void grow(const Box& b) {
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  double half_area() const {
+    if (!(hi.x() >= lo.x())) return 0;
+    const Eigen::Vector3d e = hi - lo;
+    return e.x() * e.y() + e.y() * e.z() + e.z() * e.x();
+  }
+};
+
+struct Builder {
+  std::vector<Box> boxes;                  // per face
+  std::vector<Eigen::Vector3d> centroids;  // per face
+  std::vector<int32_t> order;              // face indices, permuted into leaf order
+  std::vector<TriangleBvh::Node>& nodes;
+
+  // Builds the subtree over order[begin, end) at nodes[index]; the children are
+  // appended depth-first.
+  void build(int32_t index, int32_t begin, int32_t end, int depth) {
+    Box box, centroid_box;
+    for (int32_t k = begin; k < end; ++k) {
+      box.grow(boxes[order[k]]);
+      centroid_box.grow(centroids[order[k]]);
+    }
+    TriangleBvh::Node& node = nodes[index];
+    for (int i = 0; i < 3; ++i) {
+      node.lo[i] = box.lo[i];
+      node.hi[i] = box.hi[i];
+    }
+    const int32_t count = end - begin;
+    int axis = 0;
+    const Eigen::Vector3d extent = centroid_box.hi - centroid_box.lo;
+    extent.maxCoeff(&axis);
+    if (count <= kLeafSize || !(extent[axis] > 0)) {
+      node.first = begin;
+      node.count = count;
+      return;
+    }
+
+    // Binned SAH along the longest centroid axis.
+    std::array<Box, kBins> bin_box;
+    std::array<int32_t, kBins> bin_count{};
+    const double lo = centroid_box.lo[axis], scale = kBins / extent[axis];
+    const auto bin_of = [&](int32_t face) {
+      return std::min(kBins - 1, static_cast<int>((centroids[face][axis] - lo) * scale));
+    };
+    for (int32_t k = begin; k < end; ++k) {
+      const int b = bin_of(order[k]);
+      ++bin_count[b];
+      bin_box[b].grow(boxes[order[k]]);
+    }
+    std::array<double, kBins> right_cost{};
+    Box acc;
+    int32_t n = 0;
+    for (int b = kBins - 1; b > 0; --b) {
+      acc.grow(bin_box[b]);
+      n += bin_count[b];
+      right_cost[b] = acc.half_area() * n;
+    }
+    double best = std::numeric_limits<double>::infinity();
+    int best_split = -1;
+    acc = Box();
+    n = 0;
+    for (int b = 0; b + 1 < kBins; ++b) {
+      acc.grow(bin_box[b]);
+      n += bin_count[b];
+      const double cost = acc.half_area() * n + right_cost[b + 1];
+      if (n > 0 && n < count && cost < best) {
+        best = cost;
+        best_split = b;
+      }
+    }
+    int32_t mid;
+    if (best_split < 0 || depth >= kSahDepth) {
+      // All centroids in one bin, or too deep: a median split still halves.
+      mid = begin + count / 2;
+      std::nth_element(
+          order.begin() + begin, order.begin() + mid, order.begin() + end,
+          [&](int32_t a, int32_t b) { return centroids[a][axis] < centroids[b][axis]; });
+    } else {
+      mid =
+          static_cast<int32_t>(std::partition(order.begin() + begin, order.begin() + end,
+                                              [&](int32_t f) { return bin_of(f) <= best_split; }) -
+                               order.begin());
+    }
+    const int32_t left = static_cast<int32_t>(nodes.size());
+    nodes.emplace_back();
+    build(left, begin, mid, depth + 1);
+    const int32_t right = static_cast<int32_t>(nodes.size());
+    nodes.emplace_back();
+    nodes[index].first = right;  // `node` may dangle after the appends
+    nodes[index].count = 0;
+    build(right, mid, end, depth + 1);
+  }
+};
+
+// Slab test; inv_d has its zero components replaced by huge finite values so that
+// 0 · inv_d cannot make a NaN.
+inline bool hits_box(const TriangleBvh::Node& node, const Eigen::Vector3d& p,
+                     const Eigen::Vector3d& inv_d, double t_max, double* t_enter) {
+  double t0 = 0, t1 = t_max;
+  for (int i = 0; i < 3; ++i) {
+    double a = (node.lo[i] - p[i]) * inv_d[i], b = (node.hi[i] - p[i]) * inv_d[i];
+    if (a > b) std::swap(a, b);
+    t0 = a > t0 ? a : t0;
+    t1 = b < t1 ? b : t1;
+  }
+  *t_enter = t0;
+  return t0 <= t1;
+}
+
+}  // namespace
+
+TriangleBvh build_triangle_bvh(const Mesh& mesh) {
+  TriangleBvh bvh;
+  const size_t n = mesh.faces.size();
+  if (n == 0) return bvh;
+  Builder builder{std::vector<Box>(n), std::vector<Eigen::Vector3d>(n), std::vector<int32_t>(n),
+                  bvh.nodes};
+  for (size_t f = 0; f < n; ++f) {
+    Box box;
+    for (int32_t v : mesh.faces[f]) box.grow(mesh.vertices[v]);
+    builder.boxes[f] = box;
+    builder.centroids[f] = (box.lo + box.hi) / 2;  // of the box: cheaper, as good for binning
+    builder.order[f] = static_cast<int32_t>(f);
+  }
+  bvh.nodes.reserve(n / 2 + 16);  // ~n/3.5 leaves at kLeafSize 4, as many inner nodes
+  bvh.nodes.emplace_back();
+  builder.build(0, 0, static_cast<int32_t>(n), 0);
+  bvh.triangles.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    const int32_t f = builder.order[k];
+    const Face& face = mesh.faces[f];
+    const Eigen::Vector3d& v0 = mesh.vertices[face[0]];
+    bvh.triangles[k] = {v0, mesh.vertices[face[1]] - v0, mesh.vertices[face[2]] - v0, f};
+  }
+  return bvh;
+}
+
+RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_O,
+                       const Eigen::Vector3d& d_O, double t_max) {
+  RayHit hit;
+  if (bvh.nodes.empty()) return hit;
+  Eigen::Vector3d inv_d;
+  for (int i = 0; i < 3; ++i)
+    inv_d[i] = std::abs(d_O[i]) > 1e-300 ? 1 / d_O[i] : std::copysign(1e300, d_O[i]);
+  double best = t_max;
+  struct Entry {
+    int32_t node;
+    double t_enter;
+  };
+  Entry stack[kMaxDepth + 2];
+  int top = 0;
+  double t_root;
+  if (!hits_box(bvh.nodes[0], p_O, inv_d, best, &t_root)) return hit;
+  stack[top++] = {0, t_root};
+  // Barycentric slack, relative to det: a ray through a shared edge hits at least one side.
+  constexpr double kSlack = 1e-12;
+  while (top > 0) {
+    const Entry entry = stack[--top];
+    if (entry.t_enter > best) continue;  // a nearer hit was found since it was pushed
+    const TriangleBvh::Node& node = bvh.nodes[entry.node];
+    if (node.count > 0) {
+      for (int32_t k = node.first; k < node.first + node.count; ++k) {
+        const TriangleBvh::Triangle& tri = bvh.triangles[k];
+        const Eigen::Vector3d pvec = d_O.cross(tri.e2);
+        const double det = tri.e1.dot(pvec);
+        // det = −d·(e1 × e2): positive exactly when the ray runs against the outward
+        // normal (a front face). Back faces and edge-on faces are skipped.
+        if (!(det > 0)) continue;
+        const Eigen::Vector3d tvec = p_O - tri.v0;
+        const double u = tvec.dot(pvec);
+        if (u < -kSlack * det || u > det * (1 + kSlack)) continue;
+        const Eigen::Vector3d qvec = tvec.cross(tri.e1);
+        const double v = d_O.dot(qvec);
+        if (v < -kSlack * det || u + v > det * (1 + kSlack)) continue;
+        const double t = tri.e2.dot(qvec) / det;
+        if (t >= 0 && t < best) {
+          best = t;
+          hit = {t, tri.face};
+        }
+      }
+      continue;
+    }
+    // Inner node: push the farther child first so the nearer one is visited first.
+    const int32_t a = entry.node + 1, b = node.first;
+    double ta, tb;
+    const bool ha = hits_box(bvh.nodes[a], p_O, inv_d, best, &ta);
+    const bool hb = hits_box(bvh.nodes[b], p_O, inv_d, best, &tb);
+    if (ha && hb) {
+      if (ta <= tb) {
+        stack[top++] = {b, tb};
+        stack[top++] = {a, ta};
+      } else {
+        stack[top++] = {a, ta};
+        stack[top++] = {b, tb};
+      }
+    } else if (ha) {
+      stack[top++] = {a, ta};
+    } else if (hb) {
+      stack[top++] = {b, tb};
+    }
+  }
+  return hit;
+}
+
+}  // namespace quadgrasp

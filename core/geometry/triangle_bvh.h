@@ -1,0 +1,58 @@
+// A bounding volume hierarchy over a triangle mesh's faces, for casting rays.
+//
+// Axis-aligned boxes, split by the surface area heuristic over 12 bins of the
+// centroids along the node's longest centroid axis, at most 4 triangles per leaf;
+// nodes in depth-first order (a node's first child follows it, Node::first is the
+// second). Past depth 48 splits are at the median, so the depth is at most
+// 48 + log2(faces) < 80: a traversal stack of 128 entries always suffices. Built once,
+// O(n log n): about 1.1 ms for 10k faces and 2.3 ms for 19k once the memory is warm
+// (tests/bench/contact_bench.cc). Immutable after the build: any number of threads
+// may query one TriangleBvh at once.
+//
+// Queries use Möller–Trumbore and count only FRONT-face hits: the ray runs against the
+// face's outward normal (counter-clockwise faces, Mesh's convention), i.e. where the
+// ray ENTERS the solid. Back faces are where a ray leaves the solid; skipping them
+// means a ray that starts inside a closed mesh reports where it enters the next solid
+// part along it (not t = 0), and a pad ray is never stopped by the far side of a thin
+// shell it has already crossed. Hits on shared edges and vertices are kept on both
+// sides (inclusive barycentric tests), so a ray through an edge cannot slip through.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "core/common/mesh.h"
+
+namespace quadgrasp {
+
+struct TriangleBvh {
+  struct Node {
+    double lo[3], hi[3];  // box, object frame O, metres
+    int32_t first = 0;    // leaf: first triangle; inner: index of the second child
+    int32_t count = 0;    // triangles in a leaf; 0 for an inner node
+  };
+  // A face as Möller–Trumbore wants it: vertex 0 and the two edges from it.
+  struct Triangle {
+    Eigen::Vector3d v0, e1, e2;  // p_OV0, V1 − V0, V2 − V0 in O, metres
+    int32_t face = 0;            // index into Mesh::faces
+  };
+  std::vector<Node> nodes;          // nodes[0] is the root; empty for an empty mesh
+  std::vector<Triangle> triangles;  // in leaf order
+};
+
+TriangleBvh build_triangle_bvh(const Mesh& mesh);
+
+struct RayHit {
+  double t = std::numeric_limits<double>::infinity();  // metres along the unit direction
+  int32_t face = -1;                                   // Mesh face index, −1 for a miss
+};
+
+// The nearest front-face hit with 0 ≤ t < t_max of the ray p_O + t·d_O (d_O unit, O
+// frame), or a miss. t_max lets a caller that only cares about near hits stop early.
+RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_O,
+                       const Eigen::Vector3d& d_O,
+                       double t_max = std::numeric_limits<double>::infinity());
+
+}  // namespace quadgrasp

@@ -1,0 +1,408 @@
+// run_import_worker(): see import_worker_client.h; the protocol is in
+// import_worker_protocol.h.
+#include "core/import/import_worker_client.h"
+
+#include <fcntl.h>
+#include <limits.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <utility>
+
+#include "core/common/errors.h"
+#include "core/import/import_worker_protocol.h"
+
+namespace quadgrasp {
+namespace {
+
+namespace iw = import_worker;
+using Clock = std::chrono::steady_clock;
+
+class Fd {
+ public:
+  Fd() = default;
+  explicit Fd(int fd) : fd_(fd) {}
+  Fd(Fd&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
+  Fd& operator=(Fd&& o) noexcept {
+    reset();
+    fd_ = std::exchange(o.fd_, -1);
+    return *this;
+  }
+  ~Fd() { reset(); }
+  int get() const { return fd_; }
+  void reset() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+[[noreturn]] void fail_system(const std::string& what) {
+  throw std::runtime_error(what + ": " + strerror(errno));
+}
+
+// The child's ends must not sit on 0-2: with a server whose standard streams are
+// closed, dup2 onto 0 and 1 could otherwise overwrite one end with the other.
+Fd above_stdio(Fd fd) {
+  if (fd.get() > 2) return fd;
+  const int moved = fcntl(fd.get(), F_DUPFD_CLOEXEC, 3);
+  if (moved < 0) fail_system("fcntl");
+  return Fd(moved);
+}
+
+std::string upper(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(c >= 'a' && c <= 'z' ? c - 32 : c);
+  return out;
+}
+
+std::string describe_bytes(size_t n) {
+  if (n >= (size_t{1} << 30) && n % (size_t{1} << 30) == 0) return std::to_string(n >> 30) + " GiB";
+  if (n >= (size_t{1} << 20) && n % (size_t{1} << 20) == 0) return std::to_string(n >> 20) + " MiB";
+  return std::to_string(n) + " bytes";
+}
+
+std::string describe_seconds(double s) {
+  char buf[32];
+  snprintf(buf, sizeof buf, "%g s", s);
+  return buf;
+}
+
+// Reads the reply straight into its final buffers, phase by phase.
+class ReplyReader {
+ public:
+  explicit ReplyReader(size_t max_triangles) : max_triangles_(max_triangles) {
+    expect(&header_, sizeof header_);
+  }
+
+  // Reads what the descriptor has. Returns false at end of file.
+  bool read_some(int fd) {
+    if (phase_ == Phase::done) {  // anything more is a protocol violation
+      char extra;
+      const ssize_t r = ::read(fd, &extra, 1);
+      if (r > 0) broken_ = "bytes after the reply's end";
+      return r != 0;
+    }
+    const ssize_t r = ::read(fd, dst_, remaining_);
+    if (r < 0) {
+      if (errno == EINTR || errno == EAGAIN) return true;
+      fail_system("reading the import worker's reply");
+    }
+    if (r == 0) return false;
+    dst_ += r;
+    remaining_ -= static_cast<size_t>(r);
+    if (remaining_ == 0) advance();
+    return true;
+  }
+
+  bool complete() const { return phase_ == Phase::done && broken_.empty(); }
+  const std::string& broken() const { return broken_; }
+  const iw::ReplyHeader& header() const { return header_; }
+  const iw::ReplyTrailer& trailer() const { return trailer_; }
+  std::vector<Eigen::Vector3d>& corners() { return corners_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  enum class Phase { header, body, trailer, done };
+
+  void expect(void* dst, size_t n) {
+    dst_ = static_cast<char*>(dst);
+    remaining_ = n;
+  }
+  void advance() {
+    switch (phase_) {
+      case Phase::header:
+        start_body();
+        break;
+      case Phase::body:
+        phase_ = Phase::trailer;
+        expect(&trailer_, sizeof trailer_);
+        break;
+      case Phase::trailer:
+        phase_ = Phase::done;
+        if (trailer_.magic != iw::kTrailerMagic) broken_ = "a bad reply trailer";
+        break;
+      case Phase::done:
+        break;
+    }
+  }
+  void start_body() {
+    phase_ = Phase::body;
+    if (header_.magic != iw::kMagic || header_.version != iw::kVersion) {
+      fail("a reply of another protocol version");
+    } else if (static_cast<uint32_t>(header_.status) > 3) {
+      fail("an unknown status");
+    } else if (header_.status == iw::Status::ok) {
+      if (header_.triangles == 0 || header_.triangles > max_triangles_) {
+        fail("a triangle count out of range");
+      } else {
+        static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double));
+        corners_.resize(3 * header_.triangles);
+        expect(corners_.data(), header_.triangles * iw::kBytesPerTriangle);
+      }
+    } else if (header_.message_bytes <= iw::kMaxMessageBytes) {
+      message_.resize(header_.message_bytes);
+      expect(message_.data(), message_.size());
+    } else {
+      fail("an overlong error message");
+    }
+    if (phase_ == Phase::body && remaining_ == 0) advance();
+  }
+  void fail(const char* why) {
+    broken_ = why;
+    phase_ = Phase::done;
+  }
+
+  size_t max_triangles_;
+  Phase phase_ = Phase::header;
+  char* dst_ = nullptr;
+  size_t remaining_ = 0;
+  std::string broken_;
+  iw::ReplyHeader header_;
+  iw::ReplyTrailer trailer_;
+  std::vector<Eigen::Vector3d> corners_;
+  std::string message_;
+};
+
+// Kills and reaps the child on every way out, so no exception leaves a zombie.
+class Child {
+ public:
+  explicit Child(pid_t pid) : pid_(pid) {}
+  ~Child() {
+    if (!reaped_) {
+      ::kill(pid_, SIGKILL);
+      int status;
+      while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
+  }
+  void kill() { ::kill(pid_, SIGKILL); }
+  // Waits for the child to exit until `deadline`; false if it is still running.
+  bool wait_until(Clock::time_point deadline) {
+    for (int sleep_ms = 1;; sleep_ms = std::min(2 * sleep_ms, 20)) {
+      const pid_t r = ::wait4(pid_, &status_, WNOHANG, &usage_);
+      if (r == pid_) return reaped_ = true;
+      if (r < 0 && errno != EINTR) fail_system("waiting for the import worker");
+      if (Clock::now() >= deadline) return false;
+      ::poll(nullptr, 0, sleep_ms);
+    }
+  }
+  void wait() {
+    while (::wait4(pid_, &status_, 0, &usage_) < 0)
+      if (errno != EINTR) fail_system("waiting for the import worker");
+    reaped_ = true;
+  }
+  int status() const { return status_; }
+  const rusage& usage() const { return usage_; }
+
+ private:
+  pid_t pid_;
+  bool reaped_ = false;
+  int status_ = 0;
+  rusage usage_{};
+};
+
+pid_t spawn_worker(const std::string& path, const std::vector<std::string>& args, int child_stdin,
+                   int child_stdout) {
+  posix_spawn_file_actions_t actions;
+  posix_spawnattr_t attr;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawnattr_init(&attr);
+  posix_spawn_file_actions_adddup2(&actions, child_stdin, STDIN_FILENO);
+  posix_spawn_file_actions_adddup2(&actions, child_stdout, STDOUT_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  // Descriptors another thread opened without O_CLOEXEC must not leak either.
+  posix_spawn_file_actions_addclosefrom_np(&actions, 3);
+  // The server may block or ignore signals; the worker starts with defaults.
+  sigset_t none, all;
+  sigemptyset(&none);
+  sigfillset(&all);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &all);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(path.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  std::string library_path;
+  std::vector<char*> envp;
+  if (const char* lp = std::getenv("LD_LIBRARY_PATH")) {
+    library_path = std::string("LD_LIBRARY_PATH=") + lp;
+    envp.push_back(library_path.data());
+  }
+  envp.push_back(nullptr);
+
+  pid_t pid = -1;
+  const int err = posix_spawn(&pid, path.c_str(), &actions, &attr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  if (err != 0)
+    throw std::runtime_error("cannot start the import worker " + path + ": " + strerror(err));
+  return pid;
+}
+
+double cpu_seconds(const rusage& u) {
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+}  // namespace
+
+std::string find_import_worker(const std::string& configured_path) {
+  if (!configured_path.empty()) return configured_path;
+  if (const char* env = std::getenv("QUADGRASP_IMPORT_WORKER"); env && *env) return env;
+  char exe[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) fail_system("cannot find the running executable to locate quadgrasp-import");
+  std::string path(exe, static_cast<size_t>(n));
+  return path.substr(0, path.rfind('/') + 1) + "quadgrasp-import";
+}
+
+std::vector<Eigen::Vector3d> run_import_worker(std::string_view bytes, MeshFormat format,
+                                               const ImportLimits& limits,
+                                               const std::string& worker_path, ImportStats* stats) {
+  ImportStats ignored;
+  ImportStats& st = stats ? *stats : ignored;
+  if (!(limits.worker_seconds > 0 && limits.worker_seconds < 1e6))
+    throw std::invalid_argument("worker_seconds must be positive");
+  const std::string what = "this " + upper(to_string(format)) + " file";
+  const auto cpu_limit_s = static_cast<size_t>(std::max(1.0, std::ceil(limits.worker_seconds)));
+
+  // Input on a socket (send() takes MSG_NOSIGNAL; write() on a pipe would raise SIGPIPE
+  // in the whole server when the worker exits early), reply on a pipe.
+  int sv[2], out[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) fail_system("socketpair");
+  Fd to_worker(sv[0]), child_in(sv[1]);
+  if (::pipe2(out, O_CLOEXEC) != 0) fail_system("pipe2");
+  Fd from_worker(out[0]), child_out(out[1]);
+  child_in = above_stdio(std::move(child_in));
+  child_out = above_stdio(std::move(child_out));
+  if (::fcntl(from_worker.get(), F_SETFL, O_NONBLOCK) != 0) fail_system("fcntl");
+  ::fcntl(from_worker.get(), F_SETPIPE_SZ, 1 << 20);  // fewer wake-ups for big replies
+
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(limits.worker_seconds));
+  Child child(spawn_worker(worker_path,
+                           {"--format=" + std::string(to_string(format)),
+                            "--input-bytes=" + std::to_string(bytes.size()),
+                            "--max-faces=" + std::to_string(limits.max_faces),
+                            "--memory-bytes=" + std::to_string(limits.worker_memory_bytes),
+                            "--cpu-seconds=" + std::to_string(cpu_limit_s)},
+                           child_in.get(), child_out.get()));
+  st.worker_started = true;
+  child_in.reset();
+  child_out.reset();
+
+  ReplyReader reply(limits.max_faces);
+  size_t sent = 0;
+  if (bytes.empty()) to_worker.reset();
+  bool timed_out = false;
+  for (bool open = true; open;) {
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd fds[2] = {{from_worker.get(), POLLIN, 0}, {to_worker.get(), POLLOUT, 0}};
+    const int n = ::poll(fds, 2, static_cast<int>(std::min<int64_t>(left.count(), 1000)));
+    if (n < 0 && errno != EINTR) fail_system("poll");
+    if (n <= 0) continue;
+    if (fds[1].revents) {
+      const size_t chunk = std::min<size_t>(bytes.size() - sent, size_t{1} << 20);
+      const ssize_t w =
+          ::send(to_worker.get(), bytes.data() + sent, chunk, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (w > 0) sent += static_cast<size_t>(w);
+      // The worker stopped reading (it failed or died): its reply tells why.
+      if (w < 0 && errno != EAGAIN && errno != EINTR) to_worker.reset();
+      if (sent == bytes.size()) to_worker.reset();  // EOF for the worker
+    }
+    if (fds[0].revents) {
+      open = reply.read_some(from_worker.get());
+      if (!reply.broken().empty()) break;
+    }
+  }
+  to_worker.reset();
+  from_worker.reset();
+  if (timed_out || !reply.broken().empty()) child.kill();
+  if (!child.wait_until(deadline)) {
+    timed_out = true;
+    child.kill();
+    child.wait();
+  }
+  st.worker_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (reply.complete() && reply.trailer().peak_rss_bytes > 0) {
+    st.worker_peak_rss_bytes = reply.trailer().peak_rss_bytes;
+    st.worker_peak_rss_exact = true;
+  } else {
+    st.worker_peak_rss_bytes = static_cast<size_t>(child.usage().ru_maxrss) * 1024;
+  }
+
+  const int status = child.status();
+  // A broken reply first: the worker was killed for it, so its signal says nothing.
+  if (!reply.broken().empty())
+    throw InputError(InputErrorKind::malformed, "the importer gave an inconsistent answer on " +
+                                                    what + " (" + reply.broken() +
+                                                    "): the file is malformed");
+  if (timed_out)
+    throw InputError(InputErrorKind::too_large,
+                     "the importer took longer than " + describe_seconds(limits.worker_seconds) +
+                         " on " + what + ": it is too large or malformed");
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    // RLIMIT_CPU sends SIGXCPU at the soft limit and SIGKILL at the hard one.
+    if (sig == SIGXCPU ||
+        (sig == SIGKILL && cpu_seconds(child.usage()) >= static_cast<double>(cpu_limit_s)))
+      throw InputError(InputErrorKind::too_large,
+                       "the importer used more than " +
+                           describe_seconds(static_cast<double>(cpu_limit_s)) + " of CPU on " +
+                           what + ": it is too large or malformed");
+    const char* abbrev = sigabbrev_np(sig);
+    const std::string signal_name =
+        "signal " + std::to_string(sig) + (abbrev ? std::string(", SIG") + abbrev : "");
+    if (sig == SIGKILL)  // not ours and not the CPU limit: the kernel's OOM killer
+      throw InputError(InputErrorKind::too_large, "the importer was killed (" + signal_name +
+                                                      ") on " + what +
+                                                      ", most likely for running out of memory");
+    throw InputError(InputErrorKind::malformed, "the importer crashed on " + what + " (" +
+                                                    signal_name + "): the file is malformed");
+  }
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (reply.complete()) {
+    const iw::ReplyHeader& h = reply.header();
+    if (h.status == iw::Status::ok && code == 0) return std::move(reply.corners());
+    if (code == iw::kErrorExitStatus) switch (h.status) {
+        case iw::Status::ok:
+          break;
+        case iw::Status::malformed:
+          throw InputError(InputErrorKind::malformed,
+                           "cannot read " + what + ": " + reply.message());
+        case iw::Status::too_large:
+          throw InputError(InputErrorKind::too_large, what + " is too large: " + reply.message());
+        case iw::Status::out_of_memory:
+          throw InputError(InputErrorKind::too_large,
+                           "the importer needed more than " +
+                               describe_bytes(limits.worker_memory_bytes) + " of memory on " +
+                               what + ": it is too large or malformed");
+      }
+  }
+  throw std::runtime_error("the import worker " + worker_path + " exited with status " +
+                           std::to_string(code) + " without a complete answer");
+}
+
+}  // namespace quadgrasp

@@ -1,0 +1,417 @@
+// canonical_mesh() and mesh_hash(): see mesh_canonical.h.
+//
+// Cost: O(n) to validate and weld (an open-addressing table of int32 slots, not a
+// node-based map: a 2M-face STL is 6M corners), O(u log u) to sort the u welded
+// vertices and O(f log f) to sort the faces. Extra memory: 4 bytes per input vertex
+// plus about 60 per distinct one (measured: a 2M-face STL soup, 6M corners, 1M
+// distinct, takes ~1.5 s on this machine's shared cores).
+#include "core/import/mesh_canonical.h"
+
+#include <openssl/evp.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/common/errors.h"
+
+namespace quadgrasp {
+namespace {
+
+// A face is "zero area to round-off" when |e1 x e2| <= kDegenerateSine |e1| |e2|.
+// Computing e1, e2 and their cross product in double has a forward error of about
+// 7 eps |e1| |e2| (each subtraction is correctly rounded, so the edges carry a relative
+// error of eps/2), so an exactly collinear face computes to at most that; 64 eps leaves
+// room and still keeps every real sliver (a 1e-6 rad needle is 1e8 times above it).
+constexpr double kDegenerateSine = 64 * std::numeric_limits<double>::epsilon();
+
+// -0.0 and +0.0 are the same position: weld them and hash them the same.
+inline double positive_zero(double x) {
+  return x == 0.0 ? 0.0 : x;
+}
+
+uint64_t mix64(uint64_t x) {  // splitmix64 finaliser
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+uint64_t position_hash(const Eigen::Vector3d& p) {
+  uint64_t h = mix64(std::bit_cast<uint64_t>(p.x()));
+  h = mix64(h ^ std::bit_cast<uint64_t>(p.y()));
+  return mix64(h ^ std::bit_cast<uint64_t>(p.z()));
+}
+
+bool lexicographic_less(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  if (a.x() != b.x()) return a.x() < b.x();
+  if (a.y() != b.y()) return a.y() < b.y();
+  return a.z() < b.z();
+}
+
+// Welds positions by exact value. Ids are dense, in order of first appearance. The
+// table starts small and doubles at half load: an STL soup has about six corners per
+// distinct position, so sizing for every corner would waste memory and cache.
+class PositionWelder {
+ public:
+  explicit PositionWelder(size_t max_positions) {
+    positions_.reserve(max_positions);  // virtual until used
+    rehash(64);
+  }
+  int32_t id(const Eigen::Vector3d& p) {
+    for (size_t i = position_hash(p) & mask_;; i = (i + 1) & mask_) {
+      const int32_t s = slots_[i];
+      if (s < 0) {
+        const auto id = static_cast<int32_t>(positions_.size());
+        positions_.push_back(p);
+        slots_[i] = id;
+        if (2 * positions_.size() > slots_.size()) rehash(2 * slots_.size());
+        return id;
+      }
+      if (positions_[s] == p) return s;
+    }
+  }
+  std::vector<Eigen::Vector3d>& positions() { return positions_; }
+
+ private:
+  void rehash(size_t capacity) {
+    slots_.assign(capacity, -1);
+    mask_ = capacity - 1;
+    for (size_t id = 0; id < positions_.size(); ++id) {
+      size_t i = position_hash(positions_[id]) & mask_;
+      while (slots_[i] >= 0) i = (i + 1) & mask_;
+      slots_[i] = static_cast<int32_t>(id);
+    }
+  }
+  std::vector<int32_t> slots_;
+  size_t mask_ = 0;
+  std::vector<Eigen::Vector3d> positions_;
+};
+
+bool zero_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a;
+  return e1.cross(e2).norm() <= kDegenerateSine * e1.norm() * e2.norm();
+}
+
+// Little-endian bytes of the canonical form, fed to SHA-256 in 64 KiB pieces.
+class Sha256LittleEndian {
+ public:
+  Sha256LittleEndian() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
+    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
+      throw std::runtime_error("OpenSSL cannot start a SHA-256 digest");
+  }
+  void u64(uint64_t x) {
+    for (int b = 0; b < 8; ++b) byte(static_cast<unsigned char>(x >> (8 * b)));
+  }
+  void u32(uint32_t x) {
+    for (int b = 0; b < 4; ++b) byte(static_cast<unsigned char>(x >> (8 * b)));
+  }
+  void f64(double x) { u64(std::bit_cast<uint64_t>(x)); }
+  std::string hex() {
+    flush();
+    unsigned char digest[EVP_MAX_MD_SIZE];
+    unsigned int n = 0;
+    if (EVP_DigestFinal_ex(ctx_.get(), digest, &n) != 1)
+      throw std::runtime_error("OpenSSL cannot finish a SHA-256 digest");
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string out;
+    for (unsigned int i = 0; i < n; ++i) {
+      out.push_back(kHex[digest[i] >> 4]);
+      out.push_back(kHex[digest[i] & 15]);
+    }
+    return out;
+  }
+
+ private:
+  void byte(unsigned char c) {
+    buffer_[used_++] = c;
+    if (used_ == sizeof buffer_) flush();
+  }
+  void flush() {
+    if (used_ && EVP_DigestUpdate(ctx_.get(), buffer_, used_) != 1)
+      throw std::runtime_error("OpenSSL cannot update a SHA-256 digest");
+    used_ = 0;
+  }
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx_;
+  unsigned char buffer_[1 << 16];
+  size_t used_ = 0;
+};
+
+// Turns every closed component outward; returns how many faces it reversed.
+//
+// Components are the faces joined by manifold edges (edges of exactly two faces). A
+// breadth-first walk over them makes each component's winding consistent with its
+// first face: a neighbour that runs a shared edge the same way as its face disagrees,
+// and is flipped. A component is closed when each of its edges has exactly two faces;
+// a closed component whose walk found no contradiction (it is orientable) is then
+// turned as a whole so its signed volume is positive. The other components (open,
+// non-manifold, non-orientable, or closed with no volume) have no inside of their own
+// and keep their faces' winding as it came, each face as it is; only when the closed
+// components had to be turned for most of their area (the file was written inside out)
+// are they all reversed with them, so that a mesh and its reversed copy still come out
+// the same. The result depends on the faces and positions only, not on their order, so
+// it can come before the canonical sort.
+//
+// Cost: linear (half-edges bucketed by vertex, then a walk): measured on a 100k-face
+// bottle, 6-7 ms of CPU here (the rest of the canonical form: 18-23 ms).
+size_t orient_faces_outward(std::vector<Face>& faces, const std::vector<Eigen::Vector3d>& vertices) {
+  const size_t n = faces.size();
+  // Half-edges bucketed by their smaller vertex (a counting sort: the indices are
+  // dense), each bucket sorted by the larger one; a bucket holds ~6 entries.
+  const size_t n_vertices = vertices.size();
+  std::vector<uint32_t> start(n_vertices + 1, 0);
+  for (const Face& f : faces)
+    for (int k = 0; k < 3; ++k) ++start[std::min(f[k], f[(k + 1) % 3]) + 1];
+  for (size_t v = 0; v < n_vertices; ++v) start[v + 1] += start[v];
+  struct HalfEdge {
+    int32_t other;  // the larger vertex
+    uint32_t slot;  // 3 * face + corner; the edge runs from corner to corner + 1
+    bool operator<(const HalfEdge& h) const { return other != h.other ? other < h.other : slot < h.slot; }
+  };
+  std::vector<HalfEdge> half(3 * n);
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < n; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int32_t v = faces[f][k], w = faces[f][(k + 1) % 3];
+        half[fill[std::min(v, w)]++] = {std::max(v, w), static_cast<uint32_t>(3 * f + k)};
+      }
+  }
+  // Per half-edge slot: the face across a manifold edge, -1 on a border or
+  // non-manifold edge (which also marks the face's component open).
+  constexpr int32_t kNone = -1;
+  std::vector<int32_t> across(3 * n, kNone);
+  std::vector<char> open(n, 0);
+  for (size_t v = 0; v < n_vertices; ++v) {
+    const auto first = half.begin() + start[v], last = half.begin() + start[v + 1];
+    std::sort(first, last);
+    for (auto i = first; i != last;) {
+      auto j = i + 1;
+      while (j != last && j->other == i->other) ++j;
+      if (j - i == 2) {
+        across[i->slot] = static_cast<int32_t>((i + 1)->slot / 3);
+        across[(i + 1)->slot] = static_cast<int32_t>(i->slot / 3);
+      } else {
+        for (auto k = i; k != j; ++k) open[k->slot / 3] = 1;
+      }
+      i = j;
+    }
+  }
+  half = {};
+  start = {};
+  // The shared edge (a, b) runs a -> b in face f; it agrees with g when g runs b -> a.
+  const auto runs = [&](int32_t f, int32_t a, int32_t b) {
+    for (int k = 0; k < 3; ++k)
+      if (faces[f][k] == a && faces[f][(k + 1) % 3] == b) return true;
+    return false;
+  };
+
+  const auto area2 = [&](int32_t f) {  // twice the area
+    const Eigen::Vector3d& a = vertices[faces[f][0]];
+    return (vertices[faces[f][1]] - a).cross(vertices[faces[f][2]] - a).norm();
+  };
+
+  std::vector<char> flip(n, 0), seen(n, 0);
+  std::vector<int32_t> component, loose;  // loose: faces of components without an inside
+  double turned_area2 = 0, kept_area2 = 0;  // of the closed components' faces
+  size_t reversed = 0;
+  for (size_t seed = 0; seed < n; ++seed) {
+    if (seen[seed]) continue;
+    component.clear();
+    component.push_back(static_cast<int32_t>(seed));
+    seen[seed] = 1;
+    bool closed = true, orientable = true;
+    for (size_t head = 0; head < component.size(); ++head) {
+      const int32_t f = component[head];
+      closed = closed && !open[f];
+      for (int k = 0; k < 3; ++k) {
+        const int32_t g = across[3 * size_t(f) + k];
+        if (g == kNone) continue;
+        const int32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
+        // With f as it will be (flipped or not), g must run a -> b reversed.
+        const char g_flip = flip[f] ^ static_cast<char>(runs(g, a, b));
+        if (!seen[g]) {
+          seen[g] = 1;
+          flip[g] = g_flip;
+          component.push_back(g);
+        } else if (flip[g] != g_flip) {
+          orientable = false;  // a Moebius strip, or a Klein bottle's triangulation
+        }
+      }
+    }
+    if (!closed || !orientable) {
+      for (int32_t f : component) flip[f] = 0;
+      loose.insert(loose.end(), component.begin(), component.end());
+      continue;
+    }
+    // Signed volume of the consistently wound component, about one of its vertices
+    // (translation-free for a closed surface, and less cancellation far from 0).
+    const Eigen::Vector3d& r = vertices[faces[seed][0]];
+    double volume6 = 0, magnitude6 = 0;
+    for (int32_t f : component) {
+      const Eigen::Vector3d a = vertices[faces[f][0]] - r, b = vertices[faces[f][1]] - r,
+                            c = vertices[faces[f][2]] - r;
+      const double det = a.dot(b.cross(c));
+      volume6 += flip[f] ? -det : det;
+      magnitude6 += std::abs(det);
+    }
+    // A closed surface of no volume (a sheet welded to its own back) has no outside.
+    if (std::abs(volume6) <= 1e-9 * magnitude6) {
+      for (int32_t f : component) flip[f] = 0;
+      loose.insert(loose.end(), component.begin(), component.end());
+      continue;
+    }
+    for (int32_t f : component) {
+      if (volume6 < 0) flip[f] ^= 1;
+      (flip[f] ? turned_area2 : kept_area2) += area2(f);
+    }
+  }
+  if (turned_area2 > kept_area2)
+    for (int32_t f : loose) flip[f] = 1;
+  for (size_t f = 0; f < n; ++f)
+    if (flip[f]) {
+      std::swap(faces[f][1], faces[f][2]);
+      ++reversed;
+    }
+  return reversed;
+}
+
+}  // namespace
+
+std::string mesh_hash(const Mesh& mesh) {
+  Sha256LittleEndian sha;
+  sha.u64(mesh.vertices.size());
+  sha.u64(mesh.faces.size());
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    sha.f64(p.x());
+    sha.f64(p.y());
+    sha.f64(p.z());
+  }
+  for (const Face& f : mesh.faces)
+    for (int32_t i : f) sha.u32(static_cast<uint32_t>(i));
+  return sha.hex();
+}
+
+ImportedMesh canonical_mesh(const std::vector<Eigen::Vector3d>& vertices_in_unit,
+                            const std::vector<Face>& faces, LengthUnit unit,
+                            const ImportLimits& limits) {
+  if (faces.empty()) throw InputError(InputErrorKind::malformed, "the mesh has no faces");
+  if (faces.size() > limits.max_faces)
+    throw InputError(InputErrorKind::too_large, "the mesh has " + std::to_string(faces.size()) +
+                                                    " faces; the limit is " +
+                                                    std::to_string(limits.max_faces));
+  const size_t n_in = vertices_in_unit.size();
+  if (n_in > size_t{std::numeric_limits<int32_t>::max()})
+    throw InputError(InputErrorKind::too_large,
+                     "the mesh has " + std::to_string(n_in) + " vertices");
+  const double scale = metres_per_unit(unit);
+
+  // Validate every index before touching positions, so a bad index is reported as
+  // such and not as whatever lies behind it.
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int32_t i : faces[f]) {
+      if (i < 0)
+        throw InputError(InputErrorKind::malformed, "face " + std::to_string(f) +
+                                                        " has a negative vertex index (" +
+                                                        std::to_string(i) + ")");
+      if (static_cast<size_t>(i) >= n_in)
+        throw InputError(InputErrorKind::malformed,
+                         "face " + std::to_string(f) + " refers to vertex " + std::to_string(i) +
+                             ", but there are only " + std::to_string(n_in) + " vertices");
+    }
+
+  // Weld the vertices that faces use. Unused ones are dropped, but a non-finite
+  // coordinate anywhere means the input is broken, so those are checked too.
+  const auto to_metres = [scale](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(positive_zero(p.x() * scale), positive_zero(p.y() * scale),
+                           positive_zero(p.z() * scale));
+  };
+  const auto refuse_non_finite = [&](size_t v) {
+    const Eigen::Vector3d& p = vertices_in_unit[v];
+    throw InputError(InputErrorKind::malformed,
+                     "vertex " + std::to_string(v) + " has a non-finite coordinate (" +
+                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+                         std::to_string(p.z()) + ")");
+  };
+  PositionWelder welder(std::min(n_in, 3 * faces.size()));
+  std::vector<int32_t> welded(n_in, -1);
+  for (const Face& f : faces)
+    for (int32_t i : f)
+      if (welded[i] < 0) {
+        const Eigen::Vector3d p = to_metres(vertices_in_unit[i]);
+        if (!p.allFinite()) refuse_non_finite(i);
+        welded[i] = welder.id(p);
+      }
+  for (size_t v = 0; v < n_in; ++v)
+    if (welded[v] < 0 && !to_metres(vertices_in_unit[v]).allFinite()) refuse_non_finite(v);
+  std::vector<Eigen::Vector3d>& unique = welder.positions();
+
+  // Sorted rank of each welded position.
+  std::vector<int32_t> order(unique.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int32_t a, int32_t b) { return lexicographic_less(unique[a], unique[b]); });
+  std::vector<int32_t> rank(unique.size());
+  for (size_t r = 0; r < order.size(); ++r) rank[order[r]] = static_cast<int32_t>(r);
+
+  ImportedMesh out;
+  out.info.unit = std::string(to_string(unit));
+  std::vector<Face>& kept = out.mesh.faces;
+  kept.reserve(faces.size());
+  for (const Face& f : faces) {
+    Face g{rank[welded[f[0]]], rank[welded[f[1]]], rank[welded[f[2]]]};
+    if (g[0] == g[1] || g[1] == g[2] || g[0] == g[2] ||
+        zero_area(unique[order[g[0]]], unique[order[g[1]]], unique[order[g[2]]])) {
+      ++out.info.degenerate_faces_dropped;
+      continue;
+    }
+    // Start at the smallest index; a rotation keeps the orientation.
+    const int first = (g[1] < g[0] && g[1] < g[2]) ? 1 : (g[2] < g[0] && g[2] < g[1]) ? 2 : 0;
+    std::rotate(g.begin(), g.begin() + first, g.end());
+    kept.push_back(g);
+  }
+  welded = {};
+  if (kept.empty())
+    throw InputError(InputErrorKind::malformed,
+                     "no face left: all " + std::to_string(faces.size()) +
+                         " faces are degenerate (repeated corners or zero area)");
+
+  // Vertices only degenerate faces used go; compaction keeps the sorted order.
+  std::vector<int32_t> new_index(unique.size(), -1);
+  for (const Face& f : kept)
+    for (int32_t i : f) new_index[i] = 0;
+  int32_t next = 0;
+  for (int32_t& i : new_index)
+    if (i == 0) i = next++;
+  if (static_cast<size_t>(next) > limits.max_vertices)
+    throw InputError(InputErrorKind::too_large, "the mesh has " + std::to_string(next) +
+                                                    " distinct vertices; the limit is " +
+                                                    std::to_string(limits.max_vertices));
+  out.mesh.vertices.reserve(next);
+  for (size_t r = 0; r < order.size(); ++r)
+    if (new_index[r] >= 0) out.mesh.vertices.push_back(unique[order[r]]);
+  for (Face& f : kept)
+    for (int32_t& i : f) i = new_index[i];
+  // Before the sort and the hash: a mesh and its mirror-wound copy are one geometry.
+  // Swapping the last two corners keeps the smallest index first.
+  out.info.faces_reoriented = orient_faces_outward(kept, out.mesh.vertices);
+  std::sort(kept.begin(), kept.end());
+
+  out.info.bbox_min = out.info.bbox_max = out.mesh.vertices.front();
+  for (const Eigen::Vector3d& p : out.mesh.vertices) {
+    out.info.bbox_min = out.info.bbox_min.cwiseMin(p);
+    out.info.bbox_max = out.info.bbox_max.cwiseMax(p);
+  }
+  out.info.mesh_id = mesh_hash(out.mesh);
+  return out;
+}
+
+}  // namespace quadgrasp

@@ -1,0 +1,49 @@
+// Grasp scores from the pads' contacts (DESIGN §1.5).
+//
+// stability_index = μ (e_n,1 + e_n,2): the torque about the grasp axis the two soft
+// pads resist per newton of grip force (N·m/N = m); ranking is by it.
+//
+// epsilon: the Ferrari-Canny quality of the grasp wrench space of soft contacts. Each
+// contact's limit surface f_t² + τ_n²/e_n² ≤ μ² p² (the paper's eq. 5) at unit normal
+// force is sampled by kLimitSurfaceEdges wrenches (directions on the unit sphere of
+// (f_t1, f_t2, τ_n/e_n), spread by a Fibonacci lattice); torques are taken about the
+// object's centre of mass and divided by the largest centroid-to-vertex distance (as
+// GraspIt does), so epsilon is dimensionless. The wrench space is the convex hull of
+// both contacts' samples (qhull); epsilon is the distance from the origin to its
+// boundary, 0 when the origin is not strictly inside (no force closure). Thread-safe.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/common/mesh.h"
+
+namespace quadgrasp {
+
+// qhull in 6-D costs ~70 µs for 2 × 6 wrenches, ~130-170 µs for 2 × 8 and milliseconds for
+// 2 × 16 (tests/bench/stability_bench), so 6; the planner computes epsilon only for the
+// grasps it returns.
+constexpr int kLimitSurfaceEdges = 6;
+
+struct SoftContact {
+  Eigen::Vector3d p_O;  // contact point (the pad's centre of pressure), metres
+  Eigen::Vector3d n_O;  // unit direction of the pad's push on the object (inward)
+  double e_n_m = 0;     // torsional eccentricity, metres
+};
+
+double stability_index(double friction, double e_n1_m, double e_n2_m);
+
+double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double friction,
+                             const Eigen::Vector3d& p_O_centre_of_mass, double torque_scale_m,
+                             int edges = kLimitSurfaceEdges);
+
+// Volume centroid of a closed mesh (area centroid when it encloses no volume) and the
+// largest distance from it to a vertex. Summed about the mesh's bounding-box centre, so
+// it is as exact 1 km from the origin as at it (and so is the epsilon taken about it).
+struct MassProperties {
+  Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
+  double max_radius_m = 0;
+};
+MassProperties mass_properties(const Mesh& mesh);
+
+}  // namespace quadgrasp

@@ -1,0 +1,196 @@
+#include "core/planning/candidates.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace quadgrasp {
+
+std::string_view to_string(GraspSourceType type) {
+  switch (type) {
+    case GraspSourceType::ellipsoid: return "ellipsoid";
+    case GraspSourceType::elliptic_cylinder: return "elliptic_cylinder";
+    case GraspSourceType::one_sheet_hyperboloid: return "one_sheet_hyperboloid";
+    case GraspSourceType::constriction: return "constriction";
+    case GraspSourceType::plane_pair: return "plane_pair";
+  }
+  return "ellipsoid";
+}
+
+Eigen::Isometry3d grasp_pose(const Eigen::Vector3d& p_OT, const Eigen::Vector3d& approach_O,
+                             const Eigen::Vector3d& closing_O) {
+  Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d z = approach_O.normalized();
+  const Eigen::Vector3d x = (closing_O - closing_O.dot(z) * z).normalized();
+  X_OG.linear().col(0) = x;
+  X_OG.linear().col(1) = z.cross(x);
+  X_OG.linear().col(2) = z;
+  X_OG.translation() = p_OT;
+  return X_OG;
+}
+
+namespace {
+
+Eigen::Vector3d axis(const CanonicalForm& form, int i) { return form.axes.row(i).transpose(); }
+
+// Centre of the bounded cluster: the middle of its canonical extent.
+Eigen::Vector3d extent_centre(const CanonicalForm& form) {
+  return form.center + form.axes.transpose() * (0.5 * (form.extent_min + form.extent_max));
+}
+
+// Approach ±a or ±b, closing ± the other: 8 poses at p.
+void add_perpendicular_pairs(std::vector<GraspCandidate>& out, const GraspSource& source, const Eigen::Vector3d& p,
+                             const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  for (const auto& [approach, closing] : {std::pair{a, b}, std::pair{b, a}})
+    for (double sa : {1.0, -1.0})
+      for (double sc : {1.0, -1.0}) out.push_back({source, grasp_pose(p, sa * approach, sc * closing)});
+}
+
+
+void ellipsoid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
+  const Eigen::Vector3d p = extent_centre(c.form);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      if (j == i) continue;
+      for (double sa : {1.0, -1.0})
+        for (double sc : {1.0, -1.0})
+          out.push_back({source, grasp_pose(p, sa * axis(c.form, i), sc * axis(c.form, j))});
+    }
+}
+
+void cylinder_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
+  const double l = c.form.extent_max[2] - c.form.extent_min[2];
+  const Eigen::Vector3d middle = extent_centre(c.form);
+  for (double t : {0.0, 0.25, -0.25})
+    add_perpendicular_pairs(out, source, middle + t * l * axis(c.form, 2), axis(c.form, 0), axis(c.form, 1));
+}
+
+void hyperboloid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
+  if (!(c.form.extent_min[2] < 0 && c.form.extent_max[2] > 0)) return;  // waist outside: no constriction
+  add_perpendicular_pairs(out, source, c.form.center, axis(c.form, 0), axis(c.form, 1));
+}
+
+bool is_quadric(QuadricType t) {
+  return t == QuadricType::ellipsoid || t == QuadricType::elliptic_cylinder ||
+         t == QuadricType::one_sheet_hyperboloid;
+}
+
+void constriction_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, const SegmentationLevel& level,
+                             int level_index, const ClusterBoundary& boundary, const GripperParams& g) {
+  const Cluster& a = level.clusters[boundary.a];
+  const Cluster& b = level.clusters[boundary.b];
+  if (!is_quadric(a.form.type) || !is_quadric(b.form.type)) return;
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(boundary.vertices.size());
+  for (int32_t v : boundary.vertices) points.push_back(mesh.vertices[v]);
+  const auto ccp = fit_common_cutting_plane(points);
+  if (!ccp) return;
+  // Which side of the CCP each cluster lies on, from its vertices' mean.
+  Eigen::Vector3d mean_a = Eigen::Vector3d::Zero();
+  for (int32_t v : a.vertices) mean_a += mesh.vertices[v];
+  mean_a /= double(a.vertices.size());
+  const int a_side = (mean_a - ccp->point).dot(ccp->normal) >= 0 ? 1 : -1;
+  const ConstrictionCheck check = check_constriction(a.coefficients, b.coefficients, *ccp, a_side, g.pad_width / 2);
+  if (!check.constriction) return;
+  GraspSource source{GraspSourceType::constriction, level_index, {a.id, b.id}, Plane{ccp->point, a_side * ccp->normal}};
+  for (const PlaneSection* s : {&check.section_a, &check.section_b})
+    add_perpendicular_pairs(out, source, s->center, s->axis_major, s->axis_minor);
+}
+
+void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, const SegmentationLevel& level,
+                           int level_index, const GripperParams& g) {
+  const double cos_facing = std::cos(10.0 * M_PI / 180.0);
+  for (const Cluster& p : level.clusters) {
+    if (p.form.type != QuadricType::plane || !cluster_can_hold_a_pad(p, g)) continue;
+    const Eigen::Vector3d n_p = axis(p.form, 2), u = axis(p.form, 0), v = axis(p.form, 1);
+    for (const Cluster& q : level.clusters) {
+      if (q.id <= p.id || q.form.type != QuadricType::plane || !cluster_can_hold_a_pad(q, g)) continue;
+      const Eigen::Vector3d n_q = axis(q.form, 2);
+      if (n_p.dot(n_q) > -cos_facing) continue;
+      // The object lies between them: each outward normal points away from the other.
+      const double gap = (p.form.center - q.form.center).dot(n_p);
+      if (!(gap > 0) || gap > g.max_opening) continue;
+      // Overlap of the two clusters projected on p's plane axes.
+      double lo[2] = {-1e300, -1e300}, hi[2] = {1e300, 1e300};
+      for (const Cluster* c : {&p, &q}) {
+        double clo[2] = {1e300, 1e300}, chi[2] = {-1e300, -1e300};
+        for (int32_t vi : c->vertices) {
+          const Eigen::Vector3d d = mesh.vertices[vi] - p.form.center;
+          const double s[2] = {d.dot(u), d.dot(v)};
+          for (int k = 0; k < 2; ++k) clo[k] = std::min(clo[k], s[k]), chi[k] = std::max(chi[k], s[k]);
+        }
+        for (int k = 0; k < 2; ++k) lo[k] = std::max(lo[k], clo[k]), hi[k] = std::min(hi[k], chi[k]);
+      }
+      if (hi[0] - lo[0] < g.pad_width / 2 || hi[1] - lo[1] < g.pad_width / 2) continue;
+      const Eigen::Vector3d tcp =
+          p.form.center - 0.5 * gap * n_p + 0.5 * (lo[0] + hi[0]) * u + 0.5 * (lo[1] + hi[1]) * v;
+      const GraspSource source{GraspSourceType::plane_pair, level_index, {p.id, q.id}, std::nullopt};
+      for (const Eigen::Vector3d& approach : {u, v})
+        for (double sa : {1.0, -1.0})
+          for (double sc : {1.0, -1.0}) out.push_back({source, grasp_pose(tcp, sa * approach, sc * n_p)});
+    }
+  }
+}
+
+}  // namespace
+
+bool cluster_can_hold_a_pad(const Cluster& c, const GripperParams& g) {
+  Eigen::Vector3d extent = c.form.extent_max - c.form.extent_min;
+  std::sort(extent.data(), extent.data() + 3);
+  return c.area_m2 >= 0.25 * g.pad_width * g.pad_width && extent[1] >= 0.25 * g.pad_width;
+}
+
+bool same_grasp_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  const double cos5 = std::cos(5.0 * M_PI / 180.0);
+  return (a.translation() - b.translation()).norm() <= 1e-3 && a.linear().col(2).dot(b.linear().col(2)) > cos5 &&
+         std::abs(a.linear().col(0).dot(b.linear().col(0))) > cos5;
+}
+
+CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation, const GripperParams& gripper) {
+  std::vector<GraspCandidate> all;
+  for (size_t li = 0; li < segmentation.levels.size(); ++li) {
+    const SegmentationLevel& level = segmentation.levels[li];
+    for (const Cluster& c : level.clusters) {
+      if (!cluster_can_hold_a_pad(c, gripper)) continue;
+      const GraspSource source{GraspSourceType::ellipsoid, int(li), {c.id}, std::nullopt};
+      switch (c.form.type) {
+        case QuadricType::ellipsoid: ellipsoid_candidates(all, source, c); break;
+        case QuadricType::elliptic_cylinder:
+          cylinder_candidates(all, {GraspSourceType::elliptic_cylinder, int(li), {c.id}, std::nullopt}, c);
+          break;
+        case QuadricType::one_sheet_hyperboloid:
+          hyperboloid_candidates(all, {GraspSourceType::one_sheet_hyperboloid, int(li), {c.id}, std::nullopt}, c);
+          break;
+        default: break;
+      }
+    }
+    for (const ClusterBoundary& b : level.boundaries) {
+      if (!cluster_can_hold_a_pad(level.clusters[b.a], gripper) ||
+          !cluster_can_hold_a_pad(level.clusters[b.b], gripper))
+        continue;
+      constriction_candidates(all, mesh, level, int(li), b, gripper);
+    }
+    plane_pair_candidates(all, mesh, level, int(li), gripper);
+  }
+  // Repeats: keep the first (the finest level's) of each. Candidates sorted by their
+  // TCP's x are only compared within 1 mm of it.
+  CandidateSet set;
+  std::vector<size_t> order(all.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return all[a].X_OG.translation().x() < all[b].X_OG.translation().x(); });
+  std::vector<char> repeat(all.size(), 0);
+  for (size_t i = 0; i < order.size(); ++i)
+    for (size_t j = i + 1; j < order.size(); ++j) {
+      const GraspCandidate &a = all[order[i]], &b = all[order[j]];
+      if (b.X_OG.translation().x() - a.X_OG.translation().x() > 1e-3) break;
+      if (a.source.type != b.source.type || !same_grasp_pose(a.X_OG, b.X_OG)) continue;
+      repeat[std::max(order[i], order[j])] = 1;  // the later one: coarser level
+    }
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (repeat[i]) ++set.duplicates;
+    else set.candidates.push_back(std::move(all[i]));
+  }
+  return set;
+}
+
+}  // namespace quadgrasp

@@ -1,0 +1,144 @@
+#include "core/planning/collision_filter.h"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/halfspace.h>
+#include <fcl/narrowphase/collision.h>
+
+#include <algorithm>
+
+#include "core/geometry/mesh_inside.h"
+
+namespace quadgrasp {
+
+using ObjectBvh = fcl::BVHModel<fcl::OBBRSSd>;
+
+class ObjectCollisionModel {
+ public:
+  std::shared_ptr<ObjectBvh> bvh;
+};
+
+class SceneCollisionModel {
+ public:
+  struct Entry {
+    std::shared_ptr<fcl::CollisionGeometryd> geometry;
+    fcl::Transform3d X_WE = fcl::Transform3d::Identity();
+  };
+  std::vector<Entry> obstacles;
+};
+
+namespace {
+
+std::shared_ptr<ObjectBvh> mesh_bvh(const Mesh& mesh) {
+  auto model = std::make_shared<ObjectBvh>();
+  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.faces.size());
+  for (const Face& f : mesh.faces) triangles.emplace_back(f[0], f[1], f[2]);
+  model->beginModel(int(triangles.size()), int(vertices.size()));
+  model->addSubModel(vertices, triangles);
+  model->endModel();
+  return model;
+}
+
+bool collide(const fcl::CollisionGeometryd* a, const fcl::Transform3d& X_a, const fcl::CollisionGeometryd* b,
+             const fcl::Transform3d& X_b) {
+  fcl::CollisionRequestd request;  // one contact is enough: we only ask whether
+  fcl::CollisionResultd result;
+  fcl::collide(a, X_a, b, X_b, request, result);
+  return result.isCollision();
+}
+
+}  // namespace
+
+std::array<GripperBox, 3> gripper_boxes(const GripperParams& g, double opening, double inset, double sweep) {
+  std::array<GripperBox, 3> boxes;
+  const double z_tip = g.pad_length / 2, z_root = g.pad_length / 2 - g.finger_length;
+  for (int i = 0; i < 2; ++i) {
+    const int k = i == 0 ? 1 : -1;
+    const double x0 = opening / 2 + inset, x1 = opening / 2 + g.finger_thickness;
+    const double z0 = z_root - sweep, z1 = z_tip;
+    boxes[i].size = {std::max(x1 - x0, 1e-6), g.pad_width, z1 - z0};
+    boxes[i].X_GB.translation() = Eigen::Vector3d(k * (x0 + x1) / 2, 0, (z0 + z1) / 2);
+  }
+  const double z0 = z_root - g.palm_size[2] - sweep, z1 = z_root;
+  boxes[2].size = {g.palm_size[0], g.palm_size[1], z1 - z0};
+  boxes[2].X_GB.translation() = Eigen::Vector3d(0, 0, (z0 + z1) / 2);
+  return boxes;
+}
+
+std::shared_ptr<const ObjectCollisionModel> make_object_collision_model(const Mesh& mesh) {
+  auto model = std::make_shared<ObjectCollisionModel>();
+  model->bvh = mesh_bvh(mesh);
+  return model;
+}
+
+std::shared_ptr<const SceneCollisionModel> make_scene_collision_model(const Scene& scene) {
+  if (scene.obstacles.empty()) return nullptr;
+  auto model = std::make_shared<SceneCollisionModel>();
+  for (const Obstacle& o : scene.obstacles) {
+    SceneCollisionModel::Entry e;
+    if (const auto* plane = std::get_if<ObstaclePlane>(&o)) {
+      // FCL's half-space is n·x ≤ d: the solid side, behind the normal.
+      const Eigen::Vector3d n = plane->normal_W.normalized();
+      e.geometry = std::make_shared<fcl::Halfspaced>(n, n.dot(plane->point_W));
+    } else if (const auto* box = std::get_if<ObstacleBox>(&o)) {
+      e.geometry = std::make_shared<fcl::Boxd>(box->size.x(), box->size.y(), box->size.z());
+      e.X_WE = box->X_WB;
+    } else if (const auto* mesh = std::get_if<ObstacleMesh>(&o)) {
+      e.geometry = mesh_bvh(*mesh->mesh_W);
+    }
+    model->obstacles.push_back(std::move(e));
+  }
+  return model;
+}
+
+CollisionPart first_collision(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
+                              const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
+                              const Eigen::Isometry3d& X_OG, double width, const GripperParams& g) {
+  // The pads' soft layer is pressed closing_depth into the object; the rigid finger
+  // starts a little behind the pad face.
+  constexpr double kSoftLayer = 0.0005;
+  const auto at_grasp = gripper_boxes(g, width, kSoftLayer, 0);
+  const double open = std::min(width + 2 * g.clearance, g.max_opening);
+  const auto approach = gripper_boxes(g, open, 0, g.pregrasp_distance);
+
+  auto box_geometry = [](const GripperBox& b) { return fcl::Boxd(b.size.x(), b.size.y(), b.size.z()); };
+  if (scene) {
+    const Eigen::Isometry3d X_WG = X_WO * X_OG;
+    for (const auto* set : {&at_grasp, &approach})
+      for (const GripperBox& b : *set) {
+        const fcl::Boxd box = box_geometry(b);
+        const fcl::Transform3d X_WB = X_WG * b.X_GB;
+        for (const auto& e : scene->obstacles)
+          if (collide(&box, X_WB, e.geometry.get(), e.X_WE)) return CollisionPart::obstacle;
+      }
+  }
+  const fcl::Transform3d identity = fcl::Transform3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    const fcl::Boxd box = box_geometry(at_grasp[i]);
+    if (collide(&box, X_OG * at_grasp[i].X_GB, object.bvh.get(), identity))
+      return i < 2 ? CollisionPart::finger_at_grasp : CollisionPart::palm_at_grasp;
+  }
+  for (const GripperBox& b : at_grasp) {
+    const Eigen::Vector3d centre = X_OG * b.X_GB.translation();
+    if (inside_mesh(object_bvh, centre, X_OG.linear().col(2))) return CollisionPart::contained;
+  }
+  for (const GripperBox& b : approach) {
+    const fcl::Boxd box = box_geometry(b);
+    if (collide(&box, X_OG * b.X_GB, object.bvh.get(), identity)) return CollisionPart::approach;
+  }
+  return CollisionPart::none;
+}
+
+RejectReason check_collisions(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
+                              const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
+                              const Eigen::Isometry3d& X_OG, double width, const GripperParams& g) {
+  switch (first_collision(object, object_bvh, scene, X_WO, X_OG, width, g)) {
+    case CollisionPart::none: return RejectReason::none;
+    case CollisionPart::obstacle: return RejectReason::obstacle;
+    default: return RejectReason::collision;
+  }
+}
+
+}  // namespace quadgrasp

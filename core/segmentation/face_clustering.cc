@@ -1,0 +1,228 @@
+#include "core/segmentation/face_clustering.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "core/geometry/quadric_fit.h"
+
+namespace quadgrasp {
+
+std::vector<MeshEdge> mesh_edges(const Mesh& mesh) {
+  struct HalfEdge {
+    uint64_t key;
+    int32_t face;
+  };
+  std::vector<HalfEdge> half(mesh.faces.size() * 3);
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t v = mesh.faces[f][k], w = mesh.faces[f][(k + 1) % 3];
+      if (v > w) std::swap(v, w);
+      half[3 * f + k] = {(uint64_t(v) << 32) | w, int32_t(f)};
+    }
+  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
+    return x.key != y.key ? x.key < y.key : x.face < y.face;
+  });
+  std::vector<MeshEdge> edges;
+  edges.reserve(half.size() / 2 + 16);
+  for (size_t i = 0; i < half.size();) {
+    size_t j = i;
+    while (j < half.size() && half[j].key == half[i].key) ++j;
+    const int32_t v0 = int32_t(half[i].key >> 32), v1 = int32_t(half[i].key & 0xffffffffu);
+    if (j - i == 1) edges.push_back({v0, v1, half[i].face, -1});
+    for (size_t a = i; a < j; ++a)
+      for (size_t b = a + 1; b < j; ++b) edges.push_back({v0, v1, half[a].face, half[b].face});
+    i = j;
+  }
+  return edges;
+}
+
+NormalizedFrame normalized_frame(const Mesh& mesh) {
+  NormalizedFrame frame;
+  if (mesh.vertices.empty()) return frame;
+  Eigen::Vector3d lo = mesh.vertices[0], hi = lo;
+  for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  frame.center = (lo + hi) / 2;
+  frame.scale = std::max((hi - lo).norm() / 2, 1e-12);
+  return frame;
+}
+
+double merge_error_m(const QuadricMoments& a, int32_t faces_a, const QuadricMoments& b,
+                     int32_t faces_b, const ClusteringOptions& options, double frame_scale) {
+  QuadricMoments m = a;
+  m += b;
+  const PlaneFit plane = fit_plane(m);
+  double worst_sq = std::max({plane.mean_sq_distance, residual_sq(plane, a), residual_sq(plane, b)});
+  // A flat union needs no quadric (below ~0.1 µm it cannot do better), nor a small one.
+  if (faces_a + faces_b >= options.min_quadric_faces && std::sqrt(worst_sq) * frame_scale > 1e-7) {
+    const QuadricFit quadric = fit_quadric(m);
+    if (quadric.mean_sq_distance < plane.mean_sq_distance)
+      worst_sq = std::min(worst_sq, std::max({quadric.mean_sq_distance, residual_sq(quadric, a),
+                                               residual_sq(quadric, b)}));
+  }
+  return std::sqrt(worst_sq) * frame_scale;
+}
+
+namespace {
+
+// A pair of adjacent live clusters in the queue, named by slot, with the versions
+// the slots had when the entry was pushed. error_m is exact only while both
+// versions are unchanged and `exact` is set; otherwise it is an estimate.
+struct Candidate {
+  double error_m;
+  int32_t a, b;
+  uint32_t version_a, version_b;
+  bool exact;
+  bool operator>(const Candidate& o) const { return error_m > o.error_m; }
+};
+
+// A neighbour and the best known estimate of the error of merging with it.
+struct Neighbour {
+  int32_t slot;
+  double error_m;
+};
+using Neighbours = std::vector<Neighbour>;  // sorted by slot
+
+Neighbours::iterator lower(Neighbours& list, int32_t slot) {
+  return std::lower_bound(list.begin(), list.end(), slot,
+                          [](const Neighbour& x, int32_t v) { return x.slot < v; });
+}
+Neighbour* find(Neighbours& list, int32_t slot) {
+  auto it = lower(list, slot);
+  return it != list.end() && it->slot == slot ? &*it : nullptr;
+}
+
+}  // namespace
+
+// Lazy greedy merging over cluster slots.
+//
+// A live cluster lives in a slot (initially its face's index); when two merge, the
+// one with more neighbours keeps its slot and its queue entries, and only the other's
+// neighbours are moved over (small into large: O(n log n) list work overall, where
+// re-queueing every neighbour of a growing cluster on every merge costs O(n^1.5) on
+// fine meshes). A slot's version counts its merges, so an entry from before a merge is
+// known to be an estimate. Estimates are fitted only when they reach the top of the
+// queue (most never do: the pair is merged away first); a pair whose true error is no
+// longer the smallest goes back with the true key. A new pair's estimate is the larger
+// of the merged cluster's own error and the known errors of its parts with that
+// neighbour (a merged patch rarely fits better than its parts). The order stays
+// independent of any threshold, so the levels are prefixes of one merge sequence.
+MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, const Deadline& deadline) {
+  MergeTree tree;
+  const int32_t n = int32_t(mesh.faces.size());
+  tree.face_count = n;
+  tree.frame = normalized_frame(mesh);
+  tree.edges = mesh_edges(mesh);
+  const double s = tree.frame.scale;
+
+  // Moments live in slots (a live cluster's), summed in place on a merge.
+  std::vector<QuadricMoments> moments(n);
+  tree.node_faces.reserve(size_t(2) * n);
+  std::vector<Eigen::Vector3d> normals(n);
+  for (int32_t f = 0; f < n; ++f) {
+    const auto& F = mesh.faces[f];
+    const Eigen::Vector3d a = tree.frame.to_normalized(mesh.vertices[F[0]]),
+                          b = tree.frame.to_normalized(mesh.vertices[F[1]]),
+                          c = tree.frame.to_normalized(mesh.vertices[F[2]]);
+    moments[f] = triangle_moments(a, b, c);
+    tree.node_faces.push_back(1);
+    normals[f] = (b - a).cross(c - a).normalized();
+  }
+  deadline.check();
+
+  std::vector<int32_t> node_of(n);  // slot -> tree node
+  for (int32_t f = 0; f < n; ++f) node_of[f] = f;
+  std::vector<uint32_t> version(n, 0);
+  std::vector<char> alive(n, 1);
+  auto merged_error = [&](int32_t x, int32_t y) {
+    ++tree.fits;
+    return merge_error_m(moments[x], tree.node_faces[node_of[x]], moments[y], tree.node_faces[node_of[y]], options, s);
+  };
+  // Keep the live clusters' moments for every level whose threshold `error_m` passes.
+  size_t next_cut = 0;
+  auto cut_levels_below = [&](double error_m) {
+    for (; next_cut < options.level_errors_m.size() && error_m > options.level_errors_m[next_cut]; ++next_cut) {
+      LevelCut cut{options.level_errors_m[next_cut], tree.merges.size(), {}};
+      for (int32_t slot = 0; slot < n; ++slot)
+        if (alive[slot]) cut.moments.emplace(node_of[slot], moments[slot]);
+      tree.cuts.push_back(std::move(cut));
+    }
+  };
+
+  std::vector<Neighbours> nbrs(n);
+  const double cos_crease = std::cos(options.crease_angle_deg * M_PI / 180.0);
+  for (const auto& e : tree.edges) {
+    if (e.f1 < 0 || e.f0 == e.f1) continue;
+    if (normals[e.f0].dot(normals[e.f1]) < cos_crease) continue;
+    nbrs[e.f0].push_back({e.f1, 0});
+    nbrs[e.f1].push_back({e.f0, 0});
+  }
+  std::vector<Candidate> initial;
+  initial.reserve(tree.edges.size());
+  for (int32_t f = 0; f < n; ++f) {
+    auto& v = nbrs[f];
+    std::sort(v.begin(), v.end(), [](const Neighbour& x, const Neighbour& y) { return x.slot < y.slot; });
+    v.erase(std::unique(v.begin(), v.end(), [](const Neighbour& x, const Neighbour& y) { return x.slot == y.slot; }),
+            v.end());
+    for (auto& g : v)
+      if (g.slot > f) initial.push_back({merged_error(f, g.slot), f, g.slot, 0, 0, true});
+  }
+  for (const auto& c : initial) find(nbrs[c.a], c.b)->error_m = find(nbrs[c.b], c.a)->error_m = c.error_m;
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue(std::greater<>{},
+                                                                               std::move(initial));
+
+  while (!queue.empty()) {
+    Candidate top = queue.top();
+    queue.pop();
+    if (!alive[top.a] || !alive[top.b]) continue;  // one side was merged into another slot
+    if (top.error_m > options.max_error_m) break;
+    if (!top.exact || top.version_a != version[top.a] || top.version_b != version[top.b]) {
+      top = {merged_error(top.a, top.b), top.a, top.b, version[top.a], version[top.b], true};
+      find(nbrs[top.a], top.b)->error_m = find(nbrs[top.b], top.a)->error_m = top.error_m;
+      if (!queue.empty() && top.error_m > queue.top().error_m) {
+        queue.push(top);
+        continue;
+      }
+      if (top.error_m > options.max_error_m) continue;
+    }
+    if ((tree.merges.size() & 1023) == 0) deadline.check();
+    cut_levels_below(top.error_m);
+
+    // The slot with more neighbours survives; the other one's neighbours move over.
+    int32_t keep = top.a, gone = top.b;
+    if (nbrs[gone].size() > nbrs[keep].size()) std::swap(keep, gone);
+    const int32_t node = n + int32_t(tree.merges.size());
+    tree.merges.push_back({node_of[top.a], node_of[top.b], top.error_m});
+    moments[keep] += moments[gone];
+    tree.node_faces.push_back(tree.node_faces[node_of[keep]] + tree.node_faces[node_of[gone]]);
+    node_of[keep] = node;
+    ++version[keep];
+    alive[gone] = 0;
+
+    Neighbours& kept = nbrs[keep];
+    kept.erase(lower(kept, gone));
+    for (const Neighbour& x : nbrs[gone]) {
+      if (x.slot == keep) continue;
+      Neighbours& theirs = nbrs[x.slot];
+      theirs.erase(lower(theirs, gone));
+      auto it = lower(kept, x.slot);
+      if (it != kept.end() && it->slot == x.slot) {
+        // Already a neighbour: its queue entry is now stale and will be refitted.
+        it->error_m = std::max(it->error_m, x.error_m);
+        find(theirs, keep)->error_m = it->error_m;
+        continue;
+      }
+      const double estimate = std::max(x.error_m, top.error_m);
+      kept.insert(it, {x.slot, estimate});
+      theirs.insert(lower(theirs, keep), {keep, estimate});
+      queue.push({estimate, keep, x.slot, version[keep], version[x.slot], false});
+    }
+    Neighbours().swap(nbrs[gone]);
+  }
+  cut_levels_below(std::numeric_limits<double>::infinity());
+  return tree;
+}
+
+}  // namespace quadgrasp

@@ -1,0 +1,85 @@
+#include "server/cli/cli_common.h"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include "core/common/errors.h"
+
+namespace quadgrasp::cli {
+
+void add_mesh_args(CLI::App& app, MeshArgs& args) {
+  app.add_option("MESH", args.path, "Mesh file (STL, OBJ, PLY, OFF, GLB); - reads standard input")
+      ->required();
+  app.add_option("--unit", args.unit, "Unit the file is written in: m, cm, mm, in")
+      ->capture_default_str();
+  app.add_option("--format", args.format,
+                 "stl, obj, ply, off or glb (default: from the file name's ending)");
+  app.add_option("--max-faces", args.max_faces, "Refuse meshes with more faces")->capture_default_str();
+  app.add_option("--max-vertices", args.max_vertices, "Refuse meshes with more vertices")
+      ->capture_default_str();
+  app.add_flag("--pretty", args.pretty, "Indent the JSON answer");
+}
+
+std::string read_mesh_bytes(const MeshArgs& args, ImportOptions& options) {
+  const auto unit = parse_length_unit(args.unit);
+  if (!unit) throw InputError(InputErrorKind::invalid_argument, "--unit: '" + args.unit + "' is not one of m, cm, mm, in");
+  options.unit = *unit;
+  options.limits.max_faces = args.max_faces;
+  options.limits.max_vertices = args.max_vertices;
+  if (!args.format.empty()) {
+    const auto format = parse_mesh_format(args.format);
+    if (!format)
+      throw InputError(InputErrorKind::unsupported_format,
+                       "--format: '" + args.format + "' is not one of stl, obj, ply, off, glb");
+    options.format = *format;
+  } else if (args.path == "-") {
+    throw InputError(InputErrorKind::invalid_argument,
+                     "standard input has no file name to tell its format by: pass --format");
+  } else {
+    const auto format = mesh_format_from_filename(args.path);
+    if (!format)
+      throw InputError(InputErrorKind::unsupported_format,
+                       args.path + ": unknown mesh format (expected .stl, .obj, .ply, .off or .glb; or pass --format)");
+    options.format = *format;
+  }
+
+  const size_t limit = options.limits.max_input_bytes;
+  std::string bytes;
+  if (args.path == "-") {
+    std::cin.rdbuf()->pubsetbuf(nullptr, 0);
+    char buffer[1 << 16];
+    while (std::cin.read(buffer, sizeof buffer) || std::cin.gcount() > 0) {
+      bytes.append(buffer, size_t(std::cin.gcount()));
+      if (bytes.size() > limit)
+        throw InputError(InputErrorKind::too_large, "standard input is larger than " + std::to_string(limit) + " bytes");
+    }
+    return bytes;
+  }
+  struct stat st{};
+  if (::stat(args.path.c_str(), &st) != 0)
+    throw InputError(InputErrorKind::invalid_argument, args.path + ": " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw InputError(InputErrorKind::invalid_argument, args.path + ": not a regular file");
+  if (size_t(st.st_size) > limit)
+    throw InputError(InputErrorKind::too_large,
+                     args.path + " is " + std::to_string(st.st_size) + " bytes, over the limit of " + std::to_string(limit));
+  std::ifstream in(args.path, std::ios::binary);
+  if (!in) throw InputError(InputErrorKind::invalid_argument, args.path + ": cannot be read");
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return bytes;
+}
+
+void print_json(const api::Json& answer, bool pretty) {
+  std::cout << answer.dump(pretty ? 2 : -1, ' ', false, api::Json::error_handler_t::replace) << '\n';
+  std::cout.flush();
+}
+
+double elapsed_ms(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace quadgrasp::cli

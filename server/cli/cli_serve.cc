@@ -1,0 +1,100 @@
+// quadgrasp serve [--listen HOST:PORT] [--workers N] [--queue N] ... (server/config.h)
+#include "server/cli/cli_serve.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "server/http/api_key.h"
+#include "server/http/http_server.h"
+#include "server/http/json_log.h"
+#include "server/service/metrics.h"
+#include "server/service/service.h"
+#include "server/http/shutdown_signal.h"
+
+namespace quadgrasp::cli {
+
+void add_serve_command(CLI::App& root, server::ServeConfig& config) {
+  CLI::App* app = root.add_subcommand(
+      "serve",
+      "Serve the HTTP/JSON API (POST /v1/segment, /v1/plan, /v1/score, ...; GET /openapi.json)");
+  server::add_serve_options(*app, config);
+}
+
+int run_serve(server::ServeConfig& config) {
+  using namespace quadgrasp::server;
+  try {
+    validate(config);
+  } catch (const std::invalid_argument& e) {
+    log_json({{"event", "error"}, {"message", e.what()}});
+    return 2;
+  }
+  std::optional<ApiKey> key;
+  Metrics metrics;
+  Service service(config, metrics);
+  std::optional<HttpServer> http_storage;
+  int port = 0;
+  try {
+    if (!config.api_key_file.empty()) key = ApiKey::from_file(config.api_key_file);
+    http_storage.emplace(config, service, metrics, std::move(key));
+    port = http_storage->bind();
+  } catch (const std::runtime_error& e) {
+    log_json({{"event", "error"}, {"message", e.what()}});
+    return 1;
+  }
+  HttpServer& http = *http_storage;
+
+  // Drain on the first signal; a second one, or a drain that outlasts the grace
+  // period, ends the process at once.
+  std::mutex mutex;
+  std::condition_variable drained;
+  bool done = false;
+  std::thread watchdog;
+  auto force_exit = [](const char* why) {
+    log_json({{"event", "exit"}, {"reason", why}, {"status", 1}});
+    std::_Exit(1);
+  };
+  ShutdownSignal signals(
+      [&](int signo) {
+        log_json({{"event", "draining"},
+                  {"signal", signo == SIGTERM ? "SIGTERM" : "SIGINT"},
+                  {"grace_seconds", config.grace_seconds}});
+        std::lock_guard lock(mutex);  // serve() may return as soon as drain() starts
+        http.drain();
+        watchdog = std::thread([&] {
+          std::unique_lock lock(mutex);
+          if (!drained.wait_for(lock, std::chrono::duration<double>(config.grace_seconds),
+                                [&] { return done; }))
+            force_exit("the grace period ended before the requests in flight did");
+        });
+      },
+      [&](int) { force_exit("a second signal"); });
+
+  log_json({{"event", "listening"},
+            {"host", config.host},
+            {"port", port},
+            {"workers", config.workers},
+            {"queue", config.queue},
+            {"http_threads", config.http_threads},
+            {"cache_bytes", config.cache_bytes},
+            {"max_body_bytes", config.max_body_bytes},
+            {"api_key", !config.api_key_file.empty()},
+            {"version", QUADGRASP_VERSION}});
+  http.serve();
+  std::thread watching;
+  {
+    std::lock_guard lock(mutex);
+    done = true;
+    watching = std::move(watchdog);
+  }
+  drained.notify_all();
+  if (watching.joinable()) watching.join();
+  log_json({{"event", "exit"}, {"status", 0}});
+  return 0;
+}
+
+}  // namespace quadgrasp::cli

@@ -1,0 +1,222 @@
+// quadgrasp-import: parses one untrusted mesh file with assimp and exits.
+//
+// import_mesh() starts one of these per file (protocol: core/import_worker_protocol.h).
+// Before it reads a byte it limits itself: address space (a hostile header that makes
+// assimp reserve gigabytes gets std::bad_alloc instead), CPU time, no file writes, no
+// core dumps, no new file descriptors. If assimp still crashes, only this process dies
+// and the caller turns the signal into a clear error.
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "server/import_worker/assimp_reader.h"
+#include "core/common/errors.h"
+#include "core/import/import_worker_protocol.h"
+#include "core/import/mesh_import.h"
+
+// assimp's internal assertions call this; Debian builds them in and the default handler
+// abort()s (a truncated ASCII PLY does). Defined here it overrides the library's through
+// the dynamic linker, and throwing turns the abort into an import error that assimp's
+// ReadFile catches. Where assimp cannot unwind (a noexcept frame) it still terminates,
+// which the caller reports as a crash.
+namespace Assimp {
+void aiAssertViolation(const char* expression, const char* file, int line);
+void aiAssertViolation(const char* expression, const char*, int) {
+  throw std::runtime_error(std::string("assimp's internal check '") +
+                           (expression ? expression : "?") + "' failed");
+}
+}  // namespace Assimp
+
+namespace {
+
+namespace iw = quadgrasp::import_worker;
+
+// Once an ok header is out, an error reply cannot follow it: the worker then exits
+// without a trailer and the caller discards the partial reply.
+bool g_ok_header_written = false;
+
+struct Arguments {
+  quadgrasp::MeshFormat format = quadgrasp::MeshFormat::stl;
+  size_t input_bytes = 0;
+  size_t max_faces = 0;
+  size_t memory_bytes = 0;
+  size_t cpu_seconds = 0;
+};
+
+std::optional<size_t> number_after(std::string_view arg, std::string_view key) {
+  if (arg.substr(0, key.size()) != key) return std::nullopt;
+  size_t value = 0;
+  const char* end = arg.data() + arg.size();
+  auto [ptr, ec] = std::from_chars(arg.data() + key.size(), end, value);
+  if (ec != std::errc() || ptr != end) return std::nullopt;
+  return value;
+}
+
+std::optional<Arguments> parse_arguments(int argc, char** argv) {
+  Arguments a;
+  bool have_format = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string_view arg = argv[i];
+    if (arg.substr(0, 9) == "--format=") {
+      auto f = quadgrasp::parse_mesh_format(arg.substr(9));
+      if (!f) return std::nullopt;
+      a.format = *f;
+      have_format = true;
+    } else if (auto v = number_after(arg, "--input-bytes=")) {
+      a.input_bytes = *v;
+    } else if (auto v = number_after(arg, "--max-faces=")) {
+      a.max_faces = *v;
+    } else if (auto v = number_after(arg, "--memory-bytes=")) {
+      a.memory_bytes = *v;
+    } else if (auto v = number_after(arg, "--cpu-seconds=")) {
+      a.cpu_seconds = *v;
+    } else {
+      return std::nullopt;
+    }
+  }
+  if (!have_format || !a.memory_bytes || !a.cpu_seconds) return std::nullopt;
+  return a;
+}
+
+// Lowers a limit; never above the hard limit this process already has (raising it
+// would fail and is not wanted anyway).
+bool set_limit(int resource, rlim_t soft, rlim_t hard) {
+  rlimit now{};
+  if (getrlimit(resource, &now) != 0) return false;
+  if (now.rlim_max != RLIM_INFINITY) {
+    soft = std::min(soft, now.rlim_max);
+    hard = std::min(hard, now.rlim_max);
+  }
+  const rlimit r{soft, hard};
+  return setrlimit(resource, &r) == 0;
+}
+
+bool write_all(const void* data, size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = write(STDOUT_FILENO, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= static_cast<size_t>(w);
+  }
+  return true;
+}
+
+// VmHWM of /proc/self/status, opened before the descriptor limit: the peak resident
+// memory of this process since exec. getrusage() would not do: after posix_spawn's
+// vfork it also counts the parent's peak.
+size_t peak_rss_bytes(int status_fd) {
+  if (status_fd < 0) return 0;
+  char buf[4096];
+  const ssize_t n = pread(status_fd, buf, sizeof buf - 1, 0);
+  if (n <= 0) return 0;
+  buf[n] = '\0';
+  const char* line = std::strstr(buf, "VmHWM:");
+  if (!line) return 0;
+  return std::strtoull(line + 6, nullptr, 10) * 1024;  // the kernel reports kB
+}
+
+int reply_error(iw::Status status, std::string message, int status_fd) {
+  if (g_ok_header_written) return 1;
+  if (message.size() > iw::kMaxMessageBytes) message.resize(iw::kMaxMessageBytes);
+  for (char& c : message)
+    if (c == '\n' || c == '\r') c = ' ';  // one line, as InputError promises
+  iw::ReplyHeader header;
+  header.status = status;
+  header.message_bytes = message.size();
+  iw::ReplyTrailer trailer;
+  trailer.peak_rss_bytes = peak_rss_bytes(status_fd);
+  write_all(&header, sizeof header);
+  write_all(message.data(), message.size());
+  write_all(&trailer, sizeof trailer);
+  return iw::kErrorExitStatus;
+}
+
+int run(const Arguments& args, int status_fd) {
+  std::vector<char> input(args.input_bytes + 1);  // one spare byte detects excess input
+  size_t have = 0;
+  for (;;) {
+    const ssize_t r = read(STDIN_FILENO, input.data() + have, input.size() - have);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) return reply_error(iw::Status::malformed, "cannot read the input", status_fd);
+    if (r == 0) break;
+    have += static_cast<size_t>(r);
+    if (have > args.input_bytes)
+      return reply_error(iw::Status::too_large, "more input than announced", status_fd);
+  }
+
+  bool write_failed = false;
+  quadgrasp::read_triangles_with_assimp(
+      std::string_view(input.data(), have), args.format, args.max_faces,
+      [&](size_t total) {
+        iw::ReplyHeader header;
+        header.triangles = total;
+        g_ok_header_written = true;
+        write_failed = !write_all(&header, sizeof header);
+      },
+      [&](const double* xyz, size_t triangles) {
+        if (!write_failed) write_failed = !write_all(xyz, triangles * iw::kBytesPerTriangle);
+      });
+  if (!g_ok_header_written) throw std::logic_error("the reader produced no triangle count");
+  iw::ReplyTrailer trailer;
+  trailer.peak_rss_bytes = peak_rss_bytes(status_fd);
+  if (write_failed || !write_all(&trailer, sizeof trailer)) return 1;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::optional<Arguments> args = parse_arguments(argc, argv);
+  if (!args) {
+    static constexpr char kUsage[] =
+        "usage: quadgrasp-import --format=stl|obj|ply|off|glb --input-bytes=N "
+        "--max-faces=N --memory-bytes=N --cpu-seconds=N < mesh > reply\n";
+    (void)!write(STDERR_FILENO, kUsage, sizeof kUsage - 1);
+    return 64;
+  }
+  // Die with the server rather than linger.
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+
+  const int status_fd = open("/proc/self/status", O_RDONLY | O_CLOEXEC);
+  const rlim_t cpu = static_cast<rlim_t>(args->cpu_seconds);
+  // The next descriptor number: open() beyond it fails, so whatever assimp does, it
+  // opens nothing new.
+  const rlim_t fds = static_cast<rlim_t>(status_fd >= 0 ? status_fd + 1 : 3);
+  if (!set_limit(RLIMIT_AS, args->memory_bytes, args->memory_bytes) ||
+      !set_limit(RLIMIT_CPU, cpu, cpu + 1) || !set_limit(RLIMIT_FSIZE, 0, 0) ||
+      !set_limit(RLIMIT_CORE, 0, 0) || !set_limit(RLIMIT_NOFILE, fds, fds)) {
+    static constexpr char kNoLimits[] = "quadgrasp-import: cannot set resource limits\n";
+    (void)!write(STDERR_FILENO, kNoLimits, sizeof kNoLimits - 1);
+    return 70;
+  }
+
+  try {
+    return run(*args, status_fd);
+  } catch (const std::bad_alloc&) {
+    return reply_error(iw::Status::out_of_memory, "out of memory", status_fd);
+  } catch (const quadgrasp::InputError& e) {
+    return reply_error(e.kind() == quadgrasp::InputErrorKind::too_large ? iw::Status::too_large
+                                                                        : iw::Status::malformed,
+                       e.what(), status_fd);
+  } catch (const std::exception& e) {
+    return reply_error(iw::Status::malformed, e.what(), status_fd);
+  } catch (...) {
+    return reply_error(iw::Status::malformed, "unknown error", status_fd);
+  }
+}

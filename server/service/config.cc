@@ -1,0 +1,86 @@
+#include "server/service/config.h"
+
+#include <stdexcept>
+
+namespace quadgrasp::server {
+namespace {
+
+template <class T>
+CLI::Option* flag(CLI::App& app, const std::string& name, T& value, const std::string& env,
+                  const std::string& help) {
+  return app.add_option(name, value, help)->envname(env)->capture_default_str();
+}
+
+}  // namespace
+
+void add_serve_options(CLI::App& app, ServeConfig& c) {
+  const auto bytes = CLI::AsSizeValue(false);  // 64MiB, 64MB (= MiB here), 1g, or a plain number
+  flag(app, "--listen", c.listen, "QUADGRASP_LISTEN",
+       "HOST:PORT to listen on (127.0.0.1 = this machine only; port 0 picks a free port and logs "
+       "it)");
+  flag(app, "--workers", c.workers, "QUADGRASP_WORKERS", "Compute threads shared by all requests")
+      ->check(CLI::Range(1, 256));
+  flag(app, "--queue", c.queue, "QUADGRASP_QUEUE",
+       "Compute jobs that may wait for a worker; beyond them requests get 503 with Retry-After")
+      ->check(CLI::Range(0, 100000));
+  flag(app, "--http-threads", c.http_threads, "QUADGRASP_HTTP_THREADS",
+       "Connections served at once (each keep-alive connection holds one thread)")
+      ->check(CLI::Range(2, 4096));
+  flag(app, "--max-body-bytes", c.max_body_bytes, "QUADGRASP_MAX_BODY_BYTES",
+       "Largest request body (Content-Length or chunked); larger gets 413")
+      ->transform(bytes);
+  flag(app, "--max-faces", c.max_faces, "QUADGRASP_MAX_FACES",
+       "Largest mesh, in faces (and vertices); larger gets 413")
+      ->check(CLI::Range(size_t{1}, size_t{2'000'000}));
+  flag(app, "--timeout", c.timeout_seconds, "QUADGRASP_TIMEOUT",
+       "Seconds a request may take from its first byte; past it the answer is 504")
+      ->check(CLI::Range(0.1, 3600.0));
+  flag(app, "--cache-bytes", c.cache_bytes, "QUADGRASP_CACHE_BYTES",
+       "Memory for cached meshes and segmentations (LRU); 0 caches nothing")
+      ->transform(bytes);
+  flag(app, "--api-key-file", c.api_key_file, "QUADGRASP_API_KEY_FILE",
+       "File holding the API key: every /v1 route then needs 'Authorization: Bearer <key>'")
+      ->check(CLI::ExistingFile);
+  flag(app, "--keep-alive-seconds", c.keep_alive_seconds, "QUADGRASP_KEEP_ALIVE_SECONDS",
+       "An idle keep-alive connection is closed after this")
+      ->check(CLI::Range(0.0, 3600.0));
+  flag(app, "--keep-alive-requests", c.keep_alive_requests, "QUADGRASP_KEEP_ALIVE_REQUESTS",
+       "Requests served on one connection before it is closed")
+      ->check(CLI::Range(size_t{1}, size_t{1'000'000}));
+  flag(app, "--io-timeout", c.io_timeout_seconds, "QUADGRASP_IO_TIMEOUT",
+       "Seconds one socket read or write may wait")
+      ->check(CLI::Range(0.1, 3600.0));
+  flag(app, "--receive-timeout", c.receive_seconds, "QUADGRASP_RECEIVE_TIMEOUT",
+       "Seconds the whole request (headers and body) may take to arrive; a client that trickles "
+       "gets 408")
+      ->check(CLI::Range(0.1, 3600.0));
+  flag(
+      app, "--max-inflight-body-bytes", c.max_inflight_body_bytes,
+      "QUADGRASP_MAX_INFLIGHT_BODY_BYTES",
+      "Request bodies held in memory at once, over all connections; beyond it 503 with Retry-After")
+      ->transform(bytes);
+  flag(app, "--grace-seconds", c.grace_seconds, "QUADGRASP_GRACE_SECONDS",
+       "On SIGTERM or SIGINT, how long in-flight requests may take to finish before the process "
+       "exits anyway")
+      ->check(CLI::Range(0.0, 3600.0));
+}
+
+void validate(ServeConfig& c) {
+  const size_t colon = c.listen.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == c.listen.size())
+    throw std::invalid_argument("--listen: '" + c.listen + "' is not HOST:PORT");
+  c.host = c.listen.substr(0, colon);
+  if (c.host.size() > 2 && c.host.front() == '[' && c.host.back() == ']')
+    c.host = c.host.substr(1, c.host.size() - 2);
+  const std::string port = c.listen.substr(colon + 1);
+  char* end = nullptr;
+  const long p = std::strtol(port.c_str(), &end, 10);
+  if (*end != '\0' || p < 0 || p > 65535)
+    throw std::invalid_argument("--listen: '" + port + "' is not a port number");
+  c.port = int(p);
+  if (c.max_body_bytes < 1024) throw std::invalid_argument("--max-body-bytes: at least 1024");
+  if (c.max_inflight_body_bytes < c.max_body_bytes)
+    throw std::invalid_argument("--max-inflight-body-bytes: must be at least --max-body-bytes");
+}
+
+}  // namespace quadgrasp::server

@@ -1,0 +1,196 @@
+#include "server/service/mesh_cache.h"
+
+#include <chrono>
+
+namespace quadgrasp::server {
+namespace {
+
+template <class T>
+size_t capacity_bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+size_t estimate_bytes(const Segmentation& s) {
+  size_t bytes = sizeof(Segmentation) + capacity_bytes(s.levels);
+  for (const auto& level : s.levels) {
+    bytes += capacity_bytes(level.clusters) + capacity_bytes(level.boundaries);
+    for (const auto& c : level.clusters)
+      bytes += capacity_bytes(c.faces) + capacity_bytes(c.vertices);
+    for (const auto& b : level.boundaries) bytes += capacity_bytes(b.vertices);
+  }
+  return bytes;
+}
+
+size_t estimate_bytes(const PlanningContext& c, size_t faces) {
+  size_t bytes = sizeof(PlanningContext) + capacity_bytes(c.mesh_surface.bvh.nodes) +
+                 capacity_bytes(c.mesh_surface.bvh.triangles) +
+                 capacity_bytes(c.face_moments.faces) + capacity_bytes(c.cluster_of_face);
+  for (const auto& level : c.cluster_of_face) bytes += capacity_bytes(level);
+  if (c.collision) bytes += kFclBytesPerFace * faces;
+  return bytes;
+}
+
+constexpr size_t kMaxDigestsPerMesh = 8;
+
+}  // namespace
+
+size_t estimate_bytes(const ImportedMesh& m) {
+  return sizeof(ImportedMesh) + capacity_bytes(m.mesh.vertices) + capacity_bytes(m.mesh.faces) +
+         m.info.mesh_id.size();
+}
+
+std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
+                                           const std::vector<double>& levels,
+                                           const Deadline& deadline) {
+  const auto start = std::chrono::steady_clock::now();
+  auto p = std::make_shared<PreparedMesh>();
+  p->imported = std::move(imported);
+  p->levels = levels;
+  SegmentationOptions options;
+  options.levels_m = levels;
+  p->segmentation = segment(p->imported->mesh, options, deadline);
+  deadline.check();
+  p->context = make_planning_context(p->imported->mesh, p->segmentation);
+  p->bytes = sizeof(PreparedMesh) + estimate_bytes(p->segmentation) +
+             estimate_bytes(p->context, p->imported->mesh.faces.size());
+  p->segment_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return p;
+}
+
+MeshCache::Entry MeshCache::find(const std::string& mesh_id, const std::string& levels_key) {
+  std::lock_guard lock(mutex_);
+  auto it = slots_.find(mesh_id + "|" + levels_key);
+  if (it == slots_.end()) return nullptr;
+  lru_.splice(lru_.begin(), lru_, it->second.lru);
+  return it->second.entry;
+}
+
+std::shared_ptr<const ImportedMesh> MeshCache::find_mesh(const std::string& mesh_id) {
+  std::lock_guard lock(mutex_);
+  auto it = meshes_.find(mesh_id);
+  return it == meshes_.end() ? nullptr : it->second.imported;
+}
+
+std::optional<std::string> MeshCache::mesh_id_for_source(const std::string& digest) {
+  std::lock_guard lock(mutex_);
+  auto it = sources_.find(digest);
+  if (it == sources_.end()) return std::nullopt;
+  return it->second;
+}
+
+MeshCache::Entry MeshCache::get_or_make(const std::string& mesh_id, const std::string& levels_key,
+                                        const std::function<std::shared_ptr<PreparedMesh>()>& make,
+                                        Outcome* outcome, const std::string& digest) {
+  const std::string key = mesh_id + "|" + levels_key;
+  bool ran = false, stored = true;
+  Entry entry = find(mesh_id, levels_key);
+  if (!entry) {
+    stored = false;
+    entry = flight_.run(key, [&]() -> Entry {
+      // A leader that finished between find() above and run() stored it already.
+      if (Entry earlier = find(mesh_id, levels_key)) return earlier;
+      Entry fresh = make();
+      ran = true;
+      std::lock_guard lock(mutex_);
+      insert_locked(key, fresh, digest);
+      return fresh;
+    });
+  }
+  if (!digest.empty() && !ran) {
+    std::lock_guard lock(mutex_);
+    if (auto it = meshes_.find(mesh_id); it != meshes_.end())
+      remember_locked(it->second, digest, mesh_id);
+  }
+  if (outcome) *outcome = stored ? Outcome::stored : ran ? Outcome::made : Outcome::joined;
+  return entry;
+}
+
+void MeshCache::insert_locked(const std::string& key, const Entry& entry,
+                              const std::string& digest) {
+  const std::string& mesh_id = entry->imported->info.mesh_id;
+  auto mesh = meshes_.find(mesh_id);
+  const size_t mesh_bytes = mesh == meshes_.end() ? estimate_bytes(*entry->imported) : 0;
+  if (entry->bytes + mesh_bytes > capacity_ || slots_.count(key))
+    return;  // too big to keep, or a race lost
+  if (mesh == meshes_.end()) {
+    mesh = meshes_.emplace(mesh_id, MeshRecord{entry->imported, mesh_bytes, 0, {}}).first;
+    bytes_ += mesh_bytes;
+  }
+  ++mesh->second.entries;
+  remember_locked(mesh->second, digest, mesh_id);
+  lru_.push_front(key);
+  slots_.emplace(key, Slot{entry, mesh_id, lru_.begin()});
+  bytes_ += entry->bytes;
+  while (bytes_ > capacity_ && lru_.size() > 1) {
+    remove_locked(lru_.back());
+    ++evictions_;
+  }
+}
+
+void MeshCache::remove_locked(const std::string& key) {
+  auto it = slots_.find(key);
+  if (it == slots_.end()) return;
+  bytes_ -= it->second.entry->bytes;
+  lru_.erase(it->second.lru);
+  auto mesh = meshes_.find(it->second.mesh_id);
+  slots_.erase(it);
+  if (mesh != meshes_.end() && --mesh->second.entries == 0) {
+    for (const auto& d : mesh->second.digests) sources_.erase(d);
+    bytes_ -= mesh->second.bytes;
+    meshes_.erase(mesh);
+  }
+}
+
+void MeshCache::remember_locked(MeshRecord& record, const std::string& digest,
+                                const std::string& mesh_id) {
+  if (digest.empty() || sources_.count(digest)) return;
+  if (record.digests.size() >= kMaxDigestsPerMesh) {
+    sources_.erase(record.digests.front());
+    record.digests.erase(record.digests.begin());
+  }
+  record.digests.push_back(digest);
+  sources_.emplace(digest, mesh_id);
+}
+
+std::optional<MeshCache::MeshInfo> MeshCache::describe(const std::string& mesh_id) {
+  std::lock_guard lock(mutex_);
+  auto mesh = meshes_.find(mesh_id);
+  if (mesh == meshes_.end()) return std::nullopt;
+  MeshInfo info{mesh->second.imported, mesh->second.bytes, {}};
+  for (const auto& key : lru_) {
+    const Slot& slot = slots_.at(key);
+    if (slot.mesh_id == mesh_id)
+      info.segmentations.push_back({slot.entry->levels, slot.entry->bytes});
+  }
+  return info;
+}
+
+bool MeshCache::erase(const std::string& mesh_id) {
+  std::lock_guard lock(mutex_);
+  if (!meshes_.count(mesh_id)) return false;
+  std::vector<std::string> keys;
+  for (const auto& [key, slot] : slots_)
+    if (slot.mesh_id == mesh_id) keys.push_back(key);
+  for (const auto& key : keys) remove_locked(key);
+  return true;
+}
+
+size_t MeshCache::bytes() const {
+  std::lock_guard lock(mutex_);
+  return bytes_;
+}
+size_t MeshCache::entries() const {
+  std::lock_guard lock(mutex_);
+  return slots_.size();
+}
+size_t MeshCache::meshes() const {
+  std::lock_guard lock(mutex_);
+  return meshes_.size();
+}
+size_t MeshCache::evictions() const {
+  std::lock_guard lock(mutex_);
+  return evictions_;
+}
+
+}  // namespace quadgrasp::server

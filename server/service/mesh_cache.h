@@ -1,0 +1,124 @@
+// The server's cache (DESIGN §2): per mesh id and segmentation levels, the mesh, its
+// segmentation and the planning context built from both (BVH, FCL model, face
+// moments), so a plan on a mesh sent before skips import, segmentation and builds.
+//
+// Bounded by bytes: least recently used entries are evicted until the estimate of
+// everything held (meshes once each, plus every entry) fits capacity_bytes. An entry
+// larger than the whole capacity is not kept. A mesh is held while at least one of its
+// entries is. Estimates count the allocated arrays (vectors by capacity) and, for the
+// FCL model, kFclBytesPerFace measured on the analytic meshes; about 1.2 KB per face
+// in all for four levels.
+//
+// get_or_make() computes a missing entry once however many threads ask for it at the
+// same time (single flight): the others wait and share its result or its exception.
+// Source digests: a hash of the bytes a mesh was sent as (format, unit, file) maps to
+// its id while the mesh is held, so the same file sent again needs no import.
+//
+// Entries are immutable and shared: a caller keeps its shared_ptr as long as it plans
+// on it, even if the entry is evicted meanwhile. Thread-safe.
+#pragma once
+
+#include <functional>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "core/common/mesh.h"
+#include "core/planning/planner.h"
+#include "core/segmentation/segmentation.h"
+#include "server/service/single_flight.h"
+
+namespace quadgrasp::server {
+
+constexpr size_t kFclBytesPerFace = 650;
+
+struct PreparedMesh {
+  std::shared_ptr<const ImportedMesh> imported;
+  std::vector<double> levels;  // sorted
+  Segmentation segmentation;
+  PlanningContext context;  // points into *imported and segmentation: never copied or moved
+  size_t bytes = 0;         // segmentation + context (the mesh is counted once per id)
+  double segment_ms = 0;    // what building it took
+};
+
+// Builds the entry in place (PlanningContext holds pointers into it).
+std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
+                                           const std::vector<double>& levels,
+                                           const Deadline& deadline);
+
+size_t estimate_bytes(const ImportedMesh& mesh);
+
+class MeshCache {
+ public:
+  explicit MeshCache(size_t capacity_bytes) : capacity_(capacity_bytes) {}
+
+  using Entry = std::shared_ptr<const PreparedMesh>;
+
+  // The stored entry (and marks it used), or null.
+  Entry find(const std::string& mesh_id, const std::string& levels_key);
+  // A held mesh (by any of its entries), or null.
+  std::shared_ptr<const ImportedMesh> find_mesh(const std::string& mesh_id);
+  std::optional<std::string> mesh_id_for_source(const std::string& digest);
+
+  // Where get_or_make()'s entry came from.
+  enum class Outcome { stored, made, joined };  // joined: made by a concurrent call
+
+  // The entry, made by make() if it is not stored (make()'s exceptions propagate, to
+  // every call that joined it too). `digest`, if not empty, is remembered as a source
+  // of the mesh.
+  Entry get_or_make(const std::string& mesh_id, const std::string& levels_key,
+                    const std::function<std::shared_ptr<PreparedMesh>()>& make, Outcome* outcome,
+                    const std::string& digest = {});
+
+  struct SegmentationInfo {
+    std::vector<double> levels;
+    size_t bytes = 0;
+  };
+  struct MeshInfo {
+    std::shared_ptr<const ImportedMesh> imported;
+    size_t mesh_bytes = 0;
+    std::vector<SegmentationInfo> segmentations;  // most recently used first
+  };
+  std::optional<MeshInfo> describe(const std::string& mesh_id);
+
+  // Drops the mesh and all its entries; false if it was not held.
+  bool erase(const std::string& mesh_id);
+
+  size_t capacity() const { return capacity_; }
+  size_t bytes() const;
+  size_t entries() const;
+  size_t meshes() const;
+  size_t evictions() const;
+
+ private:
+  struct Slot {
+    Entry entry;
+    std::string mesh_id;
+    std::list<std::string>::iterator lru;
+  };
+  struct MeshRecord {
+    std::shared_ptr<const ImportedMesh> imported;
+    size_t bytes = 0;
+    size_t entries = 0;
+    std::vector<std::string> digests;
+  };
+
+  void insert_locked(const std::string& key, const Entry& entry, const std::string& digest);
+  void remove_locked(const std::string& key);
+  void remember_locked(MeshRecord& record, const std::string& digest, const std::string& mesh_id);
+
+  const size_t capacity_;
+  mutable std::mutex mutex_;
+  std::list<std::string> lru_;  // keys, most recently used first
+  std::unordered_map<std::string, Slot> slots_;
+  std::unordered_map<std::string, MeshRecord> meshes_;
+  std::unordered_map<std::string, std::string> sources_;  // digest -> mesh id
+  size_t bytes_ = 0, evictions_ = 0;
+  SingleFlight<PreparedMesh> flight_;
+};
+
+}  // namespace quadgrasp::server

@@ -1,0 +1,299 @@
+#include "server/service/service.h"
+
+#include <openssl/evp.h>
+
+#include <cstdio>
+
+#include "api/plan_answer.h"
+#include "api/request_json.h"
+#include "api/scene_json.h"
+#include "api/segment_answer.h"
+#include "api/warnings.h"
+#include "core/common/errors.h"
+#include "core/planning/planner.h"
+#include "server/service/problem.h"
+
+namespace quadgrasp::server {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// SHA-256 of what a mesh was sent as: its kind, format and unit, then its bytes.
+std::string source_digest(const api::MeshPayload& payload, LengthUnit unit) {
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+  auto feed = [&](const void* p, size_t n) { EVP_DigestUpdate(ctx, p, n); };
+  const std::string unit_name(to_string(unit));
+  if (const auto* file = std::get_if<api::MeshFile>(&payload)) {
+    const std::string head =
+        "file\n" + std::string(to_string(file->format)) + "\n" + unit_name + "\n";
+    feed(head.data(), head.size());
+    feed(file->bytes.data(), file->bytes.size());
+  } else {
+    const auto& arrays = std::get<api::MeshArrays>(payload);
+    const std::string head =
+        "arrays\n" + unit_name + "\n" + std::to_string(arrays.vertices.size()) + "\n";
+    feed(head.data(), head.size());
+    feed(arrays.vertices.data(), arrays.vertices.size() * sizeof(Eigen::Vector3d));
+    feed(arrays.faces.data(), arrays.faces.size() * sizeof(Face));
+  }
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_DigestFinal_ex(ctx, digest, &length);
+  EVP_MD_CTX_free(ctx);
+  std::string hex;
+  for (unsigned i = 0; i < length; ++i) {
+    char buf[3];
+    std::snprintf(buf, sizeof buf, "%02x", digest[i]);
+    hex += buf;
+  }
+  return hex;
+}
+
+// The unit this request read its mesh in; empty (the cached mesh's) for a mesh_id.
+std::string_view request_unit(const api::MeshRef& ref) {
+  return ref.payload ? to_string(ref.unit) : std::string_view();
+}
+
+}  // namespace
+
+Service::Service(const ServeConfig& config, Metrics& metrics)
+    : metrics_(metrics), compute_(config.workers, config.queue), cache_(config.cache_bytes) {
+  import_options_.limits.max_faces = config.max_faces;
+  import_options_.limits.max_vertices = config.max_faces;
+  import_options_.limits.max_input_bytes = config.max_body_bytes;
+}
+
+std::shared_ptr<const ImportedMesh> Service::import(const api::MeshPayload& payload,
+                                                    LengthUnit unit, const Deadline& deadline) {
+  auto imported = compute_.run(
+      [&] {
+        return std::make_shared<const ImportedMesh>(
+            api::import_mesh_payload(payload, unit, import_options_));
+      },
+      deadline);
+  metrics_.count_import();
+  return imported;
+}
+
+Service::Resolved Service::prepared(const std::string& mesh_id, const std::string& key,
+                                    const std::vector<double>& levels,
+                                    std::shared_ptr<const ImportedMesh> mesh,
+                                    const api::MeshRef& ref, const std::string& digest,
+                                    const RequestClock& clock) {
+  Resolved r;
+  const auto start = Clock::now();
+  MeshCache::Outcome outcome = MeshCache::Outcome::stored;
+  r.entry = cache_.get_or_make(
+      mesh_id, key,
+      [&] {
+        // No mesh in hand when the entry found earlier was evicted meanwhile.
+        if (!mesh) mesh = cache_.find_mesh(mesh_id);
+        if (!mesh && ref.payload) mesh = import(*ref.payload, ref.unit, clock.deadline);
+        if (!mesh) throw MeshNotFound(mesh_id);
+        auto made = compute_.run([&] { return prepare_mesh(mesh, levels, clock.deadline); },
+                                 clock.deadline);
+        metrics_.count_segmentation();
+        return made;
+      },
+      &outcome, digest);
+  r.cached = outcome == MeshCache::Outcome::stored;
+  r.segment_ms = r.cached ? 0 : ms_since(start);
+  return r;
+}
+
+Service::Resolved Service::resolve(const api::MeshRef& ref, const std::vector<double>& levels,
+                                   const RequestClock& clock, RequestTrace& trace) {
+  const std::string key = api::levels_key(levels);
+  Resolved r;
+  if (ref.mesh_id) {
+    trace.mesh_id = *ref.mesh_id;
+    r = prepared(*ref.mesh_id, key, levels, nullptr, ref, {}, clock);
+  } else {
+    const std::string digest = source_digest(*ref.payload, ref.unit);
+    if (auto known = cache_.mesh_id_for_source(digest)) {  // sent before: no import
+      if (cache_.find(*known, key)) {
+        r = prepared(*known, key, levels, nullptr, ref, digest, clock);
+      } else if (auto mesh = cache_.find_mesh(*known)) {
+        r = prepared(*known, key, levels, mesh, ref, digest, clock);
+      }
+    }
+    if (!r.entry) {
+      // Identical bodies at the same time import and segment once: the first does
+      // both, the others wait for its entry.
+      Resolved lead;
+      bool leader = false;
+      const auto start = Clock::now();
+      auto entry = bodies_.run(
+          digest + "|" + key,
+          [&] {
+            const auto import_start = Clock::now();
+            auto mesh = import(*ref.payload, ref.unit, clock.deadline);
+            const double import_ms = ms_since(import_start);
+            lead = prepared(mesh->info.mesh_id, key, levels, mesh, ref, digest, clock);
+            lead.import_ms = import_ms;
+            return lead.entry;
+          },
+          &leader);
+      if (leader) {
+        r = lead;
+      } else {
+        r.entry = entry;
+        r.segment_ms = ms_since(start);
+      }
+    }
+    trace.mesh_id = r.entry->imported->info.mesh_id;
+  }
+  trace.cache_hit = r.cached;
+  if (r.cached)
+    metrics_.count_cache_hit();
+  else
+    metrics_.count_cache_miss();
+  return r;
+}
+
+Scene Service::scene(const api::Json& obstacles, const api::Json& object_pose,
+                     const Deadline& deadline) {
+  return api::parse_scene(
+      obstacles, object_pose, [&](const api::Json& o, size_t index) -> std::shared_ptr<const Mesh> {
+        const std::string name = "obstacles[" + std::to_string(index) + "]";
+        const auto id = o.find("mesh_id");
+        const auto inline_mesh = o.find("mesh");
+        if (id != o.end() && inline_mesh != o.end())
+          throw InputError(InputErrorKind::invalid_argument, name + ": mesh_id or mesh, not both");
+        if (id != o.end()) {
+          if (!id->is_string() || !api::is_mesh_id(id->get<std::string>()))
+            throw InputError(InputErrorKind::invalid_argument,
+                             name + ".mesh_id: must be a mesh id (64 hex digits)");
+          auto held = cache_.find_mesh(id->get<std::string>());
+          if (!held) throw MeshNotFound(id->get<std::string>());
+          return std::shared_ptr<const Mesh>(held,
+                                             &held->mesh);  // keeps the whole ImportedMesh alive
+        }
+        if (inline_mesh == o.end())
+          throw InputError(InputErrorKind::invalid_argument,
+                           name + ": a mesh obstacle needs mesh_id or mesh");
+        // Inline obstacle meshes are in metres, as every other obstacle field.
+        auto imported =
+            import(api::parse_mesh_json(*inline_mesh, name + ".mesh"), LengthUnit::m, deadline);
+        return std::shared_ptr<const Mesh>(imported, &imported->mesh);
+      });
+}
+
+api::Json Service::segment(const api::SegmentRequest& request, const RequestClock& clock,
+                           RequestTrace& trace) {
+  const Resolved r = resolve(request.mesh, request.levels, clock, trace);
+  const api::Json timing = {
+      {"import", r.import_ms}, {"segment", r.segment_ms}, {"total", ms_since(clock.start)}};
+  // The cached mesh remembers the unit it was first sent in; this request's is the one to report.
+  const std::string unit = request.mesh.payload ? std::string(to_string(request.mesh.unit)) : "";
+  api::Json answer = api::segment_answer(*r.entry->imported, r.entry->segmentation, r.cached,
+                                         {request.face_ids, unit}, timing);
+  answer["timing_ms"]["total"] = ms_since(clock.start);
+  return answer;
+}
+
+api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clock,
+                        RequestTrace& trace) {
+  PlanOptions options;
+  options.gripper = request.gripper;
+  options.max_grasps = request.max_grasps;
+  options.contact_model = request.contact_model;
+  options.allow_non_force_closure = request.allow_non_force_closure;
+  options.deadline = clock.deadline;
+  options.scene = scene(request.obstacles, request.object_pose, clock.deadline);
+  const Resolved r = resolve(request.mesh, request.levels, clock, trace);
+  const auto start = Clock::now();
+  const PlanResult result = compute_.run(
+      [&] { return quadgrasp::plan(r.entry->context, options, &compute_.pool()); }, clock.deadline);
+  const api::Json timing = {{"import", r.import_ms},
+                            {"segment", r.segment_ms},
+                            {"plan", ms_since(start)},
+                            {"total", ms_since(clock.start)}};
+  const ImportedMesh& imported = *r.entry->imported;
+  const auto warnings = api::answer_warnings({.info = &imported.info,
+                                              .unit = request_unit(request.mesh),
+                                              .mesh = &imported.mesh,
+                                              .scene = &options.scene,
+                                              .gripper = &options.gripper,
+                                              .segmentation = &r.entry->segmentation,
+                                              .plan = &result});
+  return api::plan_answer(imported.info.mesh_id, r.cached, options.gripper, result,
+                          options.scene.X_WO, timing, warnings);
+}
+
+api::Json Service::score(const api::ScoreRequest& request, const RequestClock& clock,
+                         RequestTrace& trace) {
+  const Scene scene_W = scene(request.obstacles, request.object_pose, clock.deadline);
+  const Resolved r = resolve(request.mesh, request.levels, clock, trace);
+  const auto source = api::parse_source(request.source, r.entry->segmentation);
+  const auto start = Clock::now();
+  const ScoreResult result = compute_.run(
+      [&] {
+        return quadgrasp::score(r.entry->context, request.X_OG, source, request.gripper,
+                                request.contact_model, scene_W);
+      },
+      clock.deadline);
+  const api::Json timing = {{"import", r.import_ms},
+                            {"segment", r.segment_ms},
+                            {"score", ms_since(start)},
+                            {"total", ms_since(clock.start)}};
+  const ImportedMesh& imported = *r.entry->imported;
+  const auto warnings = api::answer_warnings({.info = &imported.info,
+                                              .unit = request_unit(request.mesh),
+                                              .mesh = &imported.mesh,
+                                              .scene = &scene_W,
+                                              .gripper = &request.gripper,
+                                              .score = &result});
+  return api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result,
+                           scene_W.X_WO, timing, warnings);
+}
+
+api::Json Service::mesh_status(const std::string& mesh_id) {
+  const auto info = cache_.describe(mesh_id);
+  if (!info) throw MeshNotFound(mesh_id);
+  const ImportedMesh& m = *info->imported;
+  api::Json segmentations = api::Json::array();
+  size_t bytes = info->mesh_bytes;
+  for (const auto& s : info->segmentations) {
+    segmentations.push_back({{"levels", s.levels}, {"bytes", s.bytes}});
+    bytes += s.bytes;
+  }
+  return {{"mesh_id", mesh_id},
+          {"mesh",
+           {{"vertices", m.mesh.vertices.size()},
+            {"faces", m.mesh.faces.size()},
+            {"unit", m.info.unit},
+            {"bbox_min", api::to_json(m.info.bbox_min)},
+            {"bbox_max", api::to_json(m.info.bbox_max)},
+            {"degenerate_faces_dropped", m.info.degenerate_faces_dropped}}},
+          {"segmentations", segmentations},
+          {"bytes", bytes}};
+}
+
+void Service::delete_mesh(const std::string& mesh_id) {
+  if (!cache_.erase(mesh_id)) throw MeshNotFound(mesh_id);
+}
+
+std::vector<Gauge> Service::gauges() const {
+  return {
+      {"quadgrasp_cache_bytes", "Estimated bytes held by the mesh cache", double(cache_.bytes())},
+      {"quadgrasp_cache_capacity_bytes", "The cache's bound (--cache-bytes)",
+       double(cache_.capacity())},
+      {"quadgrasp_cache_entries", "Cached segmentations (mesh id and levels)",
+       double(cache_.entries())},
+      {"quadgrasp_cache_meshes", "Cached meshes", double(cache_.meshes())},
+      {"quadgrasp_cache_evictions", "Entries evicted to stay under the bound, since start",
+       double(cache_.evictions())},
+      {"quadgrasp_queue_depth", "Compute jobs waiting for a worker", double(compute_.waiting())},
+      {"quadgrasp_queue_capacity", "Compute jobs that may wait (--queue)",
+       double(compute_.capacity())},
+      {"quadgrasp_jobs_running", "Compute jobs running", double(compute_.running())},
+      {"quadgrasp_workers", "Compute worker threads (--workers)", double(compute_.workers())}};
+}
+
+}  // namespace quadgrasp::server

@@ -1,0 +1,338 @@
+// Grasp candidates (core/candidates.h, DESIGN §1.4) on segmentations with a known
+// answer: each cluster is built by hand from a generated mesh (its faces, vertices and
+// area are the mesh's; its canonical form is the exact one of the shape), so the
+// expected poses follow from the table and nothing else. Every case runs in the
+// shape's own frame and after a rigid motion.
+//
+// The gripper is symmetric under a half turn about its approach (the fingers swap), so
+// of the table's 24 (or 8) poses per source half are mirror images of the other half:
+// generate_candidates keeps one of each pair and counts the other as a duplicate.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <functional>
+#include <set>
+#include <vector>
+
+#include "core/planning/candidates.h"
+#include "core/shapes/mesh_generators.h"
+#include "core/segmentation/segmentation.h"
+
+namespace quadgrasp {
+namespace {
+
+std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
+  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+  moved.linear() =
+      Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.4, -0.7, 0.6).normalized()).toRotationMatrix();
+  moved.translation() = Eigen::Vector3d(0.31, -0.12, 0.77);
+  return {{"identity", Eigen::Isometry3d::Identity()}, {"moved", moved}};
+}
+
+class Candidates : public ::testing::TestWithParam<int> {
+ protected:
+  Eigen::Isometry3d X_OL() const { return poses()[GetParam()].second; }
+};
+INSTANTIATE_TEST_SUITE_P(Poses, Candidates, ::testing::Values(0, 1),
+                         [](const auto& info) { return poses()[info.param].first; });
+
+Eigen::Vector3d face_normal(const Mesh& m, int32_t f) {
+  const auto& F = m.faces[f];
+  return (m.vertices[F[1]] - m.vertices[F[0]])
+      .cross(m.vertices[F[2]] - m.vertices[F[0]])
+      .normalized();
+}
+
+// A cluster of the faces of mesh_L (a shape in its local frame L) that `keep` selects,
+// placed in O by X_OL, with the exact canonical form `form_L` (centre and axes in L).
+Cluster cluster_of(const Mesh& mesh_L, const Eigen::Isometry3d& X_OL,
+                   const std::function<bool(int32_t)>& keep, CanonicalForm form_L, int32_t id) {
+  Cluster c;
+  c.id = id;
+  std::set<int32_t> vertices;
+  for (int32_t f = 0; f < int32_t(mesh_L.faces.size()); ++f) {
+    if (!keep(f)) continue;
+    c.faces.push_back(f);
+    const auto& F = mesh_L.faces[f];
+    for (int k = 0; k < 3; ++k) vertices.insert(F[k]);
+    c.area_m2 += 0.5 * (mesh_L.vertices[F[1]] - mesh_L.vertices[F[0]])
+                           .cross(mesh_L.vertices[F[2]] - mesh_L.vertices[F[0]])
+                           .norm();
+  }
+  c.vertices.assign(vertices.begin(), vertices.end());
+  CanonicalForm& form = c.form;
+  form = form_L;
+  form.center = X_OL * form_L.center;
+  form.axes = form_L.axes * X_OL.linear().transpose();  // rows: axes in O
+  form.extent_min.setConstant(1e300);
+  form.extent_max.setConstant(-1e300);
+  for (int32_t v : c.vertices) {
+    const Eigen::Vector3d u = form.to_canonical(X_OL * mesh_L.vertices[v]);
+    form.extent_min = form.extent_min.cwiseMin(u);
+    form.extent_max = form.extent_max.cwiseMax(u);
+  }
+  return c;
+}
+
+Segmentation one_level(std::vector<Cluster> clusters) {
+  Segmentation s;
+  s.levels.push_back({0.001, std::move(clusters), {}});
+  return s;
+}
+
+CanonicalForm form_of(QuadricType type, const Eigen::Vector3d& q) {
+  CanonicalForm f;
+  f.type = type;
+  f.q = q;
+  for (int i = 0; i < 3; ++i)
+    f.radii[i] = q[i] > 0 ? 1 / std::sqrt(q[i]) : std::numeric_limits<double>::quiet_NaN();
+  return f;
+}
+
+// The poses the table promises: at each TCP, approach along ± each of `approach_axes`,
+// closing along ± each other axis of `closing_axes` (not the approach's own).
+std::vector<Eigen::Isometry3d> expected_poses(const std::vector<Eigen::Vector3d>& tcps,
+                                              const std::vector<Eigen::Vector3d>& approach_axes,
+                                              const std::vector<Eigen::Vector3d>& closing_axes) {
+  std::vector<Eigen::Isometry3d> out;
+  for (const auto& p : tcps)
+    for (const auto& a : approach_axes)
+      for (const auto& c : closing_axes) {
+        if (std::abs(a.dot(c)) > 0.5) continue;
+        for (double sa : {1.0, -1.0})
+          for (double sc : {1.0, -1.0}) out.push_back(grasp_pose(p, sa * a, sc * c));
+      }
+  return out;
+}
+
+// Each candidate is a proper rigid pose; together they are the expected poses up to
+// mirror images, each exactly once.
+void expect_poses_match(const CandidateSet& set, const std::vector<Eigen::Isometry3d>& expected,
+                        GraspSourceType type) {
+  ASSERT_EQ(set.candidates.size() + set.duplicates, expected.size())
+      << "generated before the mirror images went";
+  ASSERT_EQ(set.candidates.size(), expected.size() / 2) << "one of each mirror pair";
+  for (const GraspCandidate& c : set.candidates) {
+    EXPECT_EQ(c.source.type, type);
+    const Eigen::Matrix3d R = c.X_OG.linear();
+    EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+  }
+  for (size_t i = 0; i < set.candidates.size(); ++i)
+    for (size_t j = i + 1; j < set.candidates.size(); ++j)
+      EXPECT_FALSE(same_grasp_pose(set.candidates[i].X_OG, set.candidates[j].X_OG))
+          << "candidates " << i << " and " << j << " repeat each other";
+  for (const Eigen::Isometry3d& X : expected) {
+    int matches = 0;
+    for (const GraspCandidate& c : set.candidates) {
+      if (!same_grasp_pose(c.X_OG, X)) continue;
+      ++matches;
+      // Exact, not merely within same_grasp_pose's 1 mm and 5°.
+      EXPECT_LT((c.X_OG.translation() - X.translation()).norm(), 1e-6);
+      EXPECT_NEAR(c.X_OG.linear().col(2).dot(X.linear().col(2)), 1.0, 1e-9);  // z = approach
+      EXPECT_NEAR(std::abs(c.X_OG.linear().col(0).dot(X.linear().col(0))), 1.0,
+                  1e-9);  // x = closing
+    }
+    EXPECT_EQ(matches, 1) << "expected pose at " << X.translation().transpose() << " approach "
+                          << X.linear().col(2).transpose() << " closing "
+                          << X.linear().col(0).transpose();
+  }
+}
+
+Eigen::Vector3d col(const Eigen::Isometry3d& X, int i) {
+  return X.linear().col(i);
+}
+
+TEST_P(Candidates, EllipsoidGives24PosesAtItsCentreAlongItsAxes) {
+  const Eigen::Isometry3d X = X_OL();
+  const Eigen::Vector3d radii(0.05, 0.035, 0.025);
+  const Mesh mesh_L = make_ellipsoid(radii);
+  const Cluster c = cluster_of(
+      mesh_L, X, [](int32_t) { return true; },
+      form_of(QuadricType::ellipsoid, radii.cwiseInverse().cwiseAbs2()), 0);
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({c}), GripperParams{});
+  expect_poses_match(set,
+                     expected_poses({X.translation()}, {col(X, 0), col(X, 1), col(X, 2)},
+                                    {col(X, 0), col(X, 1), col(X, 2)}),
+                     GraspSourceType::ellipsoid);
+  for (const GraspCandidate& g : set.candidates) {
+    EXPECT_EQ(g.source.level, 0);
+    EXPECT_EQ(g.source.clusters, std::vector<int32_t>{0});
+    EXPECT_FALSE(g.source.ccp);
+  }
+}
+
+TEST_P(Candidates, EllipticCylinderGives24PosesAtTheMiddleAndAQuarterLengthEachWay) {
+  const Eigen::Isometry3d X = X_OL();
+  const double r1 = 0.03, r2 = 0.021, length = 0.12;
+  Mesh mesh_L = make_cylinder(r1, length);
+  for (auto& v : mesh_L.vertices) v.y() *= r2 / r1;  // elliptic: radii r1 along x, r2 along y
+  const Cluster side = cluster_of(
+      mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.5; },
+      form_of(QuadricType::elliptic_cylinder, {1 / (r1 * r1), 1 / (r2 * r2), 0}), 0);
+  ASSERT_NEAR(side.form.extent_max[2] - side.form.extent_min[2], length, 1e-9);
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
+  const Eigen::Vector3d axis = col(X, 2), middle = X.translation();
+  expect_poses_match(
+      set,
+      expected_poses({middle, middle + length / 4 * axis, middle - length / 4 * axis},
+                     {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)}),
+      GraspSourceType::elliptic_cylinder);
+  for (const GraspCandidate& g : set.candidates)
+    EXPECT_NEAR(g.X_OG.linear().col(2).dot(axis), 0, 1e-12)
+        << "an approach along the cylinder's axis";
+}
+
+TEST_P(Candidates, HyperboloidWithItsWaistInsideGives8PosesAtTheWaistCentre) {
+  const Eigen::Isometry3d X = X_OL();
+  const double a = 0.02, c = 0.03, half_height = 0.05;
+  const Mesh mesh_L = make_hourglass(a, c, half_height);
+  const Cluster side = cluster_of(
+      mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.9; },
+      form_of(QuadricType::one_sheet_hyperboloid, {1 / (a * a), 1 / (a * a), -1 / (c * c)}), 0);
+  ASSERT_LT(side.form.extent_min[2], 0);
+  ASSERT_GT(side.form.extent_max[2], 0);
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
+  expect_poses_match(
+      set, expected_poses({X.translation()}, {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)}),
+      GraspSourceType::one_sheet_hyperboloid);
+}
+
+TEST_P(Candidates, HyperboloidWithItsWaistOutsideTheClusterGivesNone) {
+  // Only the flaring part above z = 15 mm: the narrowest section inside the cluster is
+  // its lower boundary, not a waist.
+  const Eigen::Isometry3d X = X_OL();
+  const double a = 0.02, c = 0.03, half_height = 0.05;
+  const Mesh mesh_L = make_hourglass(a, c, half_height);
+  auto above = [&](int32_t f) {
+    if (std::abs(face_normal(mesh_L, f).z()) >= 0.9) return false;
+    for (int k = 0; k < 3; ++k)
+      if (mesh_L.vertices[mesh_L.faces[f][k]].z() < 0.015) return false;
+    return true;
+  };
+  const Cluster upper = cluster_of(
+      mesh_L, X, above,
+      form_of(QuadricType::one_sheet_hyperboloid, {1 / (a * a), 1 / (a * a), -1 / (c * c)}), 0);
+  ASSERT_GT(upper.form.extent_min[2], 0.01);
+  ASSERT_GT(upper.area_m2, 10 * 0.022 * 0.022)
+      << "big enough to hold a pad: refused for its waist only";
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({upper}), GripperParams{});
+  EXPECT_EQ(set.candidates.size(), 0u);
+  EXPECT_EQ(set.duplicates, 0u);
+}
+
+// The six faces of a box as planar clusters, outward normals, in the box's frame.
+std::vector<Cluster> box_faces(const Mesh& box_L, const Eigen::Isometry3d& X_OL) {
+  std::vector<Cluster> out;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {1.0, -1.0}) {
+      Eigen::Vector3d n = Eigen::Vector3d::Zero();
+      n[axis] = sign;
+      const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+      auto on_face = [&](int32_t f) { return face_normal(box_L, f).dot(n) > 0.99; };
+      Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+      int count = 0;
+      for (int32_t f = 0; f < int32_t(box_L.faces.size()); ++f)
+        if (on_face(f))
+          for (int k = 0; k < 3; ++k) centroid += box_L.vertices[box_L.faces[f][k]], ++count;
+      CanonicalForm form = form_of(QuadricType::plane, Eigen::Vector3d::Zero());
+      form.center = centroid / count;
+      form.axes.row(0) = u.transpose(), form.axes.row(1) = v.transpose(),
+      form.axes.row(2) = n.transpose();
+      out.push_back(cluster_of(box_L, X_OL, on_face, form, int32_t(out.size())));
+    }
+  return out;
+}
+
+TEST_P(Candidates, BoxGivesPlanePairsAcrossTheFacesThatFitTheStroke) {
+  // 60 × 40 × 100 mm against an 85 mm stroke: the x and y pairs, not the z pair.
+  const Eigen::Isometry3d X = X_OL();
+  const Mesh box_L = make_box({0.06, 0.04, 0.10});
+  const CandidateSet set =
+      generate_candidates(transformed(box_L, X), one_level(box_faces(box_L, X)), GripperParams{});
+  auto expected = expected_poses({X.translation()}, {col(X, 1), col(X, 2)}, {col(X, 0)});  // x pair
+  for (const auto& p :
+       expected_poses({X.translation()}, {col(X, 0), col(X, 2)}, {col(X, 1)}))  // y pair
+    expected.push_back(p);
+  expect_poses_match(set, expected, GraspSourceType::plane_pair);
+  for (const GraspCandidate& g : set.candidates) {
+    EXPECT_NEAR(g.X_OG.linear().col(0).dot(col(X, 2)), 0, 1e-9)
+        << "closing across the 100 mm faces";
+    ASSERT_EQ(g.source.clusters.size(), 2u);
+  }
+}
+
+TEST(Candidates, SegmentedBoxGivesTheSamePlanePairsOnceAcrossItsLevels) {
+  const Mesh box = make_box({0.06, 0.04, 0.10});
+  const Segmentation s = segment(box, SegmentationOptions{});
+  ASSERT_EQ(s.levels.size(), 4u);
+  size_t generated = 0;
+  for (const auto& level : s.levels) {
+    ASSERT_EQ(level.clusters.size(), 6u);
+    generated += 16;  // two facing pairs × 8 poses per level
+  }
+  const CandidateSet set = generate_candidates(box, s, GripperParams{});
+  auto expected = expected_poses({Eigen::Vector3d::Zero()},
+                                 {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()},
+                                 {Eigen::Vector3d::UnitX()});
+  for (const auto& p : expected_poses({Eigen::Vector3d::Zero()},
+                                      {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()},
+                                      {Eigen::Vector3d::UnitY()}))
+    expected.push_back(p);
+  EXPECT_EQ(set.candidates.size() + set.duplicates, generated);
+  ASSERT_EQ(set.candidates.size(), expected.size() / 2);
+  for (const GraspCandidate& g : set.candidates)
+    EXPECT_EQ(g.source.level, 0) << "the finest level's is kept";
+  for (const auto& X : expected) {
+    int matches = 0;
+    for (const GraspCandidate& g : set.candidates) matches += same_grasp_pose(g.X_OG, X);
+    EXPECT_EQ(matches, 1);
+  }
+}
+
+TEST(GraspPose, ZIsTheApproachXTheClosingAxisAndTheFrameIsARotation) {
+  const Eigen::Vector3d p(0.01, -0.02, 0.3);
+  // Neither unit nor orthogonal: the closing axis loses its component along the approach.
+  const Eigen::Isometry3d X = grasp_pose(p, {0, 0, -2}, {3, 0, 1});
+  EXPECT_LT((X.translation() - p).norm(), 1e-15);
+  EXPECT_LT((X.linear().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-15);
+  EXPECT_LT((X.linear().col(0) - Eigen::Vector3d(1, 0, 0)).norm(), 1e-15);
+  EXPECT_LT((X.linear().col(1) - Eigen::Vector3d(0, -1, 0)).norm(), 1e-15) << "y = z × x";
+  EXPECT_NEAR(X.linear().determinant(), 1.0, 1e-15);
+}
+
+TEST(SameGraspPose, MirrorImagesAreTheSameGraspWithinOneMillimetreAndFiveDegrees) {
+  const Eigen::Isometry3d A = grasp_pose({0, 0, 0}, {0, 0, -1}, {1, 0, 0});
+  EXPECT_TRUE(same_grasp_pose(A, A));
+  EXPECT_TRUE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, -1}, {-1, 0, 0})))
+      << "a half turn about the approach";
+  EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, 1}, {1, 0, 0})))
+      << "the opposite approach";
+  EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0, 0, 0}, {0, 0, -1}, {0, 1, 0})))
+      << "closing a quarter turn off";
+  EXPECT_TRUE(same_grasp_pose(A, grasp_pose({0.0009, 0, 0}, {0, 0, -1}, {1, 0, 0})));
+  EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0.0011, 0, 0}, {0, 0, -1}, {1, 0, 0})));
+  auto tilted = [](double deg) {
+    const double t = deg * M_PI / 180;
+    return grasp_pose({0, 0, 0}, {0, std::sin(t), -std::cos(t)},
+                      {1, 0, 0});  // approach tilted about x
+  };
+  EXPECT_TRUE(same_grasp_pose(A, tilted(4)));
+  EXPECT_FALSE(same_grasp_pose(A, tilted(6)));
+  auto twisted = [](double deg) {
+    const double t = deg * M_PI / 180;
+    return grasp_pose({0, 0, 0}, {0, 0, -1},
+                      {std::cos(t), std::sin(t), 0});  // closing turned about z
+  };
+  EXPECT_TRUE(same_grasp_pose(A, twisted(4)));
+  EXPECT_FALSE(same_grasp_pose(A, twisted(6)));
+  EXPECT_TRUE(same_grasp_pose(A, twisted(176))) << "a mirror image 4° off";
+}
+
+}  // namespace
+}  // namespace quadgrasp

@@ -1,0 +1,256 @@
+// The planner against an independent referee (tests/support/referee.h): rigid flat
+// pads pressed into the triangle mesh, no shared code with the contact models.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "core/shapes/mesh_generators.h"
+#include "core/planning/planner.h"
+#include "tests/support/referee.h"
+
+namespace quadgrasp {
+namespace {
+
+using testing::referee_score;
+
+struct Planned {
+  Mesh mesh;
+  Segmentation segmentation;
+  PlanningContext context;
+  PlanResult result;
+};
+
+std::unique_ptr<Planned> plan_on(Mesh mesh, ContactModelKind model = ContactModelKind::quadric, size_t max_grasps = 10) {
+  auto p = std::make_unique<Planned>();
+  p->mesh = std::move(mesh);
+  p->segmentation = segment(p->mesh, SegmentationOptions{});
+  p->context = make_planning_context(p->mesh, p->segmentation);
+  PlanOptions options;
+  options.max_grasps = max_grasps;
+  options.contact_model = model;
+  ThreadPool pool(2);
+  p->result = plan(p->context, options, &pool);
+  return p;
+}
+
+// The analytic suite and held-out shapes like it (other sizes, other proportions).
+std::vector<std::pair<std::string, Mesh>> referee_meshes() {
+  auto meshes = example_meshes();
+  meshes.push_back({"small_sphere", make_sphere(0.03)});
+  meshes.push_back({"flat_ellipsoid", make_ellipsoid({0.04, 0.035, 0.025})});
+  meshes.push_back({"thin_cylinder", make_cylinder(0.02, 0.10)});
+  meshes.push_back({"wide_hourglass", make_hourglass(0.025, 0.04, 0.05)});
+  meshes.push_back({"flat_box", make_box({0.05, 0.07, 0.03})});
+  return meshes;
+}
+
+TEST(Planner, ReportedScoresAgreeWithTheReferee) {
+  const GripperParams gripper;
+  int pads = 0, within_20 = 0, within_5 = 0;
+  for (auto& [name, mesh] : referee_meshes()) {
+    auto p = plan_on(mesh);
+    ASSERT_FALSE(p->result.grasps.empty()) << name;
+    double best_referee = 0, top_referee = 0;
+    for (const Grasp& g : p->result.grasps) {
+      const auto ref = referee_score(p->mesh, g.X_OG, gripper);
+      EXPECT_NEAR(g.width_m, ref.width_m, 0.002) << name << " grasp " << g.rank;
+      for (int i = 0; i < 2; ++i) {
+        ASSERT_TRUE(ref.pads[i].touched) << name;
+        const double error = std::abs(g.contacts[i].e_n - ref.pads[i].e_n_m) / ref.pads[i].e_n_m;
+        ++pads;
+        if (error > 0.20)
+          std::printf("  %s grasp %d pad %d: e_n %.2f mm, referee %.2f mm (%s, %d regions; referee %d)\n", name.c_str(),
+                      g.rank, i, 1e3 * g.contacts[i].e_n, 1e3 * ref.pads[i].e_n_m,
+                      std::string(to_string(g.source->type)).c_str(), g.contacts[i].regions, ref.pads[i].regions);
+        within_20 += error <= 0.20;
+        within_5 += error <= 0.05;
+      }
+      best_referee = std::max(best_referee, ref.stability_index);
+      if (g.rank == 0) top_referee = ref.stability_index;
+    }
+    EXPECT_GE(top_referee, 0.9 * best_referee) << name << ": the top-ranked grasp is not within 10 % of the best";
+  }
+  EXPECT_GE(within_20, 0.8 * pads) << within_20 << " of " << pads << " pads within 20 %";
+  EXPECT_GE(within_5, 0.9 * pads) << within_5 << " of " << pads << " pads within 5 % (the target)";
+  RecordProperty("pads", pads);
+  RecordProperty("within_5_percent", within_5);
+  std::printf("e_n against the referee: %d of %d pads within 20 %%, %d within 5 %%\n", within_20, pads, within_5);
+}
+
+// A side grasp through the axis of a surface of revolution at height z: approach along
+// -x_O... closing along y_O, the pad width along z (the axis).
+Eigen::Isometry3d side_grasp(double z) {
+  return grasp_pose({0, 0, z}, {-1, 0, 0}, {0, 1, 0});
+}
+
+struct ScoreCase {
+  const char* name;
+  Mesh mesh;
+  double z;
+  double tolerance;
+  ContactCondition condition;
+};
+
+TEST(Planner, ScoreOfASideGraspMatchesTheReferee) {
+  const GripperParams gripper;
+  const WaistTruth waist = pet_bottle_waist();
+  std::vector<ScoreCase> cases;
+  cases.push_back({"sphere", make_sphere(0.04), 0.0, 0.05, ContactCondition::CC1});
+  cases.push_back({"cylinder", make_cylinder(0.03, 0.12), 0.0, 0.05, ContactCondition::CC1});
+  cases.push_back({"hourglass waist", make_hourglass(0.02, 0.03, 0.05), 0.0, 0.05, ContactCondition::CC1});
+  cases.push_back({"bottle waist", make_pet_bottle(), waist.z_m, 0.10, ContactCondition::CC2});
+  cases.push_back({"bottle body", make_pet_bottle(), 0.035, 0.10, ContactCondition::CC1});
+  for (auto& c : cases) {
+    const Segmentation s = segment(c.mesh, SegmentationOptions{});
+    const PlanningContext context = make_planning_context(c.mesh, s);
+    const ScoreResult r = score(context, side_grasp(c.z), std::nullopt, gripper, ContactModelKind::quadric);
+    ASSERT_EQ(r.reject, RejectReason::none) << c.name;
+    const auto ref = referee_score(c.mesh, side_grasp(c.z), gripper);
+    EXPECT_NEAR(r.grasp.stability_index, ref.stability_index, c.tolerance * ref.stability_index) << c.name;
+    EXPECT_NEAR(r.grasp.width_m, ref.width_m, 0.002) << c.name;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(r.grasp.contacts[i].condition, c.condition) << c.name << " pad " << i;
+      EXPECT_EQ(ref.pads[i].regions, c.condition == ContactCondition::CC2 ? 2 : 1) << c.name << " (referee)";
+    }
+  }
+}
+
+TEST(Planner, ScoringThePlansTopGraspReproducesItsIndex) {
+  for (const char* name : {"pet_bottle", "tokkuri", "snowman", "box"}) {
+    Mesh mesh;
+    for (auto& [n, m] : example_meshes())
+      if (n == name) mesh = m;
+    auto p = plan_on(mesh);
+    ASSERT_FALSE(p->result.grasps.empty());
+    const Grasp& top = p->result.grasps[0];
+    const ScoreResult r = score(p->context, top.X_OG, top.source, GripperParams{}, ContactModelKind::quadric);
+    ASSERT_EQ(r.reject, RejectReason::none) << name;
+    EXPECT_NEAR(r.grasp.stability_index, top.stability_index, 0.01 * top.stability_index) << name;
+  }
+}
+
+TEST(Planner, BottleWaistSideGraspIsCC2AndBeatsTheBodySideGrasps) {
+  // Among side grasps (approach across the axis), the best is on the waist, both pads
+  // in two patches; the axial grasps (approach along the axis) are for the collision
+  // filter and the table to judge.
+  auto p = plan_on(make_pet_bottle(), ContactModelKind::quadric, 200);
+  const Grasp* best_side = nullptr;
+  for (const Grasp& g : p->result.grasps) {
+    if (std::abs(g.X_OG.linear().col(2).z()) > 0.1) continue;  // not a side grasp
+    if (!best_side || g.stability_index > best_side->stability_index) best_side = &g;
+  }
+  ASSERT_NE(best_side, nullptr);
+  EXPECT_NEAR(best_side->X_OG.translation().z(), pet_bottle_waist().z_m, 0.008);
+  for (const PadContact& c : best_side->contacts) EXPECT_EQ(c.condition, ContactCondition::CC2);
+}
+
+TEST(Planner, EveryCandidateIsAccountedFor) {
+  auto p = plan_on(make_snowman(0.035, 0.026, 0.05), ContactModelKind::quadric, 1000);
+  const PlanStats& s = p->result.stats;
+  size_t rejected = s.duplicates;
+  for (const auto& [reason, n] : s.rejected) rejected += n;
+  EXPECT_EQ(s.returned, p->result.grasps.size());
+  // With max_grasps above the survivors every alive seed is refined and returned unless
+  // it repeats another: returned, rejected and duplicates add up to the candidates.
+  ASSERT_LT(s.returned, 1000u) << "max_grasps cut the list: the sum below would not close";
+  EXPECT_EQ(s.returned + rejected, s.candidates);
+  EXPECT_GT(s.returned, 0u);
+  std::printf("snowman: %zu candidates = %zu returned + %zu duplicates", s.candidates, s.returned, s.duplicates);
+  for (const auto& [reason, n] : s.rejected) std::printf(" + %zu %s", n, std::string(to_string(reason)).c_str());
+  std::printf("\n");
+  for (size_t i = 1; i < p->result.grasps.size(); ++i)
+    EXPECT_GE(p->result.grasps[i - 1].stability_index, p->result.grasps[i].stability_index);
+}
+
+TEST(Planner, MeshContactModelAgreesWithTheQuadricModel) {
+  auto quadric = plan_on(make_hourglass(0.02, 0.03, 0.05), ContactModelKind::quadric, 4);
+  auto mesh = plan_on(make_hourglass(0.02, 0.03, 0.05), ContactModelKind::mesh, 4);
+  ASSERT_FALSE(quadric->result.grasps.empty());
+  ASSERT_FALSE(mesh->result.grasps.empty());
+  EXPECT_NEAR(quadric->result.grasps[0].stability_index, mesh->result.grasps[0].stability_index,
+              0.05 * mesh->result.grasps[0].stability_index);
+}
+
+TEST(Planner, GraspsTooWideForTheStrokeAreRejected) {
+  GripperParams small;
+  small.max_opening = 0.05;  // narrower than the 80 mm sphere
+  const Mesh sphere = make_sphere(0.04);
+  const Segmentation s = segment(sphere, SegmentationOptions{});
+  const PlanningContext context = make_planning_context(sphere, s);
+  PlanOptions options;
+  options.gripper = small;
+  const PlanResult r = plan(context, options);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_GT(r.stats.rejected.at(RejectReason::width) + r.stats.rejected.at(RejectReason::no_contact), 0u);
+}
+
+}  // namespace
+}  // namespace quadgrasp
+
+namespace quadgrasp {
+namespace {
+
+TEST(Planner, RepeatedPlansAreAnsweredFromTheMemoAndOptionsAreTheKey) {
+  const Mesh mesh = make_hourglass(0.02, 0.03, 0.05, 0.5);
+  const Segmentation s = segment(mesh, SegmentationOptions{});
+  const PlanningContext context = make_planning_context(mesh, s);
+  PlanOptions options;
+  const PlanResult first = plan(context, options);
+  const PlanResult again = plan(context, options);
+  ASSERT_EQ(first.grasps.size(), again.grasps.size());
+  for (size_t i = 0; i < first.grasps.size(); ++i)
+    EXPECT_EQ(first.grasps[i].X_OG.matrix(), again.grasps[i].X_OG.matrix());
+  EXPECT_EQ(first.grasps.size(), plan_uncached(context, options).grasps.size());
+  // A hit, told apart from a recomputation: a copy of the context shares the memo, so
+  // with its segmentation swapped for an empty one (no candidates at all) the same
+  // options still get the remembered grasps, and only other options see the change.
+  ASSERT_FALSE(first.grasps.empty());
+  const Segmentation nothing;
+  PlanningContext emptied = context;
+  emptied.segmentation = &nothing;
+  const PlanResult hit = plan(emptied, options);
+  ASSERT_EQ(hit.grasps.size(), first.grasps.size()) << "not answered from the memo";
+  EXPECT_EQ(hit.grasps[0].X_OG.matrix(), first.grasps[0].X_OG.matrix());
+  EXPECT_TRUE(plan_uncached(emptied, options).grasps.empty());
+  PlanOptions tighter = options;
+  tighter.gripper.clearance += 0.001;
+  EXPECT_TRUE(plan(emptied, tighter).grasps.empty()) << "other options were answered from the memo";
+  options.gripper.friction = 1.0;  // another question, another answer
+  const PlanResult other = plan(context, options);
+  ASSERT_FALSE(other.grasps.empty());
+  EXPECT_NEAR(other.grasps[0].stability_index, 2 * first.grasps[0].stability_index, 1e-9);
+  options.max_grasps = 1;
+  EXPECT_EQ(plan(context, options).grasps.size(), 1u);
+}
+
+// The same grasp on the same bottle 1 km from the origin (in each axis): the same index
+// and the same epsilon (before: 0.0202 at the origin, 0.0026 far away, its torques taken
+// about a centre of mass lost to cancellation).
+TEST(Planner, EpsilonAndIndexDoNotDependOnWhereTheMeshSits) {
+  Mesh bottle;
+  for (auto& [n, m] : example_meshes())
+    if (n == "pet_bottle") bottle = m;
+  auto here = plan_on(bottle, ContactModelKind::quadric, 3);
+  ASSERT_FALSE(here->result.grasps.empty());
+  Eigen::Isometry3d X_FO = Eigen::Isometry3d::Identity();  // F: the far frame
+  X_FO.translation() = Eigen::Vector3d(1000, 1000, 1000);
+  const Mesh far = transformed(bottle, X_FO);
+  const Segmentation far_segmentation = segment(far, SegmentationOptions{});
+  const PlanningContext far_context = make_planning_context(far, far_segmentation);
+  for (const Grasp& g : here->result.grasps) {
+    const ScoreResult a =
+        score(here->context, g.X_OG, std::nullopt, GripperParams{}, ContactModelKind::quadric);
+    const ScoreResult b =
+        score(far_context, X_FO * g.X_OG, std::nullopt, GripperParams{}, ContactModelKind::quadric);
+    ASSERT_EQ(a.reject, RejectReason::none);
+    ASSERT_EQ(b.reject, RejectReason::none);
+    EXPECT_GT(a.grasp.epsilon, 0);
+    EXPECT_NEAR(b.grasp.epsilon, a.grasp.epsilon, 0.01 * a.grasp.epsilon) << "grasp " << g.id;
+    EXPECT_NEAR(b.grasp.stability_index, a.grasp.stability_index, 0.01 * a.grasp.stability_index)
+        << "grasp " << g.id;
+  }
+}
+
+}  // namespace
+}  // namespace quadgrasp

@@ -1,0 +1,260 @@
+// The command line's contract: JSON on stdout, exit 0; bad input: exit 2 and one
+// readable line on stderr, within seconds; `-` reads standard input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <tuple>
+
+#include "core/shapes/mesh_generators.h"
+#include "tests/support/test_meshes.h"
+
+namespace quadgrasp {
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+  double seconds = 0;
+};
+
+CliRun run(const std::string& args, const std::string& stdin_path = "") {
+  const std::string err_path = testing::write_temp_file("cli_stderr.txt", "");
+  std::string command = testing::bin_dir() + "/quadgrasp " + args + " 2> " + err_path;
+  if (!stdin_path.empty()) command += " < " + stdin_path;
+  CliRun r;
+  const auto start = std::chrono::steady_clock::now();
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[65536];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
+  const int status = pclose(pipe);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = testing::read_file(err_path);
+  return r;
+}
+
+TEST(CommandLine, SegmentPrintsTheAnswerAndExitsZero) {
+  const std::string path = testing::write_temp_file("hourglass.stl", to_binary_stl(make_hourglass(0.02, 0.03, 0.05)));
+  const CliRun r = run("segment " + path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto answer = nlohmann::json::parse(r.out);
+  EXPECT_EQ(answer["mesh_id"].get<std::string>().size(), 64u);
+  EXPECT_EQ(answer["levels"].size(), 4u);
+  EXPECT_EQ(answer["levels"][0]["clusters"][0]["type"], "one_sheet_hyperboloid");
+  EXPECT_TRUE(answer["levels"][0]["clusters"][0].contains("radii"));
+  EXPECT_FALSE(answer["levels"][0]["clusters"][0].contains("face_ids"));
+  EXPECT_TRUE(answer["timing_ms"].contains("segment"));
+}
+
+TEST(CommandLine, PlanAndScoreFromStandardInputInMillimetres) {
+  const std::string path = testing::write_temp_file("bottle_mm.stl", to_binary_stl(make_pet_bottle(0.5), 1000.0));
+  const CliRun plan = run("plan - --format stl --unit mm --max-grasps 2", path);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto answer = nlohmann::json::parse(plan.out);
+  ASSERT_EQ(answer["grasps"].size(), 2u);
+  EXPECT_EQ(answer["gripper"]["pad_width"], 0.022);
+  const std::string grasp = testing::write_temp_file("grasp.json", answer["grasps"][0].dump());
+  const CliRun score = run("score - --format stl --unit mm --grasp " + grasp, path);
+  ASSERT_EQ(score.status, 0) << score.err;
+  const auto scored = nlohmann::json::parse(score.out);
+  EXPECT_NEAR(scored["grasp"]["stability_index"].get<double>(), answer["grasps"][0]["stability_index"].get<double>(),
+              0.01 * answer["grasps"][0]["stability_index"].get<double>());
+}
+
+// Every number anywhere in a JSON answer, with where it is; NaN and ±inf print as null.
+void expect_all_numbers_finite(const nlohmann::json& j, const std::string& path = "") {
+  if (j.is_number()) {
+    EXPECT_TRUE(std::isfinite(j.get<double>())) << path;
+  } else if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) expect_all_numbers_finite(value, path + "." + key);
+  } else if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i)
+      expect_all_numbers_finite(j[i], path + "[" + std::to_string(i) + "]");
+  }
+}
+// A grasp that holds: no field null, every number finite.
+void expect_grasp_complete(const nlohmann::json& g, const std::string& what) {
+  for (const char* key : {"width", "stability_index", "epsilon"}) {
+    ASSERT_TRUE(g.contains(key)) << what << " " << key;
+    EXPECT_TRUE(g[key].is_number()) << what << " " << key << ": " << g[key];
+  }
+  ASSERT_EQ(g["contacts"].size(), 2u) << what;
+  for (const auto& c : g["contacts"])
+    for (const char* key : {"e_n", "area"})
+      EXPECT_TRUE(c[key].is_number()) << what << " " << key << ": " << c[key];
+  expect_all_numbers_finite(g, what);
+}
+
+// Wuson.stl at unit cm (Debian's assimp test models): three of its eight grasps had a pad
+// on a needle-thin feature pressed in one cell, e_n and the index NaN (null in JSON),
+// ranked among the valid ones (issue 9). Plan with both contact models, score each grasp.
+TEST(CommandLine, EveryNumberOfAPlanOnWusonIsFinite) {
+  const std::string wuson = "/usr/share/assimp/models/STL/Wuson.stl";
+  if (!std::ifstream(wuson)) GTEST_SKIP() << wuson << " is absent (assimp-testmodels)";
+  for (const char* model : {"quadric", "mesh"}) {
+    const CliRun plan = run("plan " + wuson + " --unit cm --contact-model " + std::string(model));
+    ASSERT_EQ(plan.status, 0) << plan.err;
+    const auto answer = nlohmann::json::parse(plan.out);
+    ASSERT_FALSE(answer["grasps"].empty()) << model;
+    expect_all_numbers_finite(answer, model);
+    double previous = INFINITY;
+    for (const auto& g : answer["grasps"]) {
+      const std::string what = std::string(model) + " grasp " + g["id"].dump();
+      expect_grasp_complete(g, what);
+      if (!g["stability_index"].is_number()) continue;
+      EXPECT_LE(g["stability_index"].get<double>(), previous) << what << ": ranked by the index";
+      previous = g["stability_index"].get<double>();
+      const std::string grasp = testing::write_temp_file("wuson_grasp.json", g.dump());
+      const CliRun score =
+          run("score " + wuson + " --unit cm --contact-model " + model + " --grasp " + grasp);
+      ASSERT_EQ(score.status, 0) << score.err;
+      const auto scored = nlohmann::json::parse(score.out);
+      EXPECT_TRUE(scored["rejected"].is_null()) << what << ": " << scored["rejected"];
+      expect_grasp_complete(scored["grasp"], what + " (score)");
+    }
+  }
+}
+
+// A rejected score holds nothing: no width, no contacts, no index, no epsilon (null, not
+// placeholders of zeros at the origin); the pose that was asked about stays.
+TEST(CommandLine, RejectedScoreHasNullFiguresAndKeepsItsPose) {
+  const std::string path =
+      testing::write_temp_file("bottle_rejected.stl", to_binary_stl(make_pet_bottle(2.0)));
+  const CliRun plan = run("plan " + path + " --max-grasps 1");
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto top = nlohmann::json::parse(plan.out)["grasps"][0];
+  auto far = top;
+  far["pose"] = {{"position", {1, 1, 1}}};
+  // The palm's side of the grasp is solid: a plane through the TCP facing along approach.
+  const std::string table = testing::write_temp_file(
+      "solid_behind.json",
+      nlohmann::json::array(
+          {{{"type", "plane"}, {"point", top["pose"]["position"]}, {"normal", top["approach"]}}})
+          .dump());
+  const std::vector<std::tuple<std::string, nlohmann::json, std::string, std::string>> cases = {
+      {"no_contact", far, "", "no_contact"},
+      {"obstacle", top, " --obstacles " + table, "obstacle"}};
+  for (const auto& [name, grasp, extra, reason] : cases) {
+    const std::string grasp_path = testing::write_temp_file("rejected_grasp.json", grasp.dump());
+    const CliRun r = run("score " + path + " --grasp " + grasp_path + extra);
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+    const auto answer = nlohmann::json::parse(r.out);
+    EXPECT_EQ(answer["rejected"], reason) << name;
+    const auto& g = answer["grasp"];
+    for (const char* key : {"width", "contacts", "stability_index", "epsilon"}) {
+      ASSERT_TRUE(g.contains(key)) << name << " " << key;
+      EXPECT_TRUE(g[key].is_null()) << name << " " << key << ": " << g[key];
+    }
+    ASSERT_TRUE(g["pose"]["position"].is_array()) << name;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(g["pose"]["position"][i].get<double>(),
+                  grasp["pose"]["position"][i].get<double>(), 1e-6)
+          << name;
+  }
+}
+
+TEST(CommandLine, BadInputExitsTwoWithOneLine) {
+  const std::string truncated = to_binary_stl(make_sphere(0.04, 0.1)).substr(0, 1000);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"truncated.stl", truncated},
+      {"garbage.obj", std::string(4096, '\x7f')},
+      {"billion.off", "OFF\n1000000000 1000000000 0\n0 0 0\n"},
+      {"nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
+      {"points.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                     "end_header\n0 0 0\n1 0 0\n0 1 0\n"},
+      {"unknown.xyz", "0 0 0\n"}};
+  for (const auto& [name, bytes] : cases) {
+    const CliRun r = run("segment " + testing::write_temp_file(name, bytes));
+    EXPECT_EQ(r.status, 2) << name << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << name;
+    ASSERT_FALSE(r.err.empty()) << name;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << name << ": " << r.err;
+  }
+  // Options out of range are bad input too.
+  const std::string ok = testing::write_temp_file("ok.stl", to_binary_stl(make_sphere(0.04, 0.1)));
+  EXPECT_EQ(run("segment " + ok + " --levels -1").status, 2);
+  EXPECT_EQ(run("segment " + ok + " --unit furlong").status, 2);
+  EXPECT_EQ(run("segment /no/such/file.stl").status, 2);
+  EXPECT_EQ(run("plan " + ok + " --contact-model magic").status, 2);
+}
+
+// issue 9: the command line's answers carry the same warnings as the server's.
+TEST(CommandLine, AnswersCarryWarningsThatNameTheCause) {
+  const std::string bottle = testing::write_temp_file("bottle_warn.stl", to_binary_stl(make_pet_bottle(0.5)));
+  const CliRun segment = run("segment " + bottle);
+  ASSERT_EQ(segment.status, 0) << segment.err;
+  EXPECT_EQ(nlohmann::json::parse(segment.out)["warnings"], nlohmann::json::array());
+
+  // The bottle (z from 0 to 230 mm) sunk 40 mm into a table, read in centimetres (2.3 mm tall).
+  const std::string table =
+      testing::write_temp_file("table.json", R"([{"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1]}])");
+  const std::string sunk = testing::write_temp_file("sunk.json", R"({"position": [0, 0, -0.04]})");
+  const CliRun plan = run("plan " + bottle + " --max-grasps 2 --obstacles " + table + " --object-pose " + sunk);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto answer = nlohmann::json::parse(plan.out);
+  ASSERT_TRUE(answer["warnings"].is_array());
+  bool below = false;
+  for (const auto& w : answer["warnings"])
+    below |= w.get<std::string>().rfind("the object lies up to 40 mm below obstacles[0] (a plane)", 0) == 0;
+  EXPECT_TRUE(below) << answer["warnings"];
+  if (answer["grasps"].empty()) {
+    EXPECT_EQ(answer["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u);
+  }
+
+  const CliRun tiny = run("plan " + bottle + " --unit cm");
+  ASSERT_EQ(tiny.status, 0) << tiny.err;
+  const auto small = nlohmann::json::parse(tiny.out);
+  EXPECT_TRUE(small["grasps"].empty());
+  ASSERT_GE(small["warnings"].size(), 2u) << small["warnings"];
+  EXPECT_EQ(small["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << small["warnings"];
+  EXPECT_EQ(small["warnings"][1],
+            "the object is 2.3 mm across (the largest side of its bounding box), under 5 mm: is the unit right? it was "
+            "read in cm; with unit m it would be 230 mm");
+
+  const std::string far = testing::write_temp_file("far.json", R"({"pose": {"position": [1, 1, 1]}})");
+  const CliRun score = run("score " + bottle + " --grasp " + far);
+  ASSERT_EQ(score.status, 0) << score.err;
+  const auto scored = nlohmann::json::parse(score.out);
+  ASSERT_FALSE(scored["warnings"].empty());
+  EXPECT_EQ(scored["warnings"][0].get<std::string>().rfind("no grasp: this pose is rejected (", 0), 0u);
+}
+
+// issue 9: the JSON files of the command line are checked as the server checks them.
+TEST(CommandLine, PosesAndGripperFilesAreCheckedAndNamed) {
+  const std::string bottle = testing::write_temp_file("bottle_pose.stl", to_binary_stl(make_pet_bottle(0.3)));
+  const struct {
+    std::string flag, json, message;  // message: empty = accepted
+  } cases[] = {
+      {"--object-pose", R"({"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], "position": [0, 0, 0]})",
+       "object_pose: both matrix and position/orientation given"},
+      {"--object-pose", R"({"orientation": [0, 0, 0, 0]})", "object_pose.orientation: not a rotation"},
+      {"--object-pose", R"({"orientation": [0, 0, 0.6, 0.8]})", ""},
+      {"--obstacles", R"([{"type": "box", "pose": {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], "orientation": [0,0,0,1]}, "size": [0.1, 0.1, 0.1]}])",
+       "obstacles[0].pose: both matrix and position/orientation given"},
+      {"--gripper", R"({"pad_width": 1e-6})", "pad_width (1e-06 m)"},
+      {"--grasp", R"({"pose": {"position": [0, 0, 0.1], "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.2, 0,0,0,1]}})",
+       "grasp.pose: matrix and position/orientation disagree"},
+      {"--grasp", R"({"pose": {"position": [0, 0, 0.1], "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.1, 0,0,0,1]}})", ""},
+  };
+  for (const auto& k : cases) {
+    const std::string path = testing::write_temp_file("input.json", k.json);
+    const std::string command = k.flag == "--grasp" ? "score " + bottle + " --grasp " + path
+                                                    : "plan " + bottle + " --max-grasps 1 " + k.flag + " " + path;
+    const CliRun r = run(command);
+    if (k.message.empty()) {
+      EXPECT_EQ(r.status, 0) << k.json << ": " << r.err;
+    } else {
+      EXPECT_EQ(r.status, 2) << k.json;
+      EXPECT_NE(r.err.find(k.message), std::string::npos) << k.json << ": " << r.err;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadgrasp

@@ -1,0 +1,149 @@
+// The server's mesh cache on its own: LRU by bytes, single flight, source digests.
+#include "server/service/mesh_cache.h"
+
+#include <atomic>
+#include <future>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "core/shapes/mesh_generators.h"
+#include "server/service/problem.h"
+
+namespace quadgrasp::server {
+namespace {
+
+// An entry of `bytes` for mesh `id`, without segmenting anything.
+std::shared_ptr<PreparedMesh> fake_entry(const std::string& id, size_t bytes) {
+  auto imported = std::make_shared<ImportedMesh>();
+  imported->info.mesh_id = id;
+  auto p = std::make_shared<PreparedMesh>();
+  p->imported = imported;
+  p->levels = {0.001};
+  p->bytes = bytes;
+  return p;
+}
+
+MeshCache::Entry put(MeshCache& cache, const std::string& id, size_t bytes,
+                     const std::string& levels = "0.001") {
+  MeshCache::Outcome outcome;
+  return cache.get_or_make(
+      id, levels, [&] { return fake_entry(id, bytes); }, &outcome);
+}
+
+// Room for three entries of 300 bytes with their meshes.
+size_t room_for_three() {
+  return 3 * (300 + estimate_bytes(fake_entry("a", 0)->imported.operator*())) + 10;
+}
+
+TEST(MeshCache, EvictsTheLeastRecentlyUsedToStayUnderItsBytes) {
+  MeshCache cache(room_for_three());
+  put(cache, "a", 300);
+  put(cache, "b", 300);
+  put(cache, "c", 300);
+  EXPECT_EQ(cache.entries(), 3u);
+  EXPECT_LE(cache.bytes(), cache.capacity());
+  ASSERT_TRUE(cache.find("a", "0.001"));  // a is now the most recently used
+  put(cache, "d", 300);                   // evicts b
+  EXPECT_TRUE(cache.find("a", "0.001"));
+  EXPECT_FALSE(cache.find("b", "0.001"));
+  EXPECT_FALSE(cache.find_mesh("b"));
+  EXPECT_TRUE(cache.find("c", "0.001"));
+  EXPECT_TRUE(cache.find("d", "0.001"));
+  EXPECT_EQ(cache.evictions(), 1u);
+  EXPECT_LE(cache.bytes(), cache.capacity());
+}
+
+TEST(MeshCache, AnEntryLargerThanTheCacheIsServedButNotKept) {
+  MeshCache cache(1000);
+  put(cache, "a", 300);
+  auto huge = put(cache, "huge", 5000);
+  ASSERT_TRUE(huge);
+  EXPECT_EQ(huge->bytes, 5000u);
+  EXPECT_FALSE(cache.find("huge", "0.001"));
+  EXPECT_TRUE(cache.find("a", "0.001"));  // nothing evicted for it
+}
+
+TEST(MeshCache, EntriesOfOneMeshShareItAndEraseDropsThemAll) {
+  MeshCache cache(10000);
+  put(cache, "a", 100, "0.001");
+  put(cache, "a", 100, "0.002");
+  EXPECT_EQ(cache.meshes(), 1u);
+  EXPECT_EQ(cache.entries(), 2u);
+  const auto info = cache.describe("a");
+  ASSERT_TRUE(info);
+  EXPECT_EQ(info->segmentations.size(), 2u);
+  EXPECT_TRUE(cache.erase("a"));
+  EXPECT_FALSE(cache.erase("a"));
+  EXPECT_EQ(cache.entries(), 0u);
+  EXPECT_EQ(cache.bytes(), 0u);
+}
+
+TEST(MeshCache, ConcurrentRequestsForOneMissingEntryMakeItOnce) {
+  MeshCache cache(1 << 20);
+  std::atomic<int> made{0};
+  std::vector<std::future<MeshCache::Outcome>> calls;
+  for (int i = 0; i < 8; ++i)
+    calls.push_back(std::async(std::launch::async, [&] {
+      MeshCache::Outcome outcome;
+      cache.get_or_make(
+          "m", "0.001",
+          [&] {
+            ++made;
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+            return fake_entry("m", 100);
+          },
+          &outcome);
+      return outcome;
+    }));
+  int made_here = 0;
+  for (auto& c : calls) made_here += c.get() == MeshCache::Outcome::made;
+  EXPECT_EQ(made.load(), 1);
+  EXPECT_EQ(made_here, 1);
+}
+
+TEST(MeshCache, AFailedMakeIsSharedWithItsWaitersAndNotRemembered) {
+  MeshCache cache(1 << 20);
+  auto failing = [&] {
+    MeshCache::Outcome outcome;
+    return cache.get_or_make(
+        "m", "0.001",
+        [&]() -> std::shared_ptr<PreparedMesh> {
+          std::this_thread::sleep_for(std::chrono::milliseconds(100));
+          throw Overloaded("busy");
+        },
+        &outcome);
+  };
+  auto a = std::async(std::launch::async, failing);
+  auto b = std::async(std::launch::async, failing);
+  EXPECT_THROW(a.get(), Overloaded);
+  EXPECT_THROW(b.get(), Overloaded);
+  EXPECT_TRUE(put(cache, "m", 100));  // tried again, and made
+}
+
+TEST(MeshCache, SourceDigestsNameAHeldMeshUntilItIsEvicted) {
+  MeshCache cache(1000);
+  MeshCache::Outcome outcome;
+  cache.get_or_make(
+      "a", "0.001", [&] { return fake_entry("a", 600); }, &outcome, "digest-of-a.stl");
+  EXPECT_EQ(cache.mesh_id_for_source("digest-of-a.stl"), "a");
+  put(cache, "b", 600);  // evicts a
+  EXPECT_FALSE(cache.mesh_id_for_source("digest-of-a.stl"));
+}
+
+TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
+  auto imported = std::make_shared<ImportedMesh>();
+  imported->mesh = make_sphere(0.04);
+  imported->info.mesh_id = "sphere";
+  const auto p = prepare_mesh(imported, {0.001, 0.002}, Deadline());
+  const size_t faces = imported->mesh.faces.size();
+  // Face moments (280 B), BVH triangles (80 B), FCL (kFclBytesPerFace) and levels per face.
+  EXPECT_GT(p->bytes, faces * (280 + 80 + kFclBytesPerFace));
+  EXPECT_LT(p->bytes, faces * 2000);
+  EXPECT_EQ(p->segmentation.levels.size(), 2u);
+  EXPECT_EQ(p->context.mesh, &p->imported->mesh);
+  EXPECT_EQ(p->context.segmentation, &p->segmentation);
+}
+
+}  // namespace
+}  // namespace quadgrasp::server
