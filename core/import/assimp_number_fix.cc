@@ -1,6 +1,13 @@
 // AssimpNumberFix: see assimp_number_fix.h.
 #include "core/import/assimp_number_fix.h"
 
+// assimp's number parser is used from its header alone: this process never links
+// assimp (only the import worker does). Its one logging call (a warning on integer
+// overflow, where it returns 0 all the same) would need the library's logger, so it
+// is compiled out here.
+#include <assimp/DefaultLogger.hpp>
+#undef ASSIMP_LOG_WARN
+#define ASSIMP_LOG_WARN(...) ((void)0)
 #include <assimp/fast_atof.h>
 
 #include <algorithm>
