@@ -65,3 +65,7 @@ endif()
 add_test(NAME layering COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME formatting COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(formatting PROPERTIES SKIP_RETURN_CODE 77)
+# Untrusted bytes reach assimp only in the import worker: it is the one binary that
+# links libassimp.
+add_test(NAME only_the_import_worker_links_assimp
+         COMMAND bash -c "readelf -d \"$1/quadgrasp-import\" | grep -q 'libassimp' && ! readelf -d \"$1/quadgrasp\" | grep -q 'libassimp'" _ ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
