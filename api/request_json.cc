@@ -134,7 +134,7 @@ Json pose_json(const Eigen::Isometry3d& X) {
           {"matrix", matrix}};
 }
 
-std::optional<GraspSource> parse_source(const Json& j, const Segmentation& segmentation) {
+std::optional<GraspSource> parse_source(const Json& j) {
   if (j.is_null()) return std::nullopt;
   if (!j.is_object()) bad("grasp.source: must be an object {type, level, clusters} or null");
   GraspSource s;
@@ -149,16 +149,11 @@ std::optional<GraspSource> parse_source(const Json& j, const Segmentation& segme
   s.type = types.at(j["type"].get<std::string>());
   if (!j.contains("level") || !j["level"].is_number_integer()) bad("grasp.source.level: must be an integer");
   s.level = j["level"].get<int>();
-  if (s.level < 0 || size_t(s.level) >= segmentation.levels.size())
-    bad("grasp.source.level: no such level in this segmentation (it has " + std::to_string(segmentation.levels.size()) + ")");
   if (!j.contains("clusters") || !j["clusters"].is_array() || j["clusters"].empty() || j["clusters"].size() > 2)
     bad("grasp.source.clusters: must be an array of one or two cluster ids");
   for (const auto& c : j["clusters"]) {
     if (!c.is_number_integer()) bad("grasp.source.clusters: must be integers");
-    const int id = c.get<int>();
-    if (id < 0 || size_t(id) >= segmentation.levels[s.level].clusters.size())
-      bad("grasp.source.clusters: no cluster " + std::to_string(id) + " at level " + std::to_string(s.level));
-    s.clusters.push_back(id);
+    s.clusters.push_back(c.get<int>());
   }
   if (j.contains("ccp") && !j["ccp"].is_null()) {
     const auto& ccp = j["ccp"];
@@ -171,6 +166,25 @@ std::optional<GraspSource> parse_source(const Json& j, const Segmentation& segme
     s.ccp = plane;
   }
   return s;
+}
+
+void check_source(const GraspSource& s, const Segmentation& segmentation) {
+  if (s.level < 0 || size_t(s.level) >= segmentation.levels.size())
+    bad("grasp.source.level: no such level in this segmentation (it has " + std::to_string(segmentation.levels.size()) + ")");
+  for (const int id : s.clusters)
+    if (id < 0 || size_t(id) >= segmentation.levels[s.level].clusters.size())
+      bad("grasp.source.clusters: no cluster " + std::to_string(id) + " at level " + std::to_string(s.level));
+}
+
+GraspRequest parse_grasp(const Json& grasp) {
+  if (!grasp.is_object() || !grasp.contains("pose"))
+    bad("grasp: required, an object with a pose {position, orientation} (a grasp of a plan answer "
+        "will do)");
+  GraspRequest r;
+  r.X_OG = parse_pose(grasp["pose"], "grasp.pose", PoseForms::agreeing);
+  const auto source = grasp.find("source");
+  if (source != grasp.end()) r.source = parse_source(*source);
+  return r;
 }
 
 Json read_json_file(const std::string& path, const char* what) {

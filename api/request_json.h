@@ -29,8 +29,18 @@ constexpr double kQuaternionNormTolerance = 1e-3;
 Eigen::Isometry3d parse_pose(const Json& j, const char* field, PoseForms forms = PoseForms::one);
 Json pose_json(const Eigen::Isometry3d& X);
 
-// A plan answer's source {type, level, clusters[]}, checked against the segmentation.
-std::optional<GraspSource> parse_source(const Json& j, const Segmentation& segmentation);
+// A plan answer's source {type, level, clusters[], ccp?}; null = none. Checked here for
+// everything but whether its level and clusters exist: that needs the segmentation,
+// which only exists once the mesh is segmented (check_source()).
+std::optional<GraspSource> parse_source(const Json& j);
+void check_source(const GraspSource& source, const Segmentation& segmentation);
+
+// A grasp to score: {pose, source?} (a grasp of a plan answer is accepted as it is).
+struct GraspRequest {
+  Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();
+  std::optional<GraspSource> source;  // its level and clusters not yet checked
+};
+GraspRequest parse_grasp(const Json& grasp);
 
 // Reads and parses a JSON file for the command line (InputError on a bad file).
 Json read_json_file(const std::string& path, const char* what);

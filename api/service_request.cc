@@ -206,8 +206,7 @@ PlanRequest parse_plan_request(const Json& body) {
   const Json& allow = field(body, "allow_non_force_closure");
   if (!allow.is_null() && !allow.is_boolean()) bad("allow_non_force_closure: must be true or false");
   r.allow_non_force_closure = allow.is_boolean() && allow.get<bool>();
-  r.obstacles = field(body, "obstacles");
-  r.object_pose = field(body, "object_pose");
+  r.scene = parse_scene(field(body, "obstacles"), field(body, "object_pose"));
   return r;
 }
 
@@ -222,14 +221,8 @@ ScoreRequest parse_score_request(const Json& body) {
   r.levels = levels_from_json(field(body, "levels"));
   r.gripper = parse_gripper(field(body, "gripper"));
   r.contact_model = contact_model_from_json(field(body, "contact_model"));
-  const Json& grasp = field(body, "grasp");
-  if (!grasp.is_object() || !grasp.contains("pose"))
-    bad("grasp: required, an object with a pose {position, orientation} (a grasp of a plan answer "
-        "will do)");
-  r.X_OG = parse_pose(grasp["pose"], "grasp.pose", PoseForms::agreeing);
-  r.source = field(grasp, "source");
-  r.obstacles = field(body, "obstacles");
-  r.object_pose = field(body, "object_pose");
+  r.grasp = parse_grasp(field(body, "grasp"));
+  r.scene = parse_scene(field(body, "obstacles"), field(body, "object_pose"));
   return r;
 }
 

@@ -14,6 +14,11 @@
 // boolean as true/false or 1/0). Score needs a JSON body.
 // Unknown fields and parameters are refused, not ignored: a misspelt "max_grasp" must
 // not silently fall back to the default. Errors throw InputError naming the field.
+//
+// Every field is checked here, before any work starts, except two things that need
+// what the work makes: whether a mesh_id (of the mesh or of a mesh obstacle) is held
+// (the service, MeshNotFound), and whether a score's source names a level and clusters
+// of the segmentation (check_source() once it is segmented).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -24,6 +29,8 @@
 
 #include "api/json_geometry.h"
 #include "api/mesh_request.h"
+#include "api/request_json.h"
+#include "api/scene_json.h"
 #include "core/planning/grasp_evaluation.h"
 #include "core/planning/gripper.h"
 
@@ -49,8 +56,7 @@ struct PlanRequest {
   size_t max_grasps = 10;
   ContactModelKind contact_model = ContactModelKind::quadric;
   bool allow_non_force_closure = false;  // also grasps with epsilon 0
-  Json obstacles;    // null or the list, for parse_scene()
-  Json object_pose;  // null or {position, orientation}
+  SceneRequest scene;                    // obstacles and object_pose
 };
 
 struct ScoreRequest {
@@ -58,10 +64,8 @@ struct ScoreRequest {
   std::vector<double> levels;
   GripperParams gripper;
   ContactModelKind contact_model = ContactModelKind::quadric;
-  Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();
-  Json source;  // null or {type, level, clusters, ccp?}, checked against the segmentation
-  Json obstacles;
-  Json object_pose;
+  GraspRequest grasp;  // its source's level and clusters: check_source() once segmented
+  SceneRequest scene;
 };
 
 constexpr size_t kMaxGraspsLimit = 1000;
