@@ -21,6 +21,8 @@ namespace quadgrasp::server {
 class ComputeQueue {
  public:
   ComputeQueue(int workers, size_t queue_capacity);
+  ComputeQueue(const ComputeQueue&) = delete;  // its counters admit jobs to its one pool
+  ComputeQueue& operator=(const ComputeQueue&) = delete;
 
   // Runs job() on the pool and returns its result; rethrows its exception. Throws
   // Overloaded without running it when the queue is full.

@@ -37,6 +37,9 @@ namespace quadgrasp::server {
 constexpr size_t kFclBytesPerFace = 650;
 
 struct PreparedMesh {
+  PreparedMesh() = default;
+  PreparedMesh(const PreparedMesh&) = delete;  // `context` points into this one
+  PreparedMesh& operator=(const PreparedMesh&) = delete;
   std::shared_ptr<const ImportedMesh> imported;
   std::vector<double> levels;  // sorted
   Segmentation segmentation;
@@ -55,6 +58,8 @@ size_t estimate_bytes(const ImportedMesh& mesh);
 class MeshCache {
  public:
   explicit MeshCache(size_t capacity_bytes) : capacity_(capacity_bytes) {}
+  MeshCache(const MeshCache&) = delete;  // one cache, one bound
+  MeshCache& operator=(const MeshCache&) = delete;
 
   using Entry = std::shared_ptr<const PreparedMesh>;
 

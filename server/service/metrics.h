@@ -28,6 +28,9 @@ struct Gauge {
 
 class Metrics {
  public:
+  Metrics() = default;
+  Metrics(const Metrics&) = delete;  // one set of counters per server
+  Metrics& operator=(const Metrics&) = delete;
   void observe_request(const std::string& route, int status, double seconds);
   void count_cache_hit() { cache_hits_.fetch_add(1); }
   void count_cache_miss() { cache_misses_.fetch_add(1); }

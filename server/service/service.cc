@@ -6,7 +6,6 @@
 
 #include "api/plan_answer.h"
 #include "api/request_json.h"
-#include "api/scene_json.h"
 #include "api/segment_answer.h"
 #include "api/warnings.h"
 #include "core/common/errors.h"
@@ -17,10 +16,6 @@ namespace quadgrasp::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double ms_since(Clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-}
 
 // SHA-256 of what a mesh was sent as: its kind, format and unit, then its bytes.
 std::string source_digest(const api::MeshPayload& payload, LengthUnit unit) {
@@ -68,14 +63,14 @@ Service::Service(const ServeConfig& config, Metrics& metrics)
   import_options_.limits.max_input_bytes = config.max_body_bytes;
 }
 
+StepRunner Service::on_queue(const Deadline& deadline) {
+  return [this, deadline](const std::function<void()>& step) { compute_.run(step, deadline); };
+}
+
 std::shared_ptr<const ImportedMesh> Service::import(const api::MeshPayload& payload,
-                                                    LengthUnit unit, const Deadline& deadline) {
-  auto imported = compute_.run(
-      [&] {
-        return std::make_shared<const ImportedMesh>(
-            api::import_mesh_payload(payload, unit, import_options_));
-      },
-      deadline);
+                                                    LengthUnit unit, const Deadline& deadline,
+                                                    double* ms) {
+  auto imported = import_step(payload, unit, import_options_, on_queue(deadline), ms);
   metrics_.count_import();
   return imported;
 }
@@ -95,8 +90,7 @@ Service::Resolved Service::prepared(const std::string& mesh_id, const std::strin
         if (!mesh) mesh = cache_.find_mesh(mesh_id);
         if (!mesh && ref.payload) mesh = import(*ref.payload, ref.unit, clock.deadline);
         if (!mesh) throw MeshNotFound(mesh_id);
-        auto made = compute_.run([&] { return prepare_mesh(mesh, levels, clock.deadline); },
-                                 clock.deadline);
+        auto made = segment_step(mesh, levels, clock.deadline, on_queue(clock.deadline), nullptr);
         metrics_.count_segmentation();
         return made;
       },
@@ -131,9 +125,8 @@ Service::Resolved Service::resolve(const api::MeshRef& ref, const std::vector<do
       auto entry = bodies_.run(
           digest + "|" + key,
           [&] {
-            const auto import_start = Clock::now();
-            auto mesh = import(*ref.payload, ref.unit, clock.deadline);
-            const double import_ms = ms_since(import_start);
+            double import_ms = 0;
+            auto mesh = import(*ref.payload, ref.unit, clock.deadline, &import_ms);
             lead = prepared(mesh->info.mesh_id, key, levels, mesh, ref, digest, clock);
             lead.import_ms = import_ms;
             return lead.entry;
@@ -156,39 +149,25 @@ Service::Resolved Service::resolve(const api::MeshRef& ref, const std::vector<do
   return r;
 }
 
-Scene Service::scene(const api::Json& obstacles, const api::Json& object_pose,
-                     const Deadline& deadline) {
-  return api::parse_scene(
-      obstacles, object_pose, [&](const api::Json& o, size_t index) -> std::shared_ptr<const Mesh> {
-        const std::string name = "obstacles[" + std::to_string(index) + "]";
-        const auto id = o.find("mesh_id");
-        const auto inline_mesh = o.find("mesh");
-        if (id != o.end() && inline_mesh != o.end())
-          throw InputError(InputErrorKind::invalid_argument, name + ": mesh_id or mesh, not both");
-        if (id != o.end()) {
-          if (!id->is_string() || !api::is_mesh_id(id->get<std::string>()))
-            throw InputError(InputErrorKind::invalid_argument,
-                             name + ".mesh_id: must be a mesh id (64 hex digits)");
-          auto held = cache_.find_mesh(id->get<std::string>());
-          if (!held) throw MeshNotFound(id->get<std::string>());
-          return std::shared_ptr<const Mesh>(held,
-                                             &held->mesh);  // keeps the whole ImportedMesh alive
-        }
-        if (inline_mesh == o.end())
-          throw InputError(InputErrorKind::invalid_argument,
-                           name + ": a mesh obstacle needs mesh_id or mesh");
-        // Inline obstacle meshes are in metres, as every other obstacle field.
-        auto imported =
-            import(api::parse_mesh_json(*inline_mesh, name + ".mesh"), LengthUnit::m, deadline);
-        return std::shared_ptr<const Mesh>(imported, &imported->mesh);
-      });
+// The service's side of api::resolve_scene(): ids from the cache, inline meshes
+// imported on the compute queue.
+Scene Service::scene(const api::SceneRequest& request, const Deadline& deadline) {
+  api::ObstacleMeshSource source;
+  source.find = [this](const std::string& mesh_id, size_t) {
+    auto held = cache_.find_mesh(mesh_id);
+    if (!held) throw MeshNotFound(mesh_id);
+    return held;
+  };
+  source.import = [&](const api::MeshPayload& mesh) {
+    return import(mesh, LengthUnit::m, deadline);  // obstacle meshes are in metres
+  };
+  return api::resolve_scene(request, source);
 }
 
 api::Json Service::segment(const api::SegmentRequest& request, const RequestClock& clock,
                            RequestTrace& trace) {
   const Resolved r = resolve(request.mesh, request.levels, clock, trace);
-  const api::Json timing = {
-      {"import", r.import_ms}, {"segment", r.segment_ms}, {"total", ms_since(clock.start)}};
+  const api::Json timing = timing_json(r.timing(clock));
   // The cached mesh remembers the unit it was first sent in; this request's is the one to report.
   const std::string unit = request.mesh.payload ? std::string(to_string(request.mesh.unit)) : "";
   api::Json answer = api::segment_answer(*r.entry->imported, r.entry->segmentation, r.cached,
@@ -205,15 +184,12 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
   options.contact_model = request.contact_model;
   options.allow_non_force_closure = request.allow_non_force_closure;
   options.deadline = clock.deadline;
-  options.scene = scene(request.obstacles, request.object_pose, clock.deadline);
+  options.scene = scene(request.scene, clock.deadline);
   const Resolved r = resolve(request.mesh, request.levels, clock, trace);
   const auto start = Clock::now();
   const PlanResult result = compute_.run(
       [&] { return quadgrasp::plan(r.entry->context, options, &compute_.pool()); }, clock.deadline);
-  const api::Json timing = {{"import", r.import_ms},
-                            {"segment", r.segment_ms},
-                            {"plan", ms_since(start)},
-                            {"total", ms_since(clock.start)}};
+  const api::Json timing = timing_json(r.timing(clock), "plan", ms_since(start));
   const ImportedMesh& imported = *r.entry->imported;
   const auto warnings = api::answer_warnings({.info = &imported.info,
                                               .unit = request_unit(request.mesh),
@@ -228,20 +204,18 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
 
 api::Json Service::score(const api::ScoreRequest& request, const RequestClock& clock,
                          RequestTrace& trace) {
-  const Scene scene_W = scene(request.obstacles, request.object_pose, clock.deadline);
+  const Scene scene_W = scene(request.scene, clock.deadline);
   const Resolved r = resolve(request.mesh, request.levels, clock, trace);
-  const auto source = api::parse_source(request.source, r.entry->segmentation);
+  const auto& source = request.grasp.source;
+  if (source) api::check_source(*source, r.entry->segmentation);
   const auto start = Clock::now();
   const ScoreResult result = compute_.run(
       [&] {
-        return quadgrasp::score(r.entry->context, request.X_OG, source, request.gripper,
+        return quadgrasp::score(r.entry->context, request.grasp.X_OG, source, request.gripper,
                                 request.contact_model, scene_W);
       },
       clock.deadline);
-  const api::Json timing = {{"import", r.import_ms},
-                            {"segment", r.segment_ms},
-                            {"score", ms_since(start)},
-                            {"total", ms_since(clock.start)}};
+  const api::Json timing = timing_json(r.timing(clock), "score", ms_since(start));
   const ImportedMesh& imported = *r.entry->imported;
   const auto warnings = api::answer_warnings({.info = &imported.info,
                                               .unit = request_unit(request.mesh),

@@ -24,6 +24,7 @@
 #include "server/service/compute_queue.h"
 #include "server/service/config.h"
 #include "server/service/mesh_cache.h"
+#include "server/service/mesh_path.h"
 #include "server/service/metrics.h"
 #include "server/service/single_flight.h"
 
@@ -43,6 +44,8 @@ struct RequestClock {
 class Service {
  public:
   Service(const ServeConfig& config, Metrics& metrics);
+  Service(const Service&) = delete;  // owns the compute threads and the cache
+  Service& operator=(const Service&) = delete;
 
   api::Json segment(const api::SegmentRequest& request, const RequestClock& clock,
                     RequestTrace& trace);
@@ -64,6 +67,7 @@ class Service {
     MeshCache::Entry entry;
     bool cached = false;
     double import_ms = 0, segment_ms = 0;
+    PathTiming timing(const RequestClock& clock) const { return {clock.start, import_ms, segment_ms}; }
   };
   Resolved resolve(const api::MeshRef& ref, const std::vector<double>& levels,
                    const RequestClock& clock, RequestTrace& trace);
@@ -72,9 +76,10 @@ class Service {
   Resolved prepared(const std::string& mesh_id, const std::string& key,
                     const std::vector<double>& levels, std::shared_ptr<const ImportedMesh> mesh,
                     const api::MeshRef& ref, const std::string& digest, const RequestClock& clock);
+  StepRunner on_queue(const Deadline& deadline);
   std::shared_ptr<const ImportedMesh> import(const api::MeshPayload& payload, LengthUnit unit,
-                                             const Deadline& deadline);
-  Scene scene(const api::Json& obstacles, const api::Json& object_pose, const Deadline& deadline);
+                                             const Deadline& deadline, double* ms = nullptr);
+  Scene scene(const api::SceneRequest& request, const Deadline& deadline);
 
   ImportOptions import_options_;
   Metrics& metrics_;

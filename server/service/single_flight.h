@@ -23,6 +23,10 @@ class SingleFlight {
  public:
   using Ptr = std::shared_ptr<const V>;
 
+  SingleFlight() = default;
+  SingleFlight(const SingleFlight&) = delete;  // waiters hold on to its flights
+  SingleFlight& operator=(const SingleFlight&) = delete;
+
   Ptr run(const std::string& key, const std::function<Ptr()>& make, bool* leader = nullptr) {
     std::promise<Ptr> promise;
     std::shared_future<Ptr> shared;
