@@ -8,6 +8,8 @@
 #include <iostream>
 #include <iterator>
 
+#include "api/request_json.h"
+#include "api/scene_json.h"
 #include "core/common/errors.h"
 
 namespace quadgrasp::cli {
@@ -80,6 +82,61 @@ void print_json(const api::Json& answer, bool pretty) {
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+PreparedRun prepare(const MeshArgs& mesh, const std::vector<double>& levels,
+                    std::chrono::steady_clock::time_point start) {
+  const server::StepRunner here = [](const std::function<void()>& step) { step(); };
+  PreparedRun run;
+  run.timing.start = start;
+  ImportOptions options;
+  const auto read_start = std::chrono::steady_clock::now();
+  std::string bytes = read_mesh_bytes(mesh, options);
+  const double read_ms = elapsed_ms(read_start);
+  auto imported = server::import_step(api::MeshFile{options.format, std::move(bytes)}, options.unit,
+                                      options, here, &run.timing.import_ms);
+  run.timing.import_ms += read_ms;
+  run.prepared = server::segment_step(std::move(imported), levels, Deadline(), here, &run.timing.segment_ms);
+  return run;
+}
+
+void add_planning_args(CLI::App& app, MeshArgs& mesh, std::string& levels, std::string& gripper,
+                       std::string& object_pose, std::string& obstacles, std::string& model) {
+  add_mesh_args(app, mesh);
+  app.add_option("--levels", levels, "Segmentation error thresholds in metres, comma separated")->capture_default_str();
+  app.add_option("--gripper", gripper, "Gripper JSON (metres; missing fields take the defaults)");
+  app.add_option("--object-pose", object_pose, "Object pose X_WO as JSON {position, orientation}: adds pose_world");
+  app.add_option("--obstacles", obstacles,
+                 "Obstacles JSON, a list in the world frame: {type: plane, point, normal}, {type: box, pose, size}, "
+                 "{type: mesh, mesh: {vertices, faces} or {format, data (base64)}} (metres)");
+  app.add_option("--contact-model", model, "quadric (fitted surfaces, fast) or mesh (the triangles)")
+      ->check(CLI::IsMember({"quadric", "mesh"}))
+      ->capture_default_str();
+}
+
+Scene scene_from(const std::string& obstacles_path, const std::string& object_pose_path) {
+  const api::Json obstacles = obstacles_path.empty() ? api::Json() : api::read_json_file(obstacles_path, "--obstacles");
+  const api::Json pose = object_pose_path.empty() ? api::Json() : api::read_json_file(object_pose_path, "--object-pose");
+  const api::SceneRequest request = api::parse_scene(obstacles, pose);
+  api::ObstacleMeshSource source;
+  source.find = [](const std::string&, size_t index) -> std::shared_ptr<const ImportedMesh> {
+    throw InputError(InputErrorKind::invalid_argument,
+                     "obstacles[" + std::to_string(index) +
+                         "].mesh_id: the command line holds no meshes: send the mesh inline "
+                         "({vertices, faces} or {format, data}, in metres)");
+  };
+  source.import = [](const api::MeshPayload& mesh) {
+    return std::make_shared<const ImportedMesh>(api::import_mesh_payload(mesh, LengthUnit::m, ImportOptions{}));
+  };
+  return api::resolve_scene(request, source);
+}
+
+GripperParams gripper_from(const std::string& path) {
+  return path.empty() ? GripperParams{} : api::parse_gripper(api::read_json_file(path, "--gripper"));
+}
+
+ContactModelKind model_of(const std::string& name) {
+  return name == "mesh" ? ContactModelKind::mesh : ContactModelKind::quadric;
 }
 
 }  // namespace quadgrasp::cli

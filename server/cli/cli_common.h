@@ -8,6 +8,10 @@
 #include <string>
 
 #include "core/import/mesh_import.h"
+#include "core/planning/grasp_evaluation.h"
+#include "core/planning/gripper.h"
+#include "core/planning/scene.h"
+#include "server/service/mesh_path.h"
 
 namespace quadgrasp::cli {
 
@@ -31,6 +35,27 @@ void add_mesh_args(CLI::App& app, MeshArgs& args);
 std::string read_mesh_bytes(const MeshArgs& args, ImportOptions& options);
 
 void print_json(const api::Json& answer, bool pretty);
+
+// The import -> segment path of server/service/mesh_path.h, as the service takes it,
+// steps run on the calling thread; timing.start = `start`, import_ms counts the read.
+struct PreparedRun {
+  std::shared_ptr<server::PreparedMesh> prepared;
+  server::PathTiming timing;
+};
+PreparedRun prepare(const MeshArgs& mesh, const std::vector<double>& levels,
+                    std::chrono::steady_clock::time_point start);
+
+// The options plan and score share besides the mesh: --levels, --gripper, --object-pose,
+// --obstacles, --contact-model.
+void add_planning_args(CLI::App& app, MeshArgs& mesh, std::string& levels, std::string& gripper,
+                       std::string& object_pose, std::string& obstacles, std::string& model);
+// --obstacles and --object-pose, read with the server's parser (api/scene_json.h): the
+// same forms as obstacles and object_pose, inline meshes in metres as {vertices, faces}
+// or {format, data}; a mesh_id is refused, the command line holds no meshes.
+Scene scene_from(const std::string& obstacles_path, const std::string& object_pose_path);
+// --gripper (empty: the defaults).
+GripperParams gripper_from(const std::string& path);
+ContactModelKind model_of(const std::string& name);
 
 double elapsed_ms(std::chrono::steady_clock::time_point since);
 

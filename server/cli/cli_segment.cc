@@ -3,7 +3,6 @@
 
 #include "api/options.h"
 #include "api/segment_answer.h"
-#include "core/segmentation/segmentation.h"
 
 namespace quadgrasp::cli {
 
@@ -17,17 +16,10 @@ void add_segment_command(CLI::App& root, SegmentArgs& args) {
 
 int run_segment(const SegmentArgs& args) {
   const auto start = std::chrono::steady_clock::now();
-  ImportOptions import_options;
-  SegmentationOptions options;
-  options.levels_m = api::parse_levels(args.levels);
-  const std::string bytes = read_mesh_bytes(args.mesh, import_options);
-  const ImportedMesh imported = import_mesh(bytes, import_options);
-  const double import_ms = elapsed_ms(start);
-  const auto segment_start = std::chrono::steady_clock::now();
-  const Segmentation segmentation = segment(imported.mesh, options);
-  const double segment_ms = elapsed_ms(segment_start);
-  api::Json timing = {{"import", import_ms}, {"segment", segment_ms}, {"total", elapsed_ms(start)}};
-  print_json(api::segment_answer(imported, segmentation, false, {args.face_ids}, timing), args.mesh.pretty);
+  const PreparedRun p = prepare(args.mesh, api::parse_levels(args.levels), start);
+  print_json(api::segment_answer(*p.prepared->imported, p.prepared->segmentation, false, {args.face_ids},
+                                 server::timing_json(p.timing)),
+             args.mesh.pretty);
   return kExitOk;
 }
 

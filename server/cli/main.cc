@@ -8,6 +8,7 @@
 #include "core/common/errors.h"
 #include "server/cli/cli_common.h"
 #include "server/cli/cli_plan.h"
+#include "server/cli/cli_score.h"
 #include "server/cli/cli_segment.h"
 #include "server/cli/cli_serve.h"
 
