@@ -239,12 +239,12 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
     control = ConnectionControl();
     control.start_ = Clock::now();
     stream.begin_request();
-    if (on_request_begin) on_request_begin();
+    if (on_request_begin) on_request_begin(control);
     const bool last = served + 1 == limits_.keep_alive_requests || draining_.load();
     bool client_closes = false;
     const bool ok = process_request(stream, last, client_closes,
                                     [&](httplib::Request&) { stream.end_headers(); });
-    if (on_request_end) on_request_end();
+    if (on_request_end) on_request_end(control);
     if (!ok || client_closes || last || control.closing()) {
       linger = ok && control.closing();
       break;

@@ -30,6 +30,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <memory>
 
 namespace quadgrasp::server {
 
@@ -59,6 +60,10 @@ class ConnectionControl {
   bool input_limit_exceeded() const { return input_limited_; }
   std::chrono::steady_clock::time_point request_start() const { return start_; }
 
+  // The request's own state for the layer above (HttpServer's RequestContext): made by
+  // on_request_begin, dropped with the request.
+  std::shared_ptr<void> request_context;
+
  private:
   friend class GuardedServer;
   friend class GuardedStream;
@@ -86,8 +91,8 @@ class GuardedServer : public httplib::Server {
   size_t waiting_connections() const { return waiting_.load(); }
 
   // Called on the serving thread before each request is read, and after it is answered
-  // (or given up).
-  std::function<void()> on_request_begin, on_request_end;
+  // (or given up), with the request's connection.
+  std::function<void(ConnectionControl&)> on_request_begin, on_request_end;
 
  protected:
   bool process_and_close_socket(socket_t sock) override;

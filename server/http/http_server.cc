@@ -21,53 +21,61 @@ using httplib::Response;
 using Clock = std::chrono::steady_clock;
 using HandlerResponse = httplib::Server::HandlerResponse;
 
-enum class Route { segment, plan, score, mesh, version, healthz, readyz, metrics, openapi, none };
-
-struct RouteInfo {
-  Route route = Route::none;
-  const char* name = "other";  // the pattern: the route label of metrics and logs
-  const char* allow = "";
-  bool v1 = false;  // needs the API key
-};
-
-RouteInfo match_route(const std::string& path) {
-  static const RouteInfo table[] = {
-      {Route::segment, "/v1/segment", "POST", true},
-      {Route::plan, "/v1/plan", "POST", true},
-      {Route::score, "/v1/score", "POST", true},
-      {Route::version, "/v1/version", "GET, HEAD", true},
-      {Route::healthz, "/healthz", "GET, HEAD", false},
-      {Route::readyz, "/readyz", "GET, HEAD", false},
-      {Route::metrics, "/metrics", "GET, HEAD", false},
-      {Route::openapi, "/openapi.json", "GET, HEAD", false},
-  };
-  for (const RouteInfo& r : table)
-    if (path == r.name) return r;
-  constexpr std::string_view prefix = "/v1/meshes/";
-  if (path.rfind(prefix, 0) == 0 && path.size() > prefix.size() &&
-      path.find('/', prefix.size()) == std::string::npos)
-    return {Route::mesh, "/v1/meshes/{id}", "GET, HEAD, DELETE", true};
-  return {};
+// A path against a table pattern, segment by segment; "{id}" is one non-empty segment.
+bool matches(std::string_view pattern, std::string_view path) {
+  for (;;) {
+    const size_t p = pattern.find('/', 1), q = path.find('/', 1);
+    const std::string_view want = pattern.substr(0, p), got = path.substr(0, q);
+    if (want == "/{id}" ? got.size() < 2 : want != got) return false;
+    if (p == std::string_view::npos || q == std::string_view::npos) return p == q;
+    pattern.remove_prefix(p);
+    path.remove_prefix(q);
+  }
 }
 
-bool method_allowed(const RouteInfo& r, const std::string& method) {
-  const std::string allow = std::string(", ") + r.allow + ",";
-  return allow.find(", " + method + ",") != std::string::npos;
+// httplib's regular expression for a table pattern.
+std::string route_regex(std::string pattern) {
+  const size_t id = pattern.find("{id}");
+  if (id != std::string::npos) pattern.replace(id, 4, "([^/]+)");
+  return pattern;
 }
 
-// What the serving thread knows about its current request, for the log and metrics.
-struct RequestState {
-  std::string request_id, method, path;
-  RouteInfo route;
-  bool parsed = false;  // a request line and headers arrived and were checked
-  bool logged = false;
-  int status = 0;
-  std::string mesh_id;
-  std::optional<bool> cache_hit;
-  size_t body_bytes = 0;
-  std::string error;  // what a 500 hid from the client
+// The table's methods of the first pattern that matches `path`, as an Allow header
+// ("GET, HEAD, DELETE"), and that pattern's first row; none: no route.
+struct PathMatch {
+  const RouteSpec* first = nullptr;
+  std::string allow;
 };
-thread_local RequestState t_request;
+
+PathMatch match_path(const std::string& path) {
+  PathMatch m;
+  for (const RouteSpec& r : HttpServer::routes()) {
+    if (m.first ? std::string_view(r.pattern) != m.first->pattern : !matches(r.pattern, path))
+      continue;
+    if (!m.first) m.first = &r;
+    m.allow += std::string(m.allow.empty() ? "" : ", ") + r.method;
+    if (std::string_view(r.method) == "GET") m.allow += ", HEAD";
+  }
+  return m;
+}
+
+const RouteSpec* route_for(const PathMatch& m, const std::string& method) {
+  const std::string wanted = method == "HEAD" ? "GET" : method;
+  for (const RouteSpec& r : HttpServer::routes())
+    if (m.first && std::string_view(r.pattern) == m.first->pattern && r.method == wanted) return &r;
+  return nullptr;
+}
+
+const char* label(const RequestContext& context) {
+  return context.route ? context.route->pattern : "other";
+}
+
+// The serving connection's request context (made by on_request_begin).
+RequestContext& context_of_current() {
+  ConnectionControl* c = GuardedServer::current();
+  if (!c->request_context) c->request_context = std::make_shared<RequestContext>();
+  return *static_cast<RequestContext*>(c->request_context.get());
+}
 
 std::string new_request_id() {
   thread_local std::mt19937_64 rng(std::random_device{}() ^
@@ -85,16 +93,16 @@ bool sane_request_id(const std::string& id) {
   });
 }
 
-const std::string& request_id_for(const Request& req) {
-  if (t_request.request_id.empty()) {
+const std::string& request_id_for(RequestContext& context, const Request& req) {
+  if (context.request_id.empty()) {
     const std::string given = req.get_header_value("X-Request-Id");
-    t_request.request_id = sane_request_id(given) ? given : new_request_id();
+    context.request_id = sane_request_id(given) ? given : new_request_id();
   }
-  return t_request.request_id;
+  return context.request_id;
 }
 
-void tag(const Request& req, Response& res) {
-  if (!res.has_header("X-Request-Id")) res.set_header("X-Request-Id", request_id_for(req));
+void tag(RequestContext& context, const Request& req, Response& res) {
+  if (!res.has_header("X-Request-Id")) res.set_header("X-Request-Id", request_id_for(context, req));
 }
 
 // Answer, then close the connection (the body, or the rest of it, stays unread).
@@ -107,18 +115,19 @@ void close_after(const Request& req) {
   headers.emplace("Connection", "close");
 }
 
-void send_json(Response& res, int status, const api::Json& body,
+void send_json(RequestContext& context, Response& res, int status, const api::Json& body,
                const char* type = "application/json") {
   res.status = status;
   res.set_content(body.dump(-1, ' ', false, api::Json::error_handler_t::replace), type);
-  t_request.status = status;
+  context.status = status;
 }
 
-void send_problem(const Request& req, Response& res, const Problem& p) {
-  tag(req, res);
+void send_problem(RequestContext& context, const Request& req, Response& res, const Problem& p) {
+  tag(context, req, res);
   for (const auto& [key, value] : p.headers) res.set_header(key, value);
-  if (!p.internal.empty()) t_request.error = p.internal;
-  send_json(res, p.status, problem_json(p, request_id_for(req)), kProblemContentType);
+  if (!p.internal.empty()) context.error = p.internal;
+  send_json(context, res, p.status, problem_json(p, request_id_for(context, req)),
+            kProblemContentType);
 }
 
 std::string lower_trimmed(std::string_view s) {
@@ -246,133 +255,175 @@ std::string HttpServer::metrics_text() const {
   return metrics_.render(gauges);
 }
 
-void HttpServer::install_routes() {
-  auto& s = server_;
-  s.set_payload_max_length(config_.max_body_bytes);  // also httplib's own check, for DELETE bodies
+const std::vector<RouteSpec>& HttpServer::routes() {
+  static const std::vector<RouteSpec> table = {
+      {"POST", "/v1/segment", &HttpServer::segment, true, false},
+      {"POST", "/v1/plan", &HttpServer::plan, true, false},
+      {"POST", "/v1/score", &HttpServer::score, true, true},
+      {"GET", "/v1/meshes/{id}", &HttpServer::get_mesh, true, false},
+      {"DELETE", "/v1/meshes/{id}", &HttpServer::delete_mesh, true, false},
+      {"GET", "/v1/version", &HttpServer::version, true, false},
+      {"GET", "/healthz", &HttpServer::healthz, false, false},
+      {"GET", "/readyz", &HttpServer::readyz, false, false},
+      {"GET", "/metrics", &HttpServer::metrics, false, false},
+      {"GET", "/openapi.json", &HttpServer::openapi, false, false},
+  };
+  return table;
+}
 
-  s.on_request_begin = [] { t_request = RequestState(); };
-  s.on_request_end = [this] {
+void HttpServer::install_routes() {
+  server_.set_payload_max_length(config_.max_body_bytes);  // also httplib's own check, for DELETE bodies
+  install_request_hooks();
+  install_prechecks();
+  install_error_handlers();
+  install_logger();
+  install_route_table();
+}
+
+void HttpServer::install_request_hooks() {
+  server_.on_request_begin = [](ConnectionControl& c) {
+    c.request_context = std::make_shared<RequestContext>();
+  };
+  server_.on_request_end = [this](ConnectionControl& c) {
+    const RequestContext& context = *static_cast<RequestContext*>(c.request_context.get());
     // httplib refused the request line or headers itself: the stream cannot be trusted.
-    if (!t_request.parsed)
-      if (ConnectionControl* c = GuardedServer::current()) c->close_after_response();
+    if (!context.parsed) c.close_after_response();
     // The answer was never written (the client went away): count and log it anyway.
-    if (t_request.parsed && !t_request.logged) {
-      const auto* c = GuardedServer::current();
-      const double seconds =
-          c ? std::chrono::duration<double>(Clock::now() - c->request_start()).count() : 0;
-      metrics_.observe_request(t_request.route.name, t_request.status, seconds);
+    if (context.parsed && !context.logged) {
+      const double seconds = std::chrono::duration<double>(Clock::now() - c.request_start()).count();
+      metrics_.observe_request(label(context), context.status, seconds);
       log_json({{"event", "request"},
-                {"request_id", t_request.request_id},
-                {"method", t_request.method},
-                {"path", t_request.path},
-                {"route", t_request.route.name},
-                {"status", t_request.status},
+                {"request_id", context.request_id},
+                {"method", context.method},
+                {"path", context.path},
+                {"route", label(context)},
+                {"status", context.status},
                 {"ms", seconds * 1000},
                 {"answer_sent", false}});
     }
   };
+}
 
-  // Everything that can be decided from the request line and headers, before a body is
-  // read. False: `res` holds the refusal.
-  auto precheck = [this](const Request& req, Response& res) -> bool {
-    tag(req, res);
-    t_request.parsed = true;
-    t_request.method = req.method;
-    t_request.path = req.path;
-    t_request.route = match_route(req.path);
-    const RouteInfo& route = t_request.route;
-    auto refuse = [&](Problem p) {
-      if (has_body(req)) close_after(req);
-      send_problem(req, res, p);
-      return false;
-    };
-    if (route.route == Route::none)
-      return refuse(
-          {404, "no route " + req.path + " (the routes are in GET /openapi.json)", {}, {}});
-    if (!method_allowed(route, req.method))
-      return refuse(
-          {405,
-           req.method + " is not allowed on " + route.name + " (allowed: " + route.allow + ")",
-           {{"Allow", route.allow}},
-           {}});
-    if (route.v1 && api_key_ && !api_key_->accepts(req.get_header_value("Authorization")))
-      return refuse({401,
-                     req.has_header("Authorization")
-                         ? "the API key is not accepted"
-                         : "this route needs 'Authorization: Bearer <API key>'",
-                     {{"WWW-Authenticate", "Bearer realm=\"quadgrasp\""}},
-                     {}});
-    if (req.method != "POST") {
-      if (has_body(req)) close_after(req);  // a GET or DELETE body is not read, nor wanted
-      return true;
-    }
-    const std::string te = req.get_header_value("Transfer-Encoding");
-    if (!te.empty() && !chunked(req))
-      return refuse(
-          {415,
-           "Transfer-Encoding '" + te + "' is not accepted: send the body as it is, or chunked",
-           {},
-           {}});
-    const std::string ce = req.get_header_value("Content-Encoding");
-    if (!ce.empty() && lower_trimmed(ce) != "identity")
-      return refuse({415,
-                     "Content-Encoding '" + ce +
-                         "' is not accepted: send the body uncompressed (a compressed body could "
-                         "inflate past the "
-                         "body limit)",
-                     {},
-                     {}});
-    if (req.get_header_value_count("Content-Length") > 1)
-      return refuse({400, "more than one Content-Length", {}, {}});
-    if (req.has_header("Content-Length")) {
-      if (chunked(req))
-        return refuse({400, "Content-Length and Transfer-Encoding: chunked together", {}, {}});
-      const auto length = content_length(req);
-      if (!length) return refuse({400, "Content-Length is not a number", {}, {}});
-      if (*length > config_.max_body_bytes)
-        return refuse({413,
-                       "the body is " + bytes_text(*length) + ", over the limit of " +
-                           bytes_text(config_.max_body_bytes) + " (--max-body-bytes)",
-                       {},
-                       {}});
-    } else if (!chunked(req)) {
-      return refuse({411, "a POST needs Content-Length or Transfer-Encoding: chunked", {}, {}});
-    }
-    const auto type = body_type(req.get_header_value("Content-Type"));
-    if (!type)
-      return refuse({415,
-                     "Content-Type '" + req.get_header_value("Content-Type") +
-                         "' is not accepted: send application/json, or the mesh file as model/stl, "
-                         "model/obj, "
-                         "model/gltf-binary or application/octet-stream with ?format=",
-                     {},
-                     {}});
-    if (route.route == Route::score && !type->json)
-      return refuse({415, "POST /v1/score takes application/json: it needs a grasp", {}, {}});
-    if (type->json && !req.params.empty())
-      return refuse(
-          {400,
-           "query parameters go with a raw mesh body; with a JSON body put the options in it (" +
-               req.params.begin()->first + ")",
-           {},
-           {}});
-    return true;
+void HttpServer::install_prechecks() {
+  server_.set_expect_100_continue_handler([this](const Request& req, Response& res) {
+    return precheck(context_of_current(), req, res) ? 100 : res.status;
+  });
+  server_.set_pre_routing_handler([this](const Request& req, Response& res) {
+    return precheck(context_of_current(), req, res) ? HandlerResponse::Unhandled
+                                                    : HandlerResponse::Handled;
+  });
+}
+
+// Everything that can be decided from the request line and headers, before a body is read.
+bool HttpServer::precheck(RequestContext& context, const Request& req, Response& res) {
+  tag(context, req, res);
+  context.parsed = true;
+  context.method = req.method;
+  context.path = req.path;
+  const PathMatch path = match_path(req.path);
+  context.route = route_for(path, req.method);
+  if (!context.route) context.route = path.first;  // the label of a 405
+  auto refuse = [&](Problem p) {
+    if (has_body(req)) close_after(req);
+    send_problem(context, req, res, p);
+    return false;
   };
+  if (!path.first)
+    return refuse({404, "no route " + req.path + " (the routes are in GET /openapi.json)", {}, {}});
+  if (!route_for(path, req.method))
+    return refuse({405,
+                   req.method + " is not allowed on " + path.first->pattern + " (allowed: " +
+                       path.allow + ")",
+                   {{"Allow", path.allow}},
+                   {}});
+  if (context.route->needs_key && api_key_ &&
+      !api_key_->accepts(req.get_header_value("Authorization")))
+    return refuse({401,
+                   req.has_header("Authorization")
+                       ? "the API key is not accepted"
+                       : "this route needs 'Authorization: Bearer <API key>'",
+                   {{"WWW-Authenticate", "Bearer realm=\"quadgrasp\""}},
+                   {}});
+  if (req.method != "POST") {
+    if (has_body(req)) close_after(req);  // a GET or DELETE body is not read, nor wanted
+    return true;
+  }
+  return precheck_post(context, req, res);
+}
 
-  s.set_expect_100_continue_handler([precheck](const Request& req, Response& res) {
-    return precheck(req, res) ? 100 : res.status;
-  });
-  s.set_pre_routing_handler([precheck](const Request& req, Response& res) {
-    return precheck(req, res) ? HandlerResponse::Unhandled : HandlerResponse::Handled;
-  });
+// The headers of a POST: its framing, encoding, size and content type.
+bool HttpServer::precheck_post(RequestContext& context, const Request& req, Response& res) {
+  auto refuse = [&](Problem p) {
+    if (has_body(req)) close_after(req);
+    send_problem(context, req, res, p);
+    return false;
+  };
+  const std::string te = req.get_header_value("Transfer-Encoding");
+  if (!te.empty() && !chunked(req))
+    return refuse(
+        {415,
+         "Transfer-Encoding '" + te + "' is not accepted: send the body as it is, or chunked",
+         {},
+         {}});
+  const std::string ce = req.get_header_value("Content-Encoding");
+  if (!ce.empty() && lower_trimmed(ce) != "identity")
+    return refuse({415,
+                   "Content-Encoding '" + ce +
+                       "' is not accepted: send the body uncompressed (a compressed body could "
+                       "inflate past the "
+                       "body limit)",
+                   {},
+                   {}});
+  if (req.get_header_value_count("Content-Length") > 1)
+    return refuse({400, "more than one Content-Length", {}, {}});
+  if (req.has_header("Content-Length")) {
+    if (chunked(req))
+      return refuse({400, "Content-Length and Transfer-Encoding: chunked together", {}, {}});
+    const auto length = content_length(req);
+    if (!length) return refuse({400, "Content-Length is not a number", {}, {}});
+    if (*length > config_.max_body_bytes)
+      return refuse({413,
+                     "the body is " + bytes_text(*length) + ", over the limit of " +
+                         bytes_text(config_.max_body_bytes) + " (--max-body-bytes)",
+                     {},
+                     {}});
+  } else if (!chunked(req)) {
+    return refuse({411, "a POST needs Content-Length or Transfer-Encoding: chunked", {}, {}});
+  }
+  const auto type = body_type(req.get_header_value("Content-Type"));
+  if (!type)
+    return refuse({415,
+                   "Content-Type '" + req.get_header_value("Content-Type") +
+                       "' is not accepted: send application/json, or the mesh file as model/stl, "
+                       "model/obj, "
+                       "model/gltf-binary or application/octet-stream with ?format=",
+                   {},
+                   {}});
+  if (context.route->json_only && !type->json)
+    return refuse({415,
+                   std::string("POST ") + context.route->pattern +
+                       " takes application/json: it needs a grasp",
+                   {},
+                   {}});
+  if (type->json && !req.params.empty())
+    return refuse(
+        {400,
+         "query parameters go with a raw mesh body; with a JSON body put the options in it (" +
+             req.params.begin()->first + ")",
+         {},
+         {}});
+  return true;
+}
 
+void HttpServer::install_error_handlers() {
   // Errors httplib answers itself (a bad request line, 414, 416, ...) get a problem too.
-  s.set_error_handler(
+  server_.set_error_handler(
       httplib::Server::HandlerWithResponse([this](const Request& req, Response& res) {
         if (!res.body.empty()) return HandlerResponse::Unhandled;
+        RequestContext& context = context_of_current();
         const ConnectionControl* c = GuardedServer::current();
         if (c && c->receive_timed_out()) {
-          send_problem(req, res,
+          send_problem(context, req, res,
                        {408,
                         "the request did not arrive within " +
                             std::to_string(int(config_.receive_seconds)) + " s (--receive-timeout)",
@@ -380,186 +431,248 @@ void HttpServer::install_routes() {
                         {}});
           return HandlerResponse::Handled;
         }
-        send_problem(req, res,
+        send_problem(context, req, res,
                      {res.status,
                       std::string(status_title(res.status)) + " (refused by the HTTP layer)",
                       {},
                       {}});
         return HandlerResponse::Handled;
       }));
-  s.set_exception_handler([](const Request& req, Response& res, std::exception_ptr error) {
+  server_.set_exception_handler([](const Request& req, Response& res, std::exception_ptr error) {
     try {
       std::rethrow_exception(error);
     } catch (...) {
-      send_problem(req, res, problem_from_current_exception());
+      send_problem(context_of_current(), req, res, problem_from_current_exception());
     }
   });
+}
 
-  s.set_logger([this](const Request& req, const Response& res) {
-    t_request.logged = true;
+void HttpServer::install_logger() {
+  server_.set_logger([this](const Request& req, const Response& res) {
+    RequestContext& context = context_of_current();
+    context.logged = true;
     const auto* c = GuardedServer::current();
     const double seconds =
         c ? std::chrono::duration<double>(Clock::now() - c->request_start()).count() : 0;
-    metrics_.observe_request(t_request.route.name, res.status, seconds);
-    api::Json line = {
-        {"event", "request"},
-        {"request_id", t_request.request_id.empty() ? request_id_for(req) : t_request.request_id},
-        {"method", req.method},
-        {"path", req.path},
-        {"route", t_request.route.name},
-        {"status", res.status},
-        {"ms", seconds * 1000},
-        {"bytes_in", t_request.body_bytes},
-        {"bytes_out", res.body.size()},
-        {"remote", req.remote_addr}};
-    if (!t_request.mesh_id.empty()) line["mesh_id"] = t_request.mesh_id;
-    if (t_request.cache_hit) line["cache_hit"] = *t_request.cache_hit;
-    if (!t_request.error.empty()) line["error"] = t_request.error;
+    metrics_.observe_request(label(context), res.status, seconds);
+    api::Json line = {{"event", "request"},
+                      {"request_id", request_id_for(context, req)},
+                      {"method", req.method},
+                      {"path", req.path},
+                      {"route", label(context)},
+                      {"status", res.status},
+                      {"ms", seconds * 1000},
+                      {"bytes_in", context.body_bytes},
+                      {"bytes_out", res.body.size()},
+                      {"remote", req.remote_addr}};
+    if (!context.mesh_id.empty()) line["mesh_id"] = context.mesh_id;
+    if (context.cache_hit) line["cache_hit"] = *context.cache_hit;
+    if (!context.error.empty()) line["error"] = context.error;
     log_json(line);
   });
+}
 
-  // The POST routes: read the body under the limits, parse it, hand it to the service.
-  auto post = [this](Route route) {
-    return [this, route](const Request& req, Response& res, const httplib::ContentReader& reader) {
-      RequestTrace trace;
+// Each row of routes() registered with httplib; a handler that throws answers a problem.
+void HttpServer::install_route_table() {
+  for (const RouteSpec& route : routes()) {
+    const std::string regex = route_regex(route.pattern);
+    const RouteSpec::Handler handler = route.handler;
+    auto run = [this, handler](const Request& req, Response& res,
+                               const httplib::ContentReader* body) {
+      RequestContext& context = context_of_current();
       try {
-        const ConnectionControl* control = GuardedServer::current();
-        const auto start = control ? control->request_start() : Clock::now();
-        const RequestClock clock{
-            start, Deadline(start + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(config_.timeout_seconds)))};
-        BodyReservation reservation(inflight_body_bytes_, config_.max_inflight_body_bytes);
-        const auto announced = content_length(req);
-        if (announced && !reservation.grow_to(*announced)) {
-          close_after(req);
-          throw too_many_bodies(config_.max_inflight_body_bytes);
-        }
-        std::string body;
-        if (announced) body.reserve(*announced);
-        bool too_large = false, over_budget = false;
-        const bool complete = reader([&](const char* data, size_t n) {
-          if (body.size() + n > config_.max_body_bytes) {
-            too_large = true;
-            return false;
-          }
-          // A chunked body reserves as it grows, 256 KiB at a time.
-          constexpr size_t kStep = size_t{256} << 10;
-          if (!announced && !reservation.grow_to((body.size() + n + kStep) / kStep * kStep)) {
-            over_budget = true;
-            return false;
-          }
-          body.append(data, n);
-          return true;
-        });
-        t_request.body_bytes = body.size();
-        if (too_large || (control && control->input_limit_exceeded())) {
-          close_after(req);
-          throw HttpError(413, "the body is larger than the limit of " +
-                                   bytes_text(config_.max_body_bytes) + " (--max-body-bytes)");
-        }
-        if (over_budget) {
-          close_after(req);
-          throw too_many_bodies(config_.max_inflight_body_bytes);
-        }
-        if (!complete) {
-          close_after(req);
-          if (control && control->receive_timed_out())
-            throw HttpError(408, "the request did not arrive within " +
-                                     std::to_string(int(config_.receive_seconds)) +
-                                     " s (--receive-timeout)");
-          throw HttpError(
-              400, "the body ended before it was complete (connection closed or a bad chunk)");
-        }
-        const BodyType type = *body_type(req.get_header_value("Content-Type"));
-        api::Json answer;
-        if (type.json) {
-          // The DOM and the raw text are dropped as soon as the request struct is built.
-          auto parsed = [&](auto parse) {
-            api::Json j = api::parse_request_json(body);
-            std::string().swap(body);
-            return parse(j);
-          };
-          if (route == Route::segment)
-            answer = service_.segment(parsed(api::parse_segment_request), clock, trace);
-          if (route == Route::plan)
-            answer = service_.plan(parsed(api::parse_plan_request), clock, trace);
-          if (route == Route::score)
-            answer = service_.score(parsed(api::parse_score_request), clock, trace);
-        } else {
-          if (route == Route::segment)
-            answer = service_.segment(
-                api::segment_request_from_query(std::move(body), type.format, req.params), clock,
-                trace);
-          if (route == Route::plan)
-            answer = service_.plan(
-                api::plan_request_from_query(std::move(body), type.format, req.params), clock,
-                trace);
-        }
-        t_request.mesh_id = trace.mesh_id;
-        t_request.cache_hit = trace.cache_hit;
-        send_json(res, 200, answer);
+        (this->*handler)(context, req, res, body);
       } catch (...) {
-        t_request.mesh_id = trace.mesh_id;
-        t_request.cache_hit = trace.cache_hit;
-        send_problem(req, res, problem_from_current_exception());
+        send_problem(context, req, res, problem_from_current_exception());
       }
     };
-  };
-  s.Post("/v1/segment", post(Route::segment));
-  s.Post("/v1/plan", post(Route::plan));
-  s.Post("/v1/score", post(Route::score));
+    const std::string_view method = route.method;
+    if (method == "POST")
+      server_.Post(regex, [run](const Request& req, Response& res,
+                                const httplib::ContentReader& reader) { run(req, res, &reader); });
+    else if (method == "DELETE")
+      server_.Delete(regex, [run](const Request& req, Response& res) { run(req, res, nullptr); });
+    else
+      server_.Get(regex, [run](const Request& req, Response& res) { run(req, res, nullptr); });
+  }
+}
 
-  // GET and DELETE routes; `answer` fills res or throws.
-  auto guarded = [](auto answer) {
-    return [answer](const Request& req, Response& res) {
-      try {
-        answer(req, res);
-      } catch (...) {
-        send_problem(req, res, problem_from_current_exception());
-      }
-    };
-  };
-  auto mesh_id_of = [](const Request& req) {
-    const std::string id = req.matches[1];
-    if (!api::is_mesh_id(id))
-      throw HttpError(400, "'" + id + "' is not a mesh id (64 lowercase hex digits)");
-    t_request.mesh_id = id;
-    return id;
-  };
-  s.Get("/v1/meshes/([^/]+)", guarded([this, mesh_id_of](const Request& req, Response& res) {
-          send_json(res, 200, service_.mesh_status(mesh_id_of(req)));
-        }));
-  s.Delete("/v1/meshes/([^/]+)", guarded([this, mesh_id_of](const Request& req, Response& res) {
-             service_.delete_mesh(mesh_id_of(req));
-             res.status = 204;
-             t_request.status = 204;
-           }));
-  s.Get(
-      "/v1/version", guarded([](const Request&, Response& res) {
-        send_json(res, 200, {{"name", "quadgrasp"}, {"version", QUADGRASP_VERSION}, {"api", "v1"}});
-      }));
-  s.Get("/healthz", guarded([](const Request&, Response& res) {
-          send_json(res, 200, {{"status", "ok"}});
-        }));
-  s.Get("/readyz", guarded([this](const Request&, Response& res) {
-          if (server_.draining())
-            send_json(res, 503, {{"status", "draining"}});
-          else if (service_.saturated())
-            send_json(res, 503, {{"status", "saturated"}});
-          else
-            send_json(res, 200, {{"status", "ready"}});
-        }));
-  s.Get("/metrics", guarded([this](const Request&, Response& res) {
-          res.status = 200;
-          t_request.status = 200;
-          res.set_content(metrics_text(), "text/plain; version=0.0.4; charset=utf-8");
-        }));
-  s.Get("/openapi.json", guarded([](const Request&, Response& res) {
-          res.status = 200;
-          t_request.status = 200;
-          const std::string_view doc = openapi_document();
-          res.set_content(doc.data(), doc.size(), "application/json");
-        }));
+RequestClock HttpServer::request_clock() const {
+  const ConnectionControl* control = GuardedServer::current();
+  const auto start = control ? control->request_start() : Clock::now();
+  return {start, Deadline(start + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(config_.timeout_seconds)))};
+}
+
+// The body under --max-body-bytes and --max-inflight-body-bytes, or an HttpError.
+std::string HttpServer::read_body(RequestContext& context, const Request& req,
+                                  const httplib::ContentReader& reader) {
+  const ConnectionControl* control = GuardedServer::current();
+  BodyReservation reservation(inflight_body_bytes_, config_.max_inflight_body_bytes);
+  const auto announced = content_length(req);
+  if (announced && !reservation.grow_to(*announced)) {
+    close_after(req);
+    throw too_many_bodies(config_.max_inflight_body_bytes);
+  }
+  std::string body;
+  if (announced) body.reserve(*announced);
+  bool too_large = false, over_budget = false;
+  const bool complete = reader([&](const char* data, size_t n) {
+    if (body.size() + n > config_.max_body_bytes) {
+      too_large = true;
+      return false;
+    }
+    // A chunked body reserves as it grows, 256 KiB at a time.
+    constexpr size_t kStep = size_t{256} << 10;
+    if (!announced && !reservation.grow_to((body.size() + n + kStep) / kStep * kStep)) {
+      over_budget = true;
+      return false;
+    }
+    body.append(data, n);
+    return true;
+  });
+  context.body_bytes = body.size();
+  if (too_large || (control && control->input_limit_exceeded())) {
+    close_after(req);
+    throw HttpError(413, "the body is larger than the limit of " +
+                             bytes_text(config_.max_body_bytes) + " (--max-body-bytes)");
+  }
+  if (over_budget) {
+    close_after(req);
+    throw too_many_bodies(config_.max_inflight_body_bytes);
+  }
+  if (!complete) {
+    close_after(req);
+    if (control && control->receive_timed_out())
+      throw HttpError(408, "the request did not arrive within " +
+                               std::to_string(int(config_.receive_seconds)) +
+                               " s (--receive-timeout)");
+    throw HttpError(400, "the body ended before it was complete (connection closed or a bad chunk)");
+  }
+  return body;
+}
+
+// `answer(json_body, raw_body, format, clock, trace)` computes; the trace reaches the log
+// line whether it answers or throws.
+template <class Answer>
+void HttpServer::post(RequestContext& context, const Request& req, Response& res,
+                      const httplib::ContentReader& body, Answer answer) {
+  RequestTrace trace;
+  try {
+    const RequestClock clock = request_clock();
+    std::string bytes = read_body(context, req, body);
+    const BodyType type = *body_type(req.get_header_value("Content-Type"));
+    std::optional<api::Json> json;
+    if (type.json) {
+      // The DOM and the raw text are dropped as soon as the request struct is built.
+      json = api::parse_request_json(bytes);
+      std::string().swap(bytes);
+    }
+    const api::Json result = answer(std::move(json), std::move(bytes), type.format, clock, trace);
+    context.mesh_id = trace.mesh_id;
+    context.cache_hit = trace.cache_hit;
+    send_json(context, res, 200, result);
+  } catch (...) {
+    context.mesh_id = trace.mesh_id;
+    context.cache_hit = trace.cache_hit;
+    throw;
+  }
+}
+
+void HttpServer::segment(RequestContext& context, const Request& req, Response& res,
+                         const httplib::ContentReader* body) {
+  post(context, req, res, *body,
+       [&](std::optional<api::Json> json, std::string bytes, std::optional<MeshFormat> format,
+           const RequestClock& clock, RequestTrace& trace) {
+         const auto request = json ? api::parse_segment_request(*json)
+                                   : api::segment_request_from_query(std::move(bytes), format, req.params);
+         json.reset();  // the DOM is not needed past the request struct
+         return service_.segment(request, clock, trace);
+       });
+}
+
+void HttpServer::plan(RequestContext& context, const Request& req, Response& res,
+                      const httplib::ContentReader* body) {
+  post(context, req, res, *body,
+       [&](std::optional<api::Json> json, std::string bytes, std::optional<MeshFormat> format,
+           const RequestClock& clock, RequestTrace& trace) {
+         const auto request = json ? api::parse_plan_request(*json)
+                                   : api::plan_request_from_query(std::move(bytes), format, req.params);
+         json.reset();  // the DOM is not needed past the request struct
+         return service_.plan(request, clock, trace);
+       });
+}
+
+void HttpServer::score(RequestContext& context, const Request& req, Response& res,
+                       const httplib::ContentReader* body) {
+  // precheck_post() let only application/json through.
+  post(context, req, res, *body,
+       [&](std::optional<api::Json> json, std::string, std::optional<MeshFormat>,
+           const RequestClock& clock, RequestTrace& trace) {
+         if (!json) throw HttpError(415, "POST /v1/score takes application/json: it needs a grasp");
+         const auto request = api::parse_score_request(*json);
+         json.reset();
+         return service_.score(request, clock, trace);
+       });
+}
+
+namespace {
+
+std::string mesh_id_of(RequestContext& context, const Request& req) {
+  const std::string id = req.matches[1];
+  if (!api::is_mesh_id(id))
+    throw HttpError(400, "'" + id + "' is not a mesh id (64 lowercase hex digits)");
+  context.mesh_id = id;
+  return id;
+}
+
+}  // namespace
+
+void HttpServer::get_mesh(RequestContext& context, const Request& req, Response& res,
+                          const httplib::ContentReader*) {
+  send_json(context, res, 200, service_.mesh_status(mesh_id_of(context, req)));
+}
+
+void HttpServer::delete_mesh(RequestContext& context, const Request& req, Response& res,
+                             const httplib::ContentReader*) {
+  service_.delete_mesh(mesh_id_of(context, req));
+  res.status = 204;
+  context.status = 204;
+}
+
+void HttpServer::version(RequestContext& context, const Request&, Response& res,
+                         const httplib::ContentReader*) {
+  send_json(context, res, 200, {{"name", "quadgrasp"}, {"version", QUADGRASP_VERSION}, {"api", "v1"}});
+}
+
+void HttpServer::healthz(RequestContext& context, const Request&, Response& res,
+                         const httplib::ContentReader*) {
+  send_json(context, res, 200, {{"status", "ok"}});
+}
+
+void HttpServer::readyz(RequestContext& context, const Request&, Response& res,
+                        const httplib::ContentReader*) {
+  if (server_.draining())
+    send_json(context, res, 503, {{"status", "draining"}});
+  else if (service_.saturated())
+    send_json(context, res, 503, {{"status", "saturated"}});
+  else
+    send_json(context, res, 200, {{"status", "ready"}});
+}
+
+void HttpServer::metrics(RequestContext& context, const Request&, Response& res,
+                         const httplib::ContentReader*) {
+  res.status = 200;
+  context.status = 200;
+  res.set_content(metrics_text(), "text/plain; version=0.0.4; charset=utf-8");
+}
+
+void HttpServer::openapi(RequestContext& context, const Request&, Response& res,
+                         const httplib::ContentReader*) {
+  res.status = 200;
+  context.status = 200;
+  const std::string_view doc = openapi_document();
+  res.set_content(doc.data(), doc.size(), "application/json");
 }
 
 }  // namespace quadgrasp::server
