@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
+#include "api/base64.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"
 
@@ -157,6 +158,49 @@ TEST(CommandLine, RejectedScoreHasNullFiguresAndKeepsItsPose) {
                   grasp["pose"]["position"][i].get<double>(), 1e-6)
           << name;
   }
+}
+
+// issue 10: --obstacles takes the server's obstacle forms, base64 mesh files included.
+// A 4 mm slab through the TCP, across the approach, cuts both fingers: sent as
+// {vertices, faces} or as a base64 STL, the grasp is rejected for the obstacle alike;
+// a mesh_id, which the command line cannot resolve, is refused by name.
+TEST(CommandLine, MeshObstacleAsBase64FileRejectsLikeTheSameArrays) {
+  const std::string path = testing::write_temp_file("bottle_slab.stl", to_binary_stl(make_pet_bottle(2.0)));
+  const CliRun plan = run("plan " + path + " --max-grasps 1");
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto top = nlohmann::json::parse(plan.out)["grasps"][0];
+  const std::string grasp = testing::write_temp_file("slab_grasp.json", top.dump());
+  ASSERT_TRUE(nlohmann::json::parse(run("score " + path + " --grasp " + grasp).out)["rejected"].is_null());
+
+  Mesh slab = make_box(Eigen::Vector3d(0.5, 0.5, 0.004));
+  Eigen::Vector3d approach, p_WT;
+  for (int i = 0; i < 3; ++i) {
+    approach[i] = top["approach"][i].get<double>();
+    p_WT[i] = top["pose"]["position"][i].get<double>();
+  }
+  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), approach).toRotationMatrix();
+  nlohmann::json vertices = nlohmann::json::array(), faces = nlohmann::json::array();
+  for (auto& v : slab.vertices) {
+    v = R * v + p_WT;
+    vertices.push_back({v.x(), v.y(), v.z()});
+  }
+  for (const auto& f : slab.faces) faces.push_back({f[0], f[1], f[2]});
+  const std::vector<std::pair<std::string, nlohmann::json>> forms = {
+      {"arrays", {{"vertices", vertices}, {"faces", faces}}},
+      {"base64 stl", {{"format", "stl"}, {"data", api::encode_base64(to_binary_stl(slab))}}}};
+  for (const auto& [name, mesh] : forms) {
+    const std::string obstacles = testing::write_temp_file(
+        "slab.json", nlohmann::json::array({{{"type", "mesh"}, {"mesh", mesh}}}).dump());
+    const CliRun r = run("score " + path + " --grasp " + grasp + " --obstacles " + obstacles);
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["rejected"], "obstacle") << name;
+  }
+
+  const std::string by_id = testing::write_temp_file(
+      "slab_id.json", R"([{"type": "mesh", "mesh_id": ")" + std::string(64, 'a') + R"("}])");
+  const CliRun r = run("score " + path + " --grasp " + grasp + " --obstacles " + by_id);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("obstacles[0].mesh_id: the command line holds no meshes"), std::string::npos) << r.err;
 }
 
 TEST(CommandLine, BadInputExitsTwoWithOneLine) {
