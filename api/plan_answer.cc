@@ -15,7 +15,7 @@ Json source_json(const std::optional<GraspSource>& source) {
 Json grasp_json(const Grasp& g, const std::optional<Eigen::Isometry3d>& X_WO) {
   Json contacts = Json::array();
   for (const PadContact& c : g.contacts)
-    contacts.push_back({{"position", to_json(c.p_O)},
+    contacts.push_back({{"position", to_json(c.p_OC)},
                         {"normal", to_json(c.n_O)},
                         {"condition", std::string(to_string(c.condition))},
                         {"regions", c.regions},

@@ -16,7 +16,7 @@ Json cluster_json(const Cluster& c, bool face_ids) {
       {"area", c.area_m2},
       {"coefficients", coefficients},
       {"center", to_json(c.form.center)},
-      {"axes", to_json_rows(c.form.axes)},
+      {"axes", to_json_rows(c.form.R_CO)},
       {"q", to_json(c.form.q)},
       {"radii", to_json(c.form.radii)},
       {"extent_min", to_json(c.form.extent_min)},

@@ -311,8 +311,8 @@ int main(int argc, char** argv) {
 
     for (const PadContact& c : best.contacts) {
       if (!c.touched) continue;
-      const Eigen::Vector2d s = view.screen(c.p_O);
-      const bool behind = hidden(bvh, c.p_O + 0.001 * c.n_O, view.towards_camera);
+      const Eigen::Vector2d s = view.screen(c.p_OC);
+      const bool behind = hidden(bvh, c.p_OC + 0.001 * c.n_O, view.towards_camera);
       std::snprintf(buf, sizeof buf,
                     "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"#e0202a\" fill-opacity=\"%s\" "
                     "stroke=\"#ffffff\" "

@@ -34,15 +34,15 @@ void set_extent(CanonicalForm& form, const std::vector<Eigen::Vector3d>& points)
   if (points.empty()) form.extent_min.setZero(), form.extent_max.setZero();
 }
 
-// Reorders axes (and q) to `order`, makes the frame right-handed, sets radii.
+// Rows of R_CO (and q) from the columns of R_cols in `order`, makes the frame right-handed, sets radii.
 void arrange(CanonicalForm& form, const Eigen::Matrix3d& R_cols, const Eigen::Vector3d& q,
              const std::array<int, 3>& order, int flat_axis) {
   for (int r = 0; r < 3; ++r) {
-    form.axes.row(r) = R_cols.col(order[r]).transpose();
+    form.R_CO.row(r) = R_cols.col(order[r]).transpose();
     form.q[r] = order[r] == flat_axis ? 0.0 : q[order[r]];
     form.radii[r] = order[r] == flat_axis ? kNaN : 1.0 / std::sqrt(std::abs(q[order[r]]));
   }
-  form.axes.row(2) = form.axes.row(0).cross(form.axes.row(1));
+  form.R_CO.row(2) = form.R_CO.row(0).cross(form.R_CO.row(1));
 }
 
 }  // namespace
@@ -145,13 +145,13 @@ CanonicalForm canonical_form(const QuadricCoefficients& f, const std::vector<Eig
   return form;
 }
 
-CanonicalForm plane_canonical_form(const Eigen::Vector3d& centroid_O, const Eigen::Matrix3d& axes_columns,
+CanonicalForm plane_canonical_form(const Eigen::Vector3d& centroid_O, const Eigen::Matrix3d& R_OF,
                                    const std::vector<Eigen::Vector3d>& points) {
   CanonicalForm form;
   form.type = QuadricType::plane;
   form.center = centroid_O;
-  form.axes = axes_columns.transpose();
-  form.axes.row(2) = form.axes.row(0).cross(form.axes.row(1));
+  form.R_CO = R_OF.transpose();
+  form.R_CO.row(2) = form.R_CO.row(0).cross(form.R_CO.row(1));
   form.q.setZero();
   form.radii.setConstant(kNaN);
   set_extent(form, points);

@@ -79,10 +79,10 @@ PlaneFit fit_plane(const QuadricMoments& moments) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   // Eigen sorts ascending; report by decreasing spread, normal last.
   for (int k = 0; k < 3; ++k) {
-    fit.axes.col(k) = es.eigenvectors().col(2 - k);
+    fit.R_NF.col(k) = es.eigenvectors().col(2 - k);
     fit.variances[k] = std::max(0.0, es.eigenvalues()[2 - k]);
   }
-  if (fit.axes.determinant() < 0) fit.axes.col(1) = -fit.axes.col(1);
+  if (fit.R_NF.determinant() < 0) fit.R_NF.col(1) = -fit.R_NF.col(1);
   fit.mean_sq_distance = fit.variances[2];
   return fit;
 }
@@ -109,7 +109,7 @@ double residual_sq(const QuadricFit& fit, const QuadricMoments& part) {
 double residual_sq(const PlaneFit& fit, const QuadricMoments& part) {
   const double area = part.area();
   if (!(area > 0)) return 0;
-  const Eigen::Vector3d n = fit.axes.col(2);
+  const Eigen::Vector3d n = fit.R_NF.col(2);
   Eigen::Vector3d mu;
   Eigen::Matrix3d second;
   mean_moments(part, mu, second);

@@ -26,9 +26,12 @@ struct QuadricFit {
   double mean_sq_distance = 0;
 };
 
+// The plane's principal frame F: origin at the centroid, axes by decreasing spread,
+// z_F the normal. In the moments' normalized frame N, which is O shifted and scaled
+// (never turned), so R_NF is also R_OF.
 struct PlaneFit {
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns: decreasing spread; col 2 = normal
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // p_NFo
+  Eigen::Matrix3d R_NF = Eigen::Matrix3d::Identity();  // columns: F's axes; col 2 = normal
   Eigen::Vector3d variances = Eigen::Vector3d::Zero();  // along each axis
   double mean_sq_distance = 0;                          // = variances[2]
 };

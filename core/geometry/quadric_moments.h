@@ -20,8 +20,8 @@ namespace quadgrasp {
 struct NormalizedFrame {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // metres
   double scale = 1.0;                                 // metres per normalized unit
-  Eigen::Vector3d to_normalized(const Eigen::Vector3d& p_O) const {
-    return (p_O - center) / scale;
+  Eigen::Vector3d to_normalized(const Eigen::Vector3d& p_OQ) const {
+    return (p_OQ - center) / scale;
   }
   Eigen::Vector3d to_object(const Eigen::Vector3d& p_N) const { return center + scale * p_N; }
 };

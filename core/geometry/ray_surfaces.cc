@@ -24,10 +24,10 @@ QuadricCoefficients from_matrix(const Eigen::Matrix4d& M) {
 
 }  // namespace
 
-CanonicalBox canonical_box(const CanonicalForm& form, double margin_m) {
-  CanonicalBox box;
-  box.axes = form.axes;
-  box.center = form.center;
+OrientedBox canonical_box(const CanonicalForm& form, double margin_m) {
+  OrientedBox box;
+  box.R_BS = form.R_CO;
+  box.p_SB = form.center;
   box.lo = form.extent_min.array() - margin_m;
   box.hi = form.extent_max.array() + margin_m;
   return box;
@@ -66,10 +66,10 @@ QuadricRaySurface expressed_in(const QuadricRaySurface& surface_O, const Eigen::
     QuadricPiece out;
     out.f = expressed_in(piece.f, X_OP);
     if (piece.box) {
-      // u = axes·(R x_P + p − center) = (axes R)·(x_P − Rᵀ(center − p)).
-      CanonicalBox box = *piece.box;
-      box.axes = piece.box->axes * R_OP;
-      box.center = R_OP.transpose() * (piece.box->center - p_OP);
+      // u = R_BO·(R_OP p_PQ + p_OP − p_OB) = (R_BO R_OP)·(p_PQ − R_OPᵀ(p_OB − p_OP)).
+      OrientedBox box = *piece.box;
+      box.R_BS = piece.box->R_BS * R_OP;
+      box.p_SB = R_OP.transpose() * (piece.box->p_SB - p_OP);
       out.box = box;
     }
     if (piece.half_space) {
@@ -140,9 +140,9 @@ double ray_entry(const QuadricRaySurface& surface, const Eigen::Vector3d& p,
   return best;
 }
 
-double ray_entry(const MeshRaySurface& surface, const Eigen::Vector3d& p_O,
+double ray_entry(const MeshRaySurface& surface, const Eigen::Vector3d& p_OS,
                  const Eigen::Vector3d& d_O, double t_max) {
-  return first_front_hit(surface.bvh, p_O, d_O, t_max).t;
+  return first_front_hit(surface.bvh, p_OS, d_O, t_max).t;
 }
 
 }  // namespace quadgrasp

@@ -34,19 +34,23 @@ namespace quadgrasp {
 
 constexpr double kNoHit = std::numeric_limits<double>::infinity();
 
-// A box in canonical coordinates u = axes·(p − center): valid where lo ≤ u ≤ hi.
-struct CanonicalBox {
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // rows: unit axes in the surface's frame
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();    // metres
-  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+// A box with its own frame B, written in the surface's frame S (O, or the pad frame P
+// once expressed_in() it): valid where lo ≤ u ≤ hi, with u = R_BS·(p_SQ − p_SB) the
+// coordinates of a point Q in B. A cluster's box (canonical_box()) has B = its
+// canonical frame C; a pad's reach (grasp_evaluation.cc) has B = the pad frame P.
+struct OrientedBox {
+  Eigen::Matrix3d R_BS = Eigen::Matrix3d::Identity();  // rows: B's unit axes in S
+  Eigen::Vector3d p_SB = Eigen::Vector3d::Zero();      // B's origin in S, metres
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // in B, metres
 
-  bool contains(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d u = axes * (p - center);
+  bool contains(const Eigen::Vector3d& p_SQ) const {
+    const Eigen::Vector3d u = R_BS * (p_SQ - p_SB);
     return (u.array() >= lo.array()).all() && (u.array() <= hi.array()).all();
   }
 };
-// A cluster's extent (CanonicalForm::extent_min/max) grown by margin_m on every side.
-CanonicalBox canonical_box(const CanonicalForm& form, double margin_m);
+// A cluster's extent (CanonicalForm::extent_min/max) grown by margin_m on every side,
+// in its canonical frame (B = C, S = O).
+OrientedBox canonical_box(const CanonicalForm& form, double margin_m);
 
 // Valid where n·p ≥ c.
 struct HalfSpace {
@@ -57,7 +61,7 @@ struct HalfSpace {
 
 struct QuadricPiece {
   QuadricCoefficients f = QuadricCoefficients::Zero();  // f > 0 outside, metres
-  std::optional<CanonicalBox> box;
+  std::optional<OrientedBox> box;
   std::optional<HalfSpace> half_space;
 
   bool valid(const Eigen::Vector3d& p) const {
@@ -102,9 +106,9 @@ inline double quadratic_entry(double A, double B, double C) {
 double ray_entry(const QuadricPiece& piece, const Eigen::Vector3d& p, const Eigen::Vector3d& d);
 double ray_entry(const QuadricRaySurface& surface, const Eigen::Vector3d& p,
                  const Eigen::Vector3d& d);
-// Nearest front-face entry with t < t_max (a caller that only needs near hits saves
+// Nearest front-face entry of the ray from S, p_OS + t·d_O, with t < t_max (a caller that only needs near hits saves
 // the far traversal), else +inf.
-double ray_entry(const MeshRaySurface& surface, const Eigen::Vector3d& p_O,
+double ray_entry(const MeshRaySurface& surface, const Eigen::Vector3d& p_OS,
                  const Eigen::Vector3d& d_O, double t_max = kNoHit);
 
 // The hot path of pressing a pad: a piece expressed in the pad frame P, ray from

@@ -162,7 +162,7 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
   return bvh;
 }
 
-RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_O,
+RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
                        const Eigen::Vector3d& d_O, double t_max) {
   RayHit hit;
   if (bvh.nodes.empty()) return hit;
@@ -177,7 +177,7 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_O,
   Entry stack[kMaxDepth + 2];
   int top = 0;
   double t_root;
-  if (!hits_box(bvh.nodes[0], p_O, inv_d, best, &t_root)) return hit;
+  if (!hits_box(bvh.nodes[0], p_OS, inv_d, best, &t_root)) return hit;
   stack[top++] = {0, t_root};
   // Barycentric slack, relative to det: a ray through a shared edge hits at least one side.
   constexpr double kSlack = 1e-12;
@@ -193,7 +193,7 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_O,
         // det = −d·(e1 × e2): positive exactly when the ray runs against the outward
         // normal (a front face). Back faces and edge-on faces are skipped.
         if (!(det > 0)) continue;
-        const Eigen::Vector3d tvec = p_O - tri.v0;
+        const Eigen::Vector3d tvec = p_OS - tri.v0;
         const double u = tvec.dot(pvec);
         if (u < -kSlack * det || u > det * (1 + kSlack)) continue;
         const Eigen::Vector3d qvec = tvec.cross(tri.e1);
@@ -210,8 +210,8 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_O,
     // Inner node: push the farther child first so the nearer one is visited first.
     const int32_t a = entry.node + 1, b = node.first;
     double ta, tb;
-    const bool ha = hits_box(bvh.nodes[a], p_O, inv_d, best, &ta);
-    const bool hb = hits_box(bvh.nodes[b], p_O, inv_d, best, &tb);
+    const bool ha = hits_box(bvh.nodes[a], p_OS, inv_d, best, &ta);
+    const bool hb = hits_box(bvh.nodes[b], p_OS, inv_d, best, &tb);
     if (ha && hb) {
       if (ta <= tb) {
         stack[top++] = {b, tb};

@@ -49,9 +49,9 @@ struct RayHit {
   int32_t face = -1;                                   // Mesh face index, −1 for a miss
 };
 
-// The nearest front-face hit with 0 ≤ t < t_max of the ray p_O + t·d_O (d_O unit, O
-// frame), or a miss. t_max lets a caller that only cares about near hits stop early.
-RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_O,
+// The nearest front-face hit with 0 ≤ t < t_max of the ray p_OS + t·d_O from its start S
+// (d_O unit, O frame), or a miss. t_max lets a caller that only cares about near hits stop early.
+RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
                        const Eigen::Vector3d& d_O,
                        double t_max = std::numeric_limits<double>::infinity());
 

@@ -275,7 +275,7 @@ PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, doub
   out.condition = stats.regions >= 2 ? ContactCondition::CC2 : ContactCondition::CC1;
   out.cop_y_m = stats.cop_y_m;
   out.cop_z_m = stats.cop_z_m;
-  out.p_O = X_OP * Eigen::Vector3d(t_min, stats.cop_y_m, stats.cop_z_m);
+  out.p_OC = X_OP * Eigen::Vector3d(t_min, stats.cop_y_m, stats.cop_z_m);
   out.stress_model =
       stats.force > 0 ? classify_stress_model(grid, stats, depth) : StressModel::general;
   return out;
@@ -290,7 +290,7 @@ struct QuadricCaster {
   }
 };
 
-template <class Ray>  // Ray(p_O, d_O, t_max) → t
+template <class Ray>  // Ray(p_OS, d_O, t_max) → t
 struct FrameCaster {
   const Ray& ray;
   Eigen::Matrix3d R_OP;
@@ -336,8 +336,8 @@ PadContact press_pad(const QuadricRaySurface& surface_O, const Eigen::Isometry3d
 PadContact press_pad(const MeshRaySurface& surface_O, const Eigen::Isometry3d& X_OP, double width_m,
                      double length_m, double closing_depth_m, const PadSampling& sampling) {
   check_arguments(width_m, length_m, closing_depth_m, sampling);
-  const auto ray = [&](const Eigen::Vector3d& p_O, const Eigen::Vector3d& d_O, double t_max) {
-    return ray_entry(surface_O, p_O, d_O, t_max);
+  const auto ray = [&](const Eigen::Vector3d& p_OS, const Eigen::Vector3d& d_O, double t_max) {
+    return ray_entry(surface_O, p_OS, d_O, t_max);
   };
   const FrameCaster<decltype(ray)> cast{ray, X_OP.linear(), X_OP.translation()};
   return press(cast, X_OP, width_m, length_m, closing_depth_m, sampling);

@@ -70,7 +70,7 @@ enum class StressModel {
 std::string_view to_string(StressModel model);
 
 // Field names follow the plan answer's contacts[] (DESIGN §3) where there is one:
-// position = p_O, normal = n_O.
+// position = p_OC (C, the centre of pressure), normal = n_O (outward).
 struct PadContact {
   bool touched = false;  // false: no ray of the pad hits the surface; the rest is unset.
                          // A grazing touch (first touch found, nothing pressed) is
@@ -82,12 +82,13 @@ struct PadContact {
   int regions = 0;               // pressed patches, specks under 2 % of the area ignored
   ContactCondition condition = ContactCondition::CC1;
   StressModel stress_model = StressModel::general;
-  // The centre of pressure on the first-touch plane x_P = t_min (the surface side of
+  // The centre of pressure C on the first-touch plane x_P = t_min (the surface side of
   // the pad), in O; and in pad coordinates.
-  Eigen::Vector3d p_O = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_OC = Eigen::Vector3d::Zero();
   double cop_y_m = 0, cop_z_m = 0;
-  // The contact normal in O: −x_P, the pad's face normal (pads stay parallel), which
-  // is the object's outward normal at a contact between smooth surfaces.
+  // The contact normal in O, outward from the object: −x_P, the pad's face normal
+  // (pads stay parallel), which is the object's outward normal at a contact between
+  // smooth surfaces. The pad pushes the other way, along x_P.
   Eigen::Vector3d n_O = Eigen::Vector3d::Zero();
 };
 
@@ -99,10 +100,10 @@ PadContact press_pad(const QuadricRaySurface& surface_O, const Eigen::Isometry3d
 PadContact press_pad(const MeshRaySurface& surface_O, const Eigen::Isometry3d& X_OP, double width_m,
                      double length_m, double closing_depth_m, const PadSampling& sampling = {});
 
-// Any other surface: cast(p_O, d_O, t_max) returns the entry distance of the ray
-// p_O + t·d_O, or anything ≥ t_max (+inf) when it does not enter before t_max.
+// Any other surface: cast(p_OS, d_O, t_max) returns the entry distance of the ray
+// from S, p_OS + t·d_O, or anything ≥ t_max (+inf) when it does not enter before t_max.
 using RayCaster =
-    std::function<double(const Eigen::Vector3d& p_O, const Eigen::Vector3d& d_O, double t_max_m)>;
+    std::function<double(const Eigen::Vector3d& p_OS, const Eigen::Vector3d& d_O, double t_max_m)>;
 PadContact press_pad(const RayCaster& cast, const Eigen::Isometry3d& X_OP, double width_m,
                      double length_m, double closing_depth_m, const PadSampling& sampling = {});
 

@@ -34,14 +34,14 @@ FILE* null_stream() {
 }  // namespace
 
 double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double friction,
-                             const Eigen::Vector3d& p_O_centre_of_mass, double torque_scale_m, int edges) {
+                             const Eigen::Vector3d& p_OOcm, double torque_scale_m, int edges) {
   if (contacts.empty() || !(torque_scale_m > 0)) return 0;
   const auto directions = sphere_directions(edges);
   std::vector<double> points;
   points.reserve(contacts.size() * edges * 6);
   for (const SoftContact& c : contacts) {
-    const Eigen::Vector3d n = c.n_O.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-    const Eigen::Vector3d r = c.p_O - p_O_centre_of_mass;
+    const Eigen::Vector3d n = c.push_direction_O.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    const Eigen::Vector3d r = c.p_OC - p_OOcm;
     for (const Eigen::Vector3d& d : directions) {
       const Eigen::Vector3d f = n + friction * (d.x() * t1 + d.y() * t2);
       const Eigen::Vector3d tau = r.cross(f) + friction * c.e_n_m * d.z() * n;
@@ -106,14 +106,14 @@ MassProperties mass_properties(const Mesh& mesh) {
     area += t;
     area_moment += t * (a + b + c) / 3.0;
   }
-  Eigen::Vector3d p_RC = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_ROcm = Eigen::Vector3d::Zero();
   if (std::abs(volume) > 1e-12 * std::pow(std::max(area, 1e-30), 1.5))
-    p_RC = moment / volume;
+    p_ROcm = moment / volume;
   else if (area > 0)
-    p_RC = area_moment / area;
-  out.centre_of_mass = p_OR + p_RC;
+    p_ROcm = area_moment / area;
+  out.p_OOcm = p_OR + p_ROcm;
   for (const auto& v : mesh.vertices)
-    out.max_radius_m = std::max(out.max_radius_m, ((v - p_OR) - p_RC).norm());
+    out.max_radius_m = std::max(out.max_radius_m, ((v - p_OR) - p_ROcm).norm());
   return out;
 }
 

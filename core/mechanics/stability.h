@@ -25,23 +25,25 @@ namespace quadgrasp {
 // grasps it returns.
 constexpr int kLimitSurfaceEdges = 6;
 
+// A pad's contact C as the wrench space sees it. The push is the opposite of the
+// object's outward normal (PadContact::n_O): push_direction_O = −n_O.
 struct SoftContact {
-  Eigen::Vector3d p_O;  // contact point (the pad's centre of pressure), metres
-  Eigen::Vector3d n_O;  // unit direction of the pad's push on the object (inward)
-  double e_n_m = 0;     // torsional eccentricity, metres
+  Eigen::Vector3d p_OC;              // contact point (the pad's centre of pressure), metres
+  Eigen::Vector3d push_direction_O;  // unit direction of the pad's push on the object (inward)
+  double e_n_m = 0;                  // torsional eccentricity, metres
 };
 
 double stability_index(double friction, double e_n1_m, double e_n2_m);
 
 double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double friction,
-                             const Eigen::Vector3d& p_O_centre_of_mass, double torque_scale_m,
+                             const Eigen::Vector3d& p_OOcm, double torque_scale_m,
                              int edges = kLimitSurfaceEdges);
 
-// Volume centroid of a closed mesh (area centroid when it encloses no volume) and the
-// largest distance from it to a vertex. Summed about the mesh's bounding-box centre, so
+// Volume centroid Ocm of a closed mesh O (area centroid when it encloses no volume) and
+// the largest distance from it to a vertex. Summed about the mesh's bounding-box centre, so
 // it is as exact 1 km from the origin as at it (and so is the epsilon taken about it).
 struct MassProperties {
-  Eigen::Vector3d centre_of_mass = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_OOcm = Eigen::Vector3d::Zero();  // the centre of mass Ocm in O, metres
   double max_radius_m = 0;
 };
 MassProperties mass_properties(const Mesh& mesh);

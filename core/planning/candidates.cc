@@ -30,11 +30,11 @@ Eigen::Isometry3d grasp_pose(const Eigen::Vector3d& p_OT, const Eigen::Vector3d&
 
 namespace {
 
-Eigen::Vector3d axis(const CanonicalForm& form, int i) { return form.axes.row(i).transpose(); }
+Eigen::Vector3d axis(const CanonicalForm& form, int i) { return form.R_CO.row(i).transpose(); }
 
 // Centre of the bounded cluster: the middle of its canonical extent.
-Eigen::Vector3d extent_centre(const CanonicalForm& form) {
-  return form.center + form.axes.transpose() * (0.5 * (form.extent_min + form.extent_max));
+Eigen::Vector3d extent_center(const CanonicalForm& form) {
+  return form.center + form.R_CO.transpose() * (0.5 * (form.extent_min + form.extent_max));
 }
 
 // Approach ±a or ±b, closing ± the other: 8 poses at p.
@@ -47,7 +47,7 @@ void add_perpendicular_pairs(std::vector<GraspCandidate>& out, const GraspSource
 
 
 void ellipsoid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
-  const Eigen::Vector3d p = extent_centre(c.form);
+  const Eigen::Vector3d p = extent_center(c.form);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       if (j == i) continue;
@@ -59,7 +59,7 @@ void ellipsoid_candidates(std::vector<GraspCandidate>& out, const GraspSource& s
 
 void cylinder_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
   const double l = c.form.extent_max[2] - c.form.extent_min[2];
-  const Eigen::Vector3d middle = extent_centre(c.form);
+  const Eigen::Vector3d middle = extent_center(c.form);
   for (double t : {0.0, 0.25, -0.25})
     add_perpendicular_pairs(out, source, middle + t * l * axis(c.form, 2), axis(c.form, 0), axis(c.form, 1));
 }

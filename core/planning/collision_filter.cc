@@ -121,8 +121,8 @@ CollisionPart first_collision(const ObjectCollisionModel& object, const Triangle
       return i < 2 ? CollisionPart::finger_at_grasp : CollisionPart::palm_at_grasp;
   }
   for (const GripperBox& b : at_grasp) {
-    const Eigen::Vector3d centre = X_OG * b.X_GB.translation();
-    if (inside_mesh(object_bvh, centre, X_OG.linear().col(2))) return CollisionPart::contained;
+    const Eigen::Vector3d center = X_OG * b.X_GB.translation();
+    if (inside_mesh(object_bvh, center, X_OG.linear().col(2))) return CollisionPart::contained;
   }
   for (const GripperBox& b : approach) {
     const fcl::Boxd box = box_geometry(b);

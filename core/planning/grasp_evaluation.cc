@@ -69,9 +69,9 @@ MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, doub
 QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, double t0,
                                     const GripperParams& g) {
   constexpr double kBefore = 0.003, kAfter = 0.003, kSide = 0.001;
-  CanonicalBox reach;
-  reach.axes = X_OP.linear().transpose();
-  reach.center = X_OP.translation();
+  OrientedBox reach;  // in the pad frame (B = P, S = O)
+  reach.R_BS = X_OP.linear().transpose();
+  reach.p_SB = X_OP.translation();
   reach.lo = Eigen::Vector3d(t0 - kBefore, -g.pad_width / 2 - kSide, -g.pad_length / 2 - kSide);
   reach.hi = Eigen::Vector3d(t0 + g.closing_depth + kAfter, g.pad_width / 2 + kSide, g.pad_length / 2 + kSide);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
@@ -98,7 +98,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   const FaceMoments& fm = *s.face_moments;
   for (int32_t f : candidates) {
     if (fm.normals[f].dot(x_P) >= 0) continue;  // faces away from the pad
-    const Eigen::Vector3d u = R_PO * (fm.centroids[f] - reach.center);
+    const Eigen::Vector3d u = R_PO * (fm.centroids[f] - reach.p_SB);
     if ((u.array() < reach.lo.array()).any() || (u.array() > reach.hi.array()).any()) continue;
     int32_t group = 0;
     if (s.cluster_of_face && !s.target_clusters.empty()) {
@@ -116,7 +116,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
     // The fit may only press where its faces are: its box across the pad is their
     // centroids' footprint grown by half a face (a fit to a strip along one pad edge
     // must not extrapolate across the pad).
-    CanonicalBox box = reach;
+    OrientedBox box = reach;
     box.lo.tail<2>().setConstant(1e300), box.hi.tail<2>().setConstant(-1e300);
     for (; j < kept.size() && kept[j].group == kept[i].group; ++j) {
       own.push_back(kept[j].face);
@@ -145,7 +145,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
 // can sample; this is the guard for whatever it cannot).
 bool figures_finite(const PadContact& pad) {
   return std::isfinite(pad.force_integral_m3) && std::isfinite(pad.e_n) && pad.e_n >= 0 &&
-         std::isfinite(pad.area) && pad.area >= 0 && pad.p_O.allFinite() && pad.n_O.allFinite();
+         std::isfinite(pad.area) && pad.area >= 0 && pad.p_OC.allFinite() && pad.n_O.allFinite();
 }
 
 }  // namespace
@@ -169,7 +169,7 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
       out.reject = RejectReason::off_target;
       return out;
     }
-    PadContact& pad = out.pads[i];
+    PadContact& pad = out.contacts[i];
     if (s.model == ContactModelKind::quadric) {
       // Quadrics fitted to the target's faces within reach of that first touch.
       const QuadricRaySurface local = local_pad_surface(s, X_OP, touch.target, g);
@@ -200,7 +200,7 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
     return out;
   }
   out.X_OG.translation() = X_OG * Eigen::Vector3d((t[1] - t[0]) / 2, 0, 0);
-  out.stability_index = stability_index(g.friction, out.pads[0].e_n, out.pads[1].e_n);
+  out.stability_index = stability_index(g.friction, out.contacts[0].e_n, out.contacts[1].e_n);
   if (!std::isfinite(out.stability_index) || !std::isfinite(out.width_m) ||
       !out.X_OG.matrix().allFinite())
     out.reject = RejectReason::degenerate_contact;

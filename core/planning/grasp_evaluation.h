@@ -62,7 +62,7 @@ struct GraspEvaluation {
   RejectReason reject = RejectReason::none;
   Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();  // re-centred
   double width_m = 0;
-  std::array<PadContact, 2> pads;  // [0]: finger k = +1 (at +x_G), [1]: k = −1
+  std::array<PadContact, 2> contacts;  // [0]: finger k = +1 (at +x_G), [1]: k = −1
   double stability_index = 0;      // μ (e_n,1 + e_n,2), metres
 };
 

@@ -73,8 +73,8 @@ std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<
   double mean_sq;
   if (faces.size() < 12 || plane.mean_sq_distance <= std::max(4 * quadric.mean_sq_distance, 1e-12 / scale_sq)) {
     f_N.setZero();
-    f_N.segment<3>(6) = plane.axes.col(2);
-    f_N[9] = -plane.axes.col(2).dot(plane.centroid);
+    f_N.segment<3>(6) = plane.R_NF.col(2);
+    f_N[9] = -plane.R_NF.col(2).dot(plane.centroid);
     mean_sq = plane.mean_sq_distance;
   } else {
     f_N = quadric.coefficients;

@@ -27,7 +27,7 @@ namespace quadgrasp {
 struct FaceMoments {
   NormalizedFrame frame;
   std::vector<QuadricMoments> faces;     // per mesh face, in `frame`
-  std::vector<Eigen::Vector3d> centroids;  // p_O, metres
+  std::vector<Eigen::Vector3d> centroids;  // per face, in O, metres
   std::vector<Eigen::Vector3d> normals;    // unit, outward (counter-clockwise), in O
   double half_face_size_m = 0;             // half the median longest edge
 };

@@ -111,8 +111,8 @@ struct Checker {
     const Eigen::Isometry3d origin = seed.X_OG;
     const double w = gripper.pad_width;
     for (double dy : {-w / 2, -w / 4, w / 4, w / 2}) try_offset(origin, dy);
-    const Eigen::Isometry3d centre = best.X_OG;
-    for (double dy : {-w / 8, w / 8}) try_offset(centre, dy);
+    const Eigen::Isometry3d center = best.X_OG;
+    for (double dy : {-w / 8, w / 8}) try_offset(center, dy);
     return best;
   }
 };
@@ -122,15 +122,15 @@ Grasp to_grasp(const GraspEvaluation& e, std::optional<GraspSource> source) {
   g.source = std::move(source);
   g.X_OG = e.X_OG;
   g.width_m = e.width_m;
-  g.contacts = e.pads;
+  g.contacts = e.contacts;
   g.stability_index = e.stability_index;
   return g;
 }
 
 double epsilon_of(const PlanningContext& c, const Grasp& g, const GripperParams& gripper) {
   std::vector<SoftContact> contacts;
-  for (const PadContact& pad : g.contacts) contacts.push_back({pad.p_O, -pad.n_O, pad.e_n});
-  return ferrari_canny_epsilon(contacts, gripper.friction, c.mass.centre_of_mass, c.mass.max_radius_m);
+  for (const PadContact& pad : g.contacts) contacts.push_back({pad.p_OC, -pad.n_O, pad.e_n});  // the push: inward
+  return ferrari_canny_epsilon(contacts, gripper.friction, c.mass.p_OOcm, c.mass.max_radius_m);
 }
 
 // What a grasp holds at its final pose. Refinement slides a constriction's pads along

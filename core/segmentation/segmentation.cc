@@ -27,7 +27,7 @@ double outward_agreement(const Mesh& mesh, const std::vector<int32_t>& faces, co
 
 // Decide plane or quadric for a finished cluster and fill in its fit and form. The
 // coefficients are signed so that f > 0 outside the object (∇f agrees with the
-// outward face normals), and a plane's axes[2] is its outward normal.
+// outward face normals), and a plane's z_C (R_CO row 2) is its outward normal.
 void describe_cluster(const Mesh& mesh, const MergeTree& tree, const QuadricMoments& m,
                       const ClusteringOptions& options, Cluster& cluster) {
   const double s = tree.frame.scale;
@@ -47,17 +47,17 @@ void describe_cluster(const Mesh& mesh, const MergeTree& tree, const QuadricMome
   }
   // A plane unless the quadric is clearly better (a gently curved patch stays curved).
   if (small || plane_rms <= std::max(2.0 * quadric_rms, 1e-6)) {
-    Eigen::Matrix3d axes = plane.axes;
+    Eigen::Matrix3d R_OF = plane.R_NF;  // N is O shifted and scaled: the same directions
     const Eigen::Vector3d c_O = tree.frame.to_object(plane.centroid);
     cluster.coefficients.setZero();
-    cluster.coefficients.segment<3>(6) = axes.col(2);
-    cluster.coefficients[9] = -axes.col(2).dot(c_O);
+    cluster.coefficients.segment<3>(6) = R_OF.col(2);
+    cluster.coefficients[9] = -R_OF.col(2).dot(c_O);
     if (outward_agreement(mesh, cluster.faces, cluster.coefficients) < 0) {
-      axes.col(2) = -axes.col(2), axes.col(1) = -axes.col(1);  // still right-handed
+      R_OF.col(2) = -R_OF.col(2), R_OF.col(1) = -R_OF.col(1);  // still right-handed
       cluster.coefficients = -cluster.coefficients;
     }
     cluster.rms_error_m = plane_rms;
-    cluster.form = plane_canonical_form(c_O, axes, points);
+    cluster.form = plane_canonical_form(c_O, R_OF, points);
     return;
   }
   cluster.coefficients = to_object_frame(quadric.coefficients, tree.frame);

@@ -29,7 +29,7 @@ struct Cluster {
   int32_t id = 0;
   CanonicalForm form;
   // f_O over p = [x², y², z², xy, yz, zx, x, y, z, 1] in metres, unit norm, signed so
-  // that f > 0 outside the object; a plane's form.axes row 2 is its outward normal.
+  // that f > 0 outside the object; a plane's form.R_CO row 2 (z_C) is its outward normal.
   QuadricCoefficients coefficients = QuadricCoefficients::Zero();
   double rms_error_m = 0;
   std::vector<int32_t> faces;     // sorted face indices

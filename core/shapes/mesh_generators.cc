@@ -356,17 +356,17 @@ RevolutionProfile snowman_profile(double r1, double r2, double D) {
 // profile everywhere (the worst at its crease corners, |z| = 17.5 mm); the fillets add
 // 0.1 % volume (240.5 against 240.2 cm³). 88 spans and 64 around: 11136 faces, as the
 // shared one.
-Mesh make_dumbbell(double sphere_radius_m, double centre_offset_m, double neck_radius_m,
+Mesh make_dumbbell(double sphere_radius_m, double center_offset_m, double neck_radius_m,
                    double resolution) {
-  return make_revolution(dumbbell_profile(sphere_radius_m, centre_offset_m, neck_radius_m),
+  return make_revolution(dumbbell_profile(sphere_radius_m, center_offset_m, neck_radius_m),
                          scaled_rings(88, resolution), scaled_segments(64, resolution));
 }
 
 // Shared snowman: r1 = 35 mm at z = 0 and r2 = 26 mm at z = 50 mm (it spans -35 to
 // 76 mm), so z_c = 30.49 mm and the crease radius is sqrt(35² - 30.49²) = 17.186 mm,
 // as in truth.json. 96 spans and 72 around: 13680 faces, as the shared one.
-Mesh make_snowman(double r1_m, double r2_m, double centre_distance_m, double resolution) {
-  return make_revolution(snowman_profile(r1_m, r2_m, centre_distance_m),
+Mesh make_snowman(double r1_m, double r2_m, double center_distance_m, double resolution) {
+  return make_revolution(snowman_profile(r1_m, r2_m, center_distance_m),
                          scaled_rings(96, resolution), scaled_segments(72, resolution));
 }
 
@@ -422,7 +422,7 @@ Mesh make_tokkuri(double resolution) {
 Mesh transformed(const Mesh& mesh, const Eigen::Isometry3d& X_NO) {
   Mesh out;
   out.vertices.reserve(mesh.vertices.size());
-  for (const Eigen::Vector3d& p_O : mesh.vertices) out.vertices.push_back(X_NO * p_O);
+  for (const Eigen::Vector3d& p_OQ : mesh.vertices) out.vertices.push_back(X_NO * p_OQ);
   out.faces = mesh.faces;
   // An Isometry3d may hold a reflection; flip the winding so faces stay outward.
   if (X_NO.linear().determinant() < 0)

@@ -45,10 +45,10 @@ Mesh make_box(const Eigen::Vector3d& size_m, double resolution = 1.0);
 // Two spheres of radius r with centres at z = ±d joined by a smooth neck of radius
 // neck_r at z = 0. The neck is a cylinder, as in ../shared, filleted into the spheres
 // (fillet radius r/6) where the shared one has creases.
-Mesh make_dumbbell(double sphere_radius_m, double centre_offset_m, double neck_radius_m,
+Mesh make_dumbbell(double sphere_radius_m, double center_offset_m, double neck_radius_m,
                    double resolution = 1.0);
 // Two fused spheres, radius r1 centred at z = 0 and r2 above it; the crease between.
-Mesh make_snowman(double r1_m, double r2_m, double centre_distance_m, double resolution = 1.0);
+Mesh make_snowman(double r1_m, double r2_m, double center_distance_m, double resolution = 1.0);
 // A PET bottle like ../shared/meshes/analytic/pet_bottle: body, grip waist of radius
 // waist_r at z = waist_z, shoulder, neck and cap.
 Mesh make_pet_bottle(double resolution = 1.0);
@@ -72,7 +72,7 @@ RevolutionProfile tokkuri_profile();
 // tokkuri) with the sizes of its truth.json: the shipped examples are made from it.
 std::vector<std::pair<std::string, Mesh>> example_meshes();
 
-Mesh transformed(const Mesh& mesh, const Eigen::Isometry3d& X_NO);  // p_N = X_NO p_O
+Mesh transformed(const Mesh& mesh, const Eigen::Isometry3d& X_NO);  // p_NQ = X_NO p_OQ
 
 // Writers, for tests (round trips through the importer) and the shipped examples.
 // `units_per_metre` scales coordinates on the way out (1000 writes millimetres).

@@ -33,7 +33,7 @@ bool has_waist(const Segmentation& s, double z, double r, double dz, double dr) 
       const auto& f = c.form;
       if (f.type != QuadricType::one_sheet_hyperboloid || !(f.extent_min[2] < 0 && f.extent_max[2] > 0)) continue;
       if (std::abs(f.center.z() - z) < dz && std::hypot(f.center.x(), f.center.y()) < 1e-3 &&
-          angle_deg(f.axes.row(2).transpose(), Eigen::Vector3d::UnitZ()) < 3 && std::abs(f.radii[0] - r) < dr * r &&
+          angle_deg(f.R_CO.row(2).transpose(), Eigen::Vector3d::UnitZ()) < 3 && std::abs(f.radii[0] - r) < dr * r &&
           std::abs(f.radii[1] - r) < dr * r)
         return true;
     }
@@ -71,7 +71,7 @@ TEST(SharedMeshes, AnalyticMeshesSegmentAsTheirTruthSays) {
       bool found = false;
       for (const auto& c : s.levels[0].clusters)
         if (c.form.type == QuadricType::elliptic_cylinder && std::abs(c.form.radii[0] - 0.03) < 0.0006 &&
-            angle_deg(c.form.axes.row(2).transpose(), Eigen::Vector3d::UnitZ()) < 3)
+            angle_deg(c.form.R_CO.row(2).transpose(), Eigen::Vector3d::UnitZ()) < 3)
           found = true;
       EXPECT_TRUE(found) << ext;
     }

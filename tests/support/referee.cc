@@ -103,10 +103,10 @@ RefereePad press(const Mesh& mesh, const Eigen::Isometry3d& X_OG, int k, const G
 RefereeGrasp referee_score(const Mesh& mesh, const Eigen::Isometry3d& X_OG, const GripperParams& gripper,
                            double cell_m) {
   RefereeGrasp r;
-  r.pads[0] = press(mesh, X_OG, 1, gripper, cell_m);
-  r.pads[1] = press(mesh, X_OG, -1, gripper, cell_m);
-  r.width_m = gripper.max_opening - r.pads[0].first_touch_m - r.pads[1].first_touch_m;
-  r.stability_index = gripper.friction * (r.pads[0].e_n_m + r.pads[1].e_n_m);
+  r.contacts[0] = press(mesh, X_OG, 1, gripper, cell_m);
+  r.contacts[1] = press(mesh, X_OG, -1, gripper, cell_m);
+  r.width_m = gripper.max_opening - r.contacts[0].first_touch_m - r.contacts[1].first_touch_m;
+  r.stability_index = gripper.friction * (r.contacts[0].e_n_m + r.contacts[1].e_n_m);
   return r;
 }
 

@@ -22,7 +22,7 @@ struct RefereePad {
 };
 
 struct RefereeGrasp {
-  std::array<RefereePad, 2> pads;  // [0]: finger at +x_G, [1]: at −x_G
+  std::array<RefereePad, 2> contacts;  // [0]: finger at +x_G, [1]: at −x_G
   double width_m = 0;
   double stability_index = 0;
 };

@@ -52,8 +52,8 @@ TEST(CanonicalForm, EllipsoidRadiiByDecreasingSizeAndCentre) {
   EXPECT_NEAR(form.radii[1], 0.03, 1e-9);
   EXPECT_NEAR(form.radii[2], 0.02, 1e-9);
   EXPECT_LT((form.center - c).norm(), 1e-9);
-  EXPECT_LT(angle_deg(form.axes.row(0).transpose(), R.col(1)), 1e-6);
-  EXPECT_NEAR(form.axes.determinant(), 1.0, 1e-12);
+  EXPECT_LT(angle_deg(form.R_CO.row(0).transpose(), R.col(1)), 1e-6);
+  EXPECT_NEAR(form.R_CO.determinant(), 1.0, 1e-12);
 }
 
 TEST(CanonicalForm, CylinderAxisLastCentreNearestTheCentroid) {
@@ -65,7 +65,7 @@ TEST(CanonicalForm, CylinderAxisLastCentreNearestTheCentroid) {
   for (auto& p : points) p += 0.02 * R.col(2);
   const auto form = canonical_form(quadric(q, R, c), points, 1e-6);
   ASSERT_EQ(form.type, QuadricType::elliptic_cylinder);
-  EXPECT_LT(angle_deg(form.axes.row(2).transpose(), R.col(2)), 1e-6);
+  EXPECT_LT(angle_deg(form.R_CO.row(2).transpose(), R.col(2)), 1e-6);
   EXPECT_NEAR(form.radii[0], 0.03, 1e-9);
   EXPECT_NEAR(form.radii[1], 0.025, 1e-9);
   EXPECT_TRUE(std::isnan(form.radii[2]));
@@ -80,7 +80,7 @@ TEST(CanonicalForm, HyperboloidAxisLastWaistAtItsCentre) {
   const Eigen::Vector3d q(1 / (0.02 * 0.02), 1 / (0.02 * 0.02), -1 / (0.03 * 0.03));
   const auto form = canonical_form(quadric(q, R, c), samples(q, R, c, 0.05), 1e-6);
   ASSERT_EQ(form.type, QuadricType::one_sheet_hyperboloid);
-  EXPECT_LT(angle_deg(form.axes.row(2).transpose(), R.col(2)), 1e-6);
+  EXPECT_LT(angle_deg(form.R_CO.row(2).transpose(), R.col(2)), 1e-6);
   EXPECT_NEAR(form.radii[0], 0.02, 1e-9);
   EXPECT_NEAR(form.radii[2], 0.03, 1e-9);
   EXPECT_LT(form.q[2], 0);

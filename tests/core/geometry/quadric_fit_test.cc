@@ -84,7 +84,7 @@ TEST(QuadricFit, FlatPatchHasZeroPlaneErrorAndItsNormal) {
     }
   const PlaneFit plane = fit_plane(m);
   EXPECT_LT(plane.mean_sq_distance, 1e-14);  // round-off of a 0.5-unit patch
-  EXPECT_NEAR(std::abs(plane.axes.col(2).dot(n)), 1.0, 1e-12);
+  EXPECT_NEAR(std::abs(plane.R_NF.col(2).dot(n)), 1.0, 1e-12);
   EXPECT_NEAR(plane.centroid.dot(n), 0.3, 1e-12);
   EXPECT_NEAR(plane_fit_error_sq(m), 0.0, 1e-14);
 }

@@ -77,7 +77,7 @@ TEST(ContactModel, FlatPadOnASphereMakesACircleOfRadiusSqrt2RDelta) {
   const PadContact c = press_pad(one_piece(sphere(R)), pad_on_minus_x(), kW, kL, depth);
   ASSERT_TRUE(c.touched);
   EXPECT_NEAR(c.first_touch_m, 0.1 - R, 1e-9);
-  EXPECT_TRUE(c.p_O.isApprox(Eigen::Vector3d(-R, 0, 0), 1e-6));
+  EXPECT_TRUE(c.p_OC.isApprox(Eigen::Vector3d(-R, 0, 0), 1e-6));
   EXPECT_TRUE(c.n_O.isApprox(Eigen::Vector3d(-1, 0, 0)));
   EXPECT_EQ(c.regions, 1);
   EXPECT_EQ(c.condition, ContactCondition::CC1);
@@ -110,7 +110,7 @@ TEST(ContactModel, SphereContactMovesWithThePad) {
       pad_frame(Eigen::Vector3d(0, 0.001, 0.003) - 0.1 * x_P, x_P, Eigen::Vector3d::UnitZ());
   const PadContact c = press_pad(one_piece(sphere(R)), X_OP, kW, kL, depth);
   ASSERT_TRUE(c.touched);
-  EXPECT_NEAR((c.p_O - (-R * x_P)).norm(), 0, 0.05e-3);
+  EXPECT_NEAR((c.p_OC - (-R * x_P)).norm(), 0, 0.05e-3);
   EXPECT_NEAR(c.e_n / en_paraboloid(std::sqrt(2 * R * depth - depth * depth),
                                     std::sqrt(2 * R * depth - depth * depth)),
               1, 0.01);
@@ -236,9 +236,9 @@ TEST(ContactModel, CentreOfPressureRuleOnATiltedPlane) {
       num += s * std::hypot(grid.y_at(iy), grid.z_at(iz));
       den += s;
     }
-  const double about_pad_centre = num / den;
-  EXPECT_GT(about_pad_centre, 0.015);
-  EXPECT_LT(c.e_n, 0.25 * about_pad_centre);
+  const double about_pad_center = num / den;
+  EXPECT_GT(about_pad_center, 0.015);
+  EXPECT_LT(c.e_n, 0.25 * about_pad_center);
 
   // Tilted about one axis only: pressed along the edge y = w/2, a 10 mm strip.
   const PadContact edge = press_pad(plane(0, alpha, 0), pad_on_minus_x(), kW, kL, depth);
@@ -354,7 +354,7 @@ void expect_models_agree(const QuadricRaySurface& quadric, const Mesh& mesh,
   EXPECT_NEAR(q.first_touch_m, m.first_touch_m, 0.2e-3) << what;
   EXPECT_NEAR(q.e_n / m.e_n, 1, 0.05) << what;
   EXPECT_EQ(q.condition, m.condition) << what;
-  EXPECT_NEAR((q.p_O - m.p_O).norm(), 0, 1e-3) << what;
+  EXPECT_NEAR((q.p_OC - m.p_OC).norm(), 0, 1e-3) << what;
 }
 
 TEST(ContactModel, QuadricAndMeshModelsAgreeOnASphere) {

@@ -52,18 +52,18 @@ TEST(Stability, LargerTorsionalEccentricityNeverLowersEpsilon) {
 TEST(Stability, OneContactOrTwoPushingTheSameWayIsNotForceClosure) {
   auto contacts = antipodal_pinch(0.04, 0.005);
   EXPECT_EQ(ferrari_canny_epsilon({contacts[0]}, 0.5, Eigen::Vector3d::Zero(), 0.04), 0.0);
-  contacts[1].n_O = contacts[0].n_O;  // both pads push towards -x: nothing holds it back
+  contacts[1].push_direction_O = contacts[0].push_direction_O;  // both pads push towards -x: nothing holds it back
   EXPECT_EQ(ferrari_canny_epsilon(contacts, 0.5, Eigen::Vector3d::Zero(), 0.04), 0.0);
 }
 
 TEST(Stability, MassPropertiesOfASphereAndAnOffsetBox) {
   const auto sphere = mass_properties(make_sphere(0.04));
-  EXPECT_LT(sphere.centre_of_mass.norm(), 1e-6);
+  EXPECT_LT(sphere.p_OOcm.norm(), 1e-6);
   EXPECT_NEAR(sphere.max_radius_m, 0.04, 1e-6);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation() = Eigen::Vector3d(0.1, 0.2, 0.3);
   const auto box = mass_properties(transformed(make_box({0.06, 0.04, 0.1}), X));
-  EXPECT_LT((box.centre_of_mass - X.translation()).norm(), 1e-9);
+  EXPECT_LT((box.p_OOcm - X.translation()).norm(), 1e-9);
   EXPECT_NEAR(box.max_radius_m, 0.5 * std::sqrt(0.06 * 0.06 + 0.04 * 0.04 + 0.1 * 0.1), 1e-9);
 }
 
@@ -76,7 +76,7 @@ TEST(Stability, MassPropertiesDoNotDependOnWhereTheMeshSits) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = Eigen::Vector3d(d, d, d);
     const auto there = mass_properties(transformed(bottle, X));
-    EXPECT_LT((there.centre_of_mass - X.translation() - here.centre_of_mass).norm(), 1e-9) << d;
+    EXPECT_LT((there.p_OOcm - X.translation() - here.p_OOcm).norm(), 1e-9) << d;
     EXPECT_NEAR(there.max_radius_m, here.max_radius_m, 1e-9) << d;
   }
 }

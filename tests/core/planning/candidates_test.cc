@@ -64,7 +64,7 @@ Cluster cluster_of(const Mesh& mesh_L, const Eigen::Isometry3d& X_OL,
   CanonicalForm& form = c.form;
   form = form_L;
   form.center = X_OL * form_L.center;
-  form.axes = form_L.axes * X_OL.linear().transpose();  // rows: axes in O
+  form.R_CO = form_L.R_CO * X_OL.linear().transpose();  // rows: axes in O
   form.extent_min.setConstant(1e300);
   form.extent_max.setConstant(-1e300);
   for (int32_t v : c.vertices) {
@@ -242,8 +242,8 @@ std::vector<Cluster> box_faces(const Mesh& box_L, const Eigen::Isometry3d& X_OL)
           for (int k = 0; k < 3; ++k) centroid += box_L.vertices[box_L.faces[f][k]], ++count;
       CanonicalForm form = form_of(QuadricType::plane, Eigen::Vector3d::Zero());
       form.center = centroid / count;
-      form.axes.row(0) = u.transpose(), form.axes.row(1) = v.transpose(),
-      form.axes.row(2) = n.transpose();
+      form.R_CO.row(0) = u.transpose(), form.R_CO.row(1) = v.transpose(),
+      form.R_CO.row(2) = n.transpose();
       out.push_back(cluster_of(box_L, X_OL, on_face, form, int32_t(out.size())));
     }
   return out;

@@ -27,8 +27,8 @@ QuadricCoefficients posed_quadric(const Eigen::Matrix3d& A_L, const Eigen::Vecto
 }
 
 // |x - centre|² = r², centre on the local z axis.
-QuadricCoefficients sphere(double r, double centre_z, const Eigen::Isometry3d& X_OL) {
-  const Eigen::Vector3d c(0, 0, centre_z);
+QuadricCoefficients sphere(double r, double center_z, const Eigen::Isometry3d& X_OL) {
+  const Eigen::Vector3d c(0, 0, center_z);
   return posed_quadric(Eigen::Matrix3d::Identity(), -2 * c, c.squaredNorm() - r * r, X_OL);
 }
 // x² + y² = r², axis the local z axis.

@@ -153,7 +153,7 @@ void expect_constrictions_press_their_crease(const PlanResult& r, const std::str
     for (int i = 0; i < 2; ++i) {
       const Eigen::Vector3d p_O = g.X_OG * Eigen::Vector3d((i == 0 ? 0.5 : -0.5) * g.width_m, 0, 0);
       EXPECT_LE(std::abs((p_O - g.source->ccp->point).dot(n_O)), reach + 1e-4) << what << " rank " << g.rank;
-      EXPECT_LE(std::abs((g.contacts[i].p_O - g.source->ccp->point).dot(n_O)), gripper.pad_length)
+      EXPECT_LE(std::abs((g.contacts[i].p_OC - g.source->ccp->point).dot(n_O)), gripper.pad_length)
           << what << " rank " << g.rank;
     }
   }
@@ -170,7 +170,7 @@ TEST(PlannerRanking, ConstrictionGraspsOnRealScansPressTheirCrease) {
 // The cluster under a pad's centre of pressure, at the source's level.
 int32_t cluster_under(const Prepared& p, const Grasp& g, int pad) {
   const PadContact& c = g.contacts[pad];
-  const RayHit hit = first_front_hit(p.context.mesh_surface.bvh, c.p_O + 0.005 * c.n_O, -c.n_O);
+  const RayHit hit = first_front_hit(p.context.mesh_surface.bvh, c.p_OC + 0.005 * c.n_O, -c.n_O);
   return hit.face < 0 ? -1 : p.context.cluster_of_face[g.source->level][hit.face];
 }
 
@@ -198,7 +198,7 @@ TEST(PlannerRanking, SnowmanConstrictionGraspsPressTheCreaseAndTheOthersNameTheS
       EXPECT_NEAR(held.form.center.z(), sphere_z, 0.003) << "rank " << g.rank;
       for (int i = 0; i < 2; ++i) {
         EXPECT_EQ(cluster_under(*p, g, i), g.source->clusters[0]) << "rank " << g.rank << " pad " << i;
-        EXPECT_EQ(g.contacts[i].p_O.z() > crease_z, sphere_z > crease_z) << "rank " << g.rank << " pad " << i;
+        EXPECT_EQ(g.contacts[i].p_OC.z() > crease_z, sphere_z > crease_z) << "rank " << g.rank << " pad " << i;
       }
       const bool side = std::abs(g.X_OG.linear().col(2).z()) < 0.1;
       if (side && sphere_z == D && std::abs(g.X_OG.translation().z() - crease_z) < 0.015) ++slid_onto_the_upper_sphere;

@@ -56,13 +56,13 @@ TEST(Planner, ReportedScoresAgreeWithTheReferee) {
       const auto ref = referee_score(p->mesh, g.X_OG, gripper);
       EXPECT_NEAR(g.width_m, ref.width_m, 0.002) << name << " grasp " << g.rank;
       for (int i = 0; i < 2; ++i) {
-        ASSERT_TRUE(ref.pads[i].touched) << name;
-        const double error = std::abs(g.contacts[i].e_n - ref.pads[i].e_n_m) / ref.pads[i].e_n_m;
+        ASSERT_TRUE(ref.contacts[i].touched) << name;
+        const double error = std::abs(g.contacts[i].e_n - ref.contacts[i].e_n_m) / ref.contacts[i].e_n_m;
         ++pads;
         if (error > 0.20)
           std::printf("  %s grasp %d pad %d: e_n %.2f mm, referee %.2f mm (%s, %d regions; referee %d)\n", name.c_str(),
-                      g.rank, i, 1e3 * g.contacts[i].e_n, 1e3 * ref.pads[i].e_n_m,
-                      std::string(to_string(g.source->type)).c_str(), g.contacts[i].regions, ref.pads[i].regions);
+                      g.rank, i, 1e3 * g.contacts[i].e_n, 1e3 * ref.contacts[i].e_n_m,
+                      std::string(to_string(g.source->type)).c_str(), g.contacts[i].regions, ref.contacts[i].regions);
         within_20 += error <= 0.20;
         within_5 += error <= 0.05;
       }
@@ -111,7 +111,7 @@ TEST(Planner, ScoreOfASideGraspMatchesTheReferee) {
     EXPECT_NEAR(r.grasp.width_m, ref.width_m, 0.002) << c.name;
     for (int i = 0; i < 2; ++i) {
       EXPECT_EQ(r.grasp.contacts[i].condition, c.condition) << c.name << " pad " << i;
-      EXPECT_EQ(ref.pads[i].regions, c.condition == ContactCondition::CC2 ? 2 : 1) << c.name << " (referee)";
+      EXPECT_EQ(ref.contacts[i].regions, c.condition == ContactCondition::CC2 ? 2 : 1) << c.name << " (referee)";
     }
   }
 }

@@ -40,7 +40,7 @@ std::vector<Found> clusters_of(const Segmentation& s, QuadricType type, const Ei
     for (const auto& c : level.clusters)
       if (c.form.type == type)
         out.push_back({&c, level.max_error_m, X_ON * c.form.center,
-                       X_ON.linear() * c.form.axes.row(2).transpose()});
+                       X_ON.linear() * c.form.R_CO.row(2).transpose()});
   return out;
 }
 
@@ -87,7 +87,7 @@ TEST_P(PosedSegmentation, CylinderSideIsAnEllipticCylinderAlongZ) {
       ++cylinders;
       EXPECT_NEAR(c.form.radii[0], 0.03, 0.0006);
       EXPECT_NEAR(c.form.radii[1], 0.03, 0.0006);
-      const Eigen::Vector3d axis_O = X_NO().linear().transpose() * c.form.axes.row(2).transpose();
+      const Eigen::Vector3d axis_O = X_NO().linear().transpose() * c.form.R_CO.row(2).transpose();
       EXPECT_LT(angle_deg(axis_O, Eigen::Vector3d::UnitZ()), 3);
       EXPECT_NEAR(c.form.extent_max[2] - c.form.extent_min[2], 0.12, 0.002);
     }
@@ -118,7 +118,7 @@ TEST_P(PosedSegmentation, BoxIsSixPlanesAtEveryLevel) {
     Eigen::Vector3d seen = Eigen::Vector3d::Zero();
     for (const auto& c : level.clusters) {
       ASSERT_EQ(c.form.type, QuadricType::plane);
-      const Eigen::Vector3d n_O = X_NO().linear().transpose() * c.form.axes.row(2).transpose();
+      const Eigen::Vector3d n_O = X_NO().linear().transpose() * c.form.R_CO.row(2).transpose();
       const Eigen::Vector3d p_O = X_NO().inverse() * c.form.center;
       int axis;
       n_O.cwiseAbs().maxCoeff(&axis);
@@ -133,12 +133,12 @@ TEST_P(PosedSegmentation, BoxIsSixPlanesAtEveryLevel) {
 
 // The waist of a bottle: a hyperboloid centred on it at some level.
 void expect_waist(const Segmentation& s, const Eigen::Isometry3d& X_NO, WaistTruth truth,
-                  double centre_tolerance_m, double radius_tolerance) {
+                  double center_tolerance_m, double radius_tolerance) {
   bool found = false;
   for (const auto& f : clusters_of(s, QuadricType::one_sheet_hyperboloid, X_NO)) {
     const auto& form = f.cluster->form;
     const bool waist_inside = form.extent_min[2] < 0 && form.extent_max[2] > 0;
-    if (waist_inside && std::abs(f.center_O.z() - truth.z_m) < centre_tolerance_m &&
+    if (waist_inside && std::abs(f.center_O.z() - truth.z_m) < center_tolerance_m &&
         std::hypot(f.center_O.x(), f.center_O.y()) < 1e-3 &&
         angle_deg(f.axis_O, Eigen::Vector3d::UnitZ()) < 3 &&
         std::abs(form.radii[0] - truth.radius_m) < radius_tolerance * truth.radius_m &&
@@ -232,9 +232,9 @@ TEST(Segmentation, CoefficientsArePositiveOutsideAndPlaneNormalsPointOut) {
   const auto s = segment(make_cylinder(0.03, 0.12), SegmentationOptions{});
   for (const auto& c : s.levels[0].clusters) {
     if (c.form.type == QuadricType::plane) {
-      const Eigen::Vector3d n = c.form.axes.row(2).transpose();
+      const Eigen::Vector3d n = c.form.R_CO.row(2).transpose();
       EXPECT_GT(n.dot(c.form.center), 0.05);  // the caps' normals point away from the middle
-      EXPECT_NEAR(c.form.axes.determinant(), 1.0, 1e-9);
+      EXPECT_NEAR(c.form.R_CO.determinant(), 1.0, 1e-9);
     } else {
       EXPECT_GT(evaluate(c.coefficients, {0.05, 0, 0}), 0);
       EXPECT_LT(evaluate(c.coefficients, {0.0, 0, 0.01}), 0);
