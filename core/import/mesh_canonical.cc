@@ -145,6 +145,121 @@ class Sha256LittleEndian {
   size_t used_ = 0;
 };
 
+// The faces across each face's edges, for the orientation walk below.
+struct ManifoldAdjacency {
+  static constexpr int32_t kNone = -1;
+  // Per half-edge slot 3 * face + corner (the edge from corner to corner + 1): the face
+  // across a manifold edge, kNone on a border or non-manifold edge.
+  std::vector<int32_t> across;
+  std::vector<char> open;  // per face: it has a border or non-manifold edge
+};
+
+// Half-edges bucketed by their smaller vertex (a counting sort: the indices are dense),
+// each bucket sorted by the larger one; a bucket holds ~6 entries. An edge of exactly
+// two faces joins them; any other marks its faces open.
+ManifoldAdjacency manifold_adjacency(const std::vector<Face>& faces, size_t n_vertices) {
+  const size_t n = faces.size();
+  std::vector<uint32_t> start(n_vertices + 1, 0);
+  for (const Face& f : faces)
+    for (int k = 0; k < 3; ++k) ++start[std::min(f[k], f[(k + 1) % 3]) + 1];
+  for (size_t v = 0; v < n_vertices; ++v) start[v + 1] += start[v];
+  struct HalfEdge {
+    int32_t other;  // the larger vertex
+    uint32_t slot;  // 3 * face + corner; the edge runs from corner to corner + 1
+    bool operator<(const HalfEdge& h) const { return other != h.other ? other < h.other : slot < h.slot; }
+  };
+  std::vector<HalfEdge> half(3 * n);
+  {
+    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < n; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int32_t v = faces[f][k], w = faces[f][(k + 1) % 3];
+        half[fill[std::min(v, w)]++] = {std::max(v, w), static_cast<uint32_t>(3 * f + k)};
+      }
+  }
+  ManifoldAdjacency adjacency{std::vector<int32_t>(3 * n, ManifoldAdjacency::kNone), std::vector<char>(n, 0)};
+  for (size_t v = 0; v < n_vertices; ++v) {
+    const auto first = half.begin() + start[v], last = half.begin() + start[v + 1];
+    std::sort(first, last);
+    for (auto i = first; i != last;) {
+      auto j = i + 1;
+      while (j != last && j->other == i->other) ++j;
+      if (j - i == 2) {
+        adjacency.across[i->slot] = static_cast<int32_t>((i + 1)->slot / 3);
+        adjacency.across[(i + 1)->slot] = static_cast<int32_t>(i->slot / 3);
+      } else {
+        for (auto k = i; k != j; ++k) adjacency.open[k->slot / 3] = 1;
+      }
+      i = j;
+    }
+  }
+  return adjacency;
+}
+
+// Whether face f runs the edge a -> b; a shared edge (a, b) run a -> b in one face
+// agrees with its neighbour when the neighbour runs it b -> a.
+bool runs(const Face& f, int32_t a, int32_t b) {
+  for (int k = 0; k < 3; ++k)
+    if (f[k] == a && f[(k + 1) % 3] == b) return true;
+  return false;
+}
+
+double twice_area(const Face& f, const std::vector<Eigen::Vector3d>& vertices) {
+  const Eigen::Vector3d& a = vertices[f[0]];
+  return (vertices[f[1]] - a).cross(vertices[f[2]] - a).norm();
+}
+
+// The component of `seed` (not yet seen), walked breadth-first over manifold edges into
+// `component`: each face is marked seen and given the flip that makes it agree with the
+// seed. Returns whether the component can have an inside: closed (no open face) and
+// orientable (no contradiction found).
+bool wind_like_seed(size_t seed, const std::vector<Face>& faces, const ManifoldAdjacency& adjacency,
+                    std::vector<int32_t>& component, std::vector<char>& seen, std::vector<char>& flip) {
+  component.clear();
+  component.push_back(static_cast<int32_t>(seed));
+  seen[seed] = 1;
+  bool closed = true, orientable = true;
+  for (size_t head = 0; head < component.size(); ++head) {
+    const int32_t f = component[head];
+    closed = closed && !adjacency.open[f];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t g = adjacency.across[3 * size_t(f) + k];
+      if (g == ManifoldAdjacency::kNone) continue;
+      const int32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
+      // With f as it will be (flipped or not), g must run a -> b reversed.
+      const char g_flip = flip[f] ^ static_cast<char>(runs(faces[g], a, b));
+      if (!seen[g]) {
+        seen[g] = 1;
+        flip[g] = g_flip;
+        component.push_back(g);
+      } else if (flip[g] != g_flip) {
+        orientable = false;  // a Moebius strip, or a Klein bottle's triangulation
+      }
+    }
+  }
+  return closed && orientable;
+}
+
+// Six times the signed volume of a consistently wound closed component (its flips
+// applied), about one of its vertices (translation-free for a closed surface, and less
+// cancellation far from 0); and the sum of the terms' magnitudes, its scale.
+struct SignedVolume6 {
+  double volume6 = 0, magnitude6 = 0;
+};
+SignedVolume6 signed_volume6(const std::vector<int32_t>& component, const std::vector<Face>& faces,
+                             const std::vector<Eigen::Vector3d>& vertices, const std::vector<char>& flip) {
+  const Eigen::Vector3d& r = vertices[faces[component.front()][0]];
+  SignedVolume6 out;
+  for (int32_t f : component) {
+    const Eigen::Vector3d a = vertices[faces[f][0]] - r, b = vertices[faces[f][1]] - r,
+                          c = vertices[faces[f][2]] - r;
+    const double det = a.dot(b.cross(c));
+    out.volume6 += flip[f] ? -det : det;
+    out.magnitude6 += std::abs(det);
+  }
+  return out;
+}
+
 // Turns every closed component outward; returns how many faces it reversed.
 //
 // Components are the faces joined by manifold edges (edges of exactly two faces). A
@@ -164,124 +279,184 @@ class Sha256LittleEndian {
 // bottle, 6-7 ms of CPU here (the rest of the canonical form: 18-23 ms).
 size_t orient_faces_outward(std::vector<Face>& faces, const std::vector<Eigen::Vector3d>& vertices) {
   const size_t n = faces.size();
-  // Half-edges bucketed by their smaller vertex (a counting sort: the indices are
-  // dense), each bucket sorted by the larger one; a bucket holds ~6 entries.
-  const size_t n_vertices = vertices.size();
-  std::vector<uint32_t> start(n_vertices + 1, 0);
-  for (const Face& f : faces)
-    for (int k = 0; k < 3; ++k) ++start[std::min(f[k], f[(k + 1) % 3]) + 1];
-  for (size_t v = 0; v < n_vertices; ++v) start[v + 1] += start[v];
-  struct HalfEdge {
-    int32_t other;  // the larger vertex
-    uint32_t slot;  // 3 * face + corner; the edge runs from corner to corner + 1
-    bool operator<(const HalfEdge& h) const { return other != h.other ? other < h.other : slot < h.slot; }
-  };
-  std::vector<HalfEdge> half(3 * n);
-  {
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (size_t f = 0; f < n; ++f)
-      for (int k = 0; k < 3; ++k) {
-        const int32_t v = faces[f][k], w = faces[f][(k + 1) % 3];
-        half[fill[std::min(v, w)]++] = {std::max(v, w), static_cast<uint32_t>(3 * f + k)};
-      }
-  }
-  // Per half-edge slot: the face across a manifold edge, -1 on a border or
-  // non-manifold edge (which also marks the face's component open).
-  constexpr int32_t kNone = -1;
-  std::vector<int32_t> across(3 * n, kNone);
-  std::vector<char> open(n, 0);
-  for (size_t v = 0; v < n_vertices; ++v) {
-    const auto first = half.begin() + start[v], last = half.begin() + start[v + 1];
-    std::sort(first, last);
-    for (auto i = first; i != last;) {
-      auto j = i + 1;
-      while (j != last && j->other == i->other) ++j;
-      if (j - i == 2) {
-        across[i->slot] = static_cast<int32_t>((i + 1)->slot / 3);
-        across[(i + 1)->slot] = static_cast<int32_t>(i->slot / 3);
-      } else {
-        for (auto k = i; k != j; ++k) open[k->slot / 3] = 1;
-      }
-      i = j;
-    }
-  }
-  half = {};
-  start = {};
-  // The shared edge (a, b) runs a -> b in face f; it agrees with g when g runs b -> a.
-  const auto runs = [&](int32_t f, int32_t a, int32_t b) {
-    for (int k = 0; k < 3; ++k)
-      if (faces[f][k] == a && faces[f][(k + 1) % 3] == b) return true;
-    return false;
-  };
-
-  const auto area2 = [&](int32_t f) {  // twice the area
-    const Eigen::Vector3d& a = vertices[faces[f][0]];
-    return (vertices[faces[f][1]] - a).cross(vertices[faces[f][2]] - a).norm();
-  };
-
+  const ManifoldAdjacency adjacency = manifold_adjacency(faces, vertices.size());
   std::vector<char> flip(n, 0), seen(n, 0);
   std::vector<int32_t> component, loose;  // loose: faces of components without an inside
   double turned_area2 = 0, kept_area2 = 0;  // of the closed components' faces
-  size_t reversed = 0;
+  const auto keep_as_loose = [&] {
+    for (int32_t f : component) flip[f] = 0;
+    loose.insert(loose.end(), component.begin(), component.end());
+  };
   for (size_t seed = 0; seed < n; ++seed) {
     if (seen[seed]) continue;
-    component.clear();
-    component.push_back(static_cast<int32_t>(seed));
-    seen[seed] = 1;
-    bool closed = true, orientable = true;
-    for (size_t head = 0; head < component.size(); ++head) {
-      const int32_t f = component[head];
-      closed = closed && !open[f];
-      for (int k = 0; k < 3; ++k) {
-        const int32_t g = across[3 * size_t(f) + k];
-        if (g == kNone) continue;
-        const int32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
-        // With f as it will be (flipped or not), g must run a -> b reversed.
-        const char g_flip = flip[f] ^ static_cast<char>(runs(g, a, b));
-        if (!seen[g]) {
-          seen[g] = 1;
-          flip[g] = g_flip;
-          component.push_back(g);
-        } else if (flip[g] != g_flip) {
-          orientable = false;  // a Moebius strip, or a Klein bottle's triangulation
-        }
-      }
-    }
-    if (!closed || !orientable) {
-      for (int32_t f : component) flip[f] = 0;
-      loose.insert(loose.end(), component.begin(), component.end());
+    if (!wind_like_seed(seed, faces, adjacency, component, seen, flip)) {
+      keep_as_loose();
       continue;
     }
-    // Signed volume of the consistently wound component, about one of its vertices
-    // (translation-free for a closed surface, and less cancellation far from 0).
-    const Eigen::Vector3d& r = vertices[faces[seed][0]];
-    double volume6 = 0, magnitude6 = 0;
-    for (int32_t f : component) {
-      const Eigen::Vector3d a = vertices[faces[f][0]] - r, b = vertices[faces[f][1]] - r,
-                            c = vertices[faces[f][2]] - r;
-      const double det = a.dot(b.cross(c));
-      volume6 += flip[f] ? -det : det;
-      magnitude6 += std::abs(det);
-    }
+    const SignedVolume6 v = signed_volume6(component, faces, vertices, flip);
     // A closed surface of no volume (a sheet welded to its own back) has no outside.
-    if (std::abs(volume6) <= 1e-9 * magnitude6) {
-      for (int32_t f : component) flip[f] = 0;
-      loose.insert(loose.end(), component.begin(), component.end());
+    if (std::abs(v.volume6) <= 1e-9 * v.magnitude6) {
+      keep_as_loose();
       continue;
     }
     for (int32_t f : component) {
-      if (volume6 < 0) flip[f] ^= 1;
-      (flip[f] ? turned_area2 : kept_area2) += area2(f);
+      if (v.volume6 < 0) flip[f] ^= 1;
+      (flip[f] ? turned_area2 : kept_area2) += twice_area(faces[f], vertices);
     }
   }
   if (turned_area2 > kept_area2)
     for (int32_t f : loose) flip[f] = 1;
+  size_t reversed = 0;
   for (size_t f = 0; f < n; ++f)
     if (flip[f]) {
       std::swap(faces[f][1], faces[f][2]);
       ++reversed;
     }
   return reversed;
+}
+
+
+// The steps of canonical_mesh(), in the order it takes them.
+
+// Sizes first: no face at all, or more faces or input vertices than can be held.
+void check_counts(const std::vector<Face>& faces, size_t n_vertices, const ImportLimits& limits) {
+  if (faces.empty()) throw InputError(InputErrorKind::malformed, "the mesh has no faces");
+  if (faces.size() > limits.max_faces)
+    throw InputError(InputErrorKind::too_large, "the mesh has " + std::to_string(faces.size()) +
+                                                    " faces; the limit is " +
+                                                    std::to_string(limits.max_faces));
+  if (n_vertices > size_t{std::numeric_limits<int32_t>::max()})
+    throw InputError(InputErrorKind::too_large,
+                     "the mesh has " + std::to_string(n_vertices) + " vertices");
+}
+
+// Every index, before any position is touched, so a bad index is reported as such and
+// not as whatever lies behind it.
+void check_indices(const std::vector<Face>& faces, size_t n_vertices) {
+  for (size_t f = 0; f < faces.size(); ++f)
+    for (int32_t i : faces[f]) {
+      if (i < 0)
+        throw InputError(InputErrorKind::malformed, "face " + std::to_string(f) +
+                                                        " has a negative vertex index (" +
+                                                        std::to_string(i) + ")");
+      if (static_cast<size_t>(i) >= n_vertices)
+        throw InputError(InputErrorKind::malformed,
+                         "face " + std::to_string(f) + " refers to vertex " + std::to_string(i) +
+                             ", but there are only " + std::to_string(n_vertices) + " vertices");
+    }
+}
+
+struct WeldedVertices {
+  std::vector<Eigen::Vector3d> positions;  // distinct, in metres, in order of first use
+  std::vector<int32_t> of_input;           // per input vertex: its position, -1 if unused
+};
+
+// Welds the vertices that faces use, scaled to metres. Unused ones are dropped, but a
+// non-finite coordinate anywhere means the input is broken, so those are checked too.
+WeldedVertices weld_used_vertices(const std::vector<Eigen::Vector3d>& vertices_in_unit,
+                                  const std::vector<Face>& faces, double metres_per_unit) {
+  const size_t n_in = vertices_in_unit.size();
+  const auto to_metres = [metres_per_unit](const Eigen::Vector3d& p) {
+    return Eigen::Vector3d(positive_zero(p.x() * metres_per_unit),
+                           positive_zero(p.y() * metres_per_unit),
+                           positive_zero(p.z() * metres_per_unit));
+  };
+  const auto refuse_non_finite = [&](size_t v) {
+    const Eigen::Vector3d& p = vertices_in_unit[v];
+    throw InputError(InputErrorKind::malformed,
+                     "vertex " + std::to_string(v) + " has a non-finite coordinate (" +
+                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+                         std::to_string(p.z()) + ")");
+  };
+  PositionWelder welder(std::min(n_in, 3 * faces.size()));
+  std::vector<int32_t> welded(n_in, -1);
+  for (const Face& f : faces)
+    for (int32_t i : f)
+      if (welded[i] < 0) {
+        const Eigen::Vector3d p = to_metres(vertices_in_unit[i]);
+        if (!p.allFinite()) refuse_non_finite(i);
+        welded[i] = welder.id(p);
+      }
+  for (size_t v = 0; v < n_in; ++v)
+    if (welded[v] < 0 && !to_metres(vertices_in_unit[v]).allFinite()) refuse_non_finite(v);
+  return {std::move(welder.positions()), std::move(welded)};
+}
+
+// The welded positions in lexicographic order: order[r] is the position of rank r,
+// rank[p] the rank of position p.
+struct PositionOrder {
+  std::vector<int32_t> order, rank;
+};
+PositionOrder sort_positions(const std::vector<Eigen::Vector3d>& positions) {
+  PositionOrder out;
+  out.order.resize(positions.size());
+  std::iota(out.order.begin(), out.order.end(), 0);
+  std::sort(out.order.begin(), out.order.end(),
+            [&](int32_t a, int32_t b) { return lexicographic_less(positions[a], positions[b]); });
+  out.rank.resize(positions.size());
+  for (size_t r = 0; r < out.order.size(); ++r) out.rank[out.order[r]] = static_cast<int32_t>(r);
+  return out;
+}
+
+// The faces on ranks, each rotated to start at its smallest index (a rotation keeps
+// the orientation); those with a repeated corner or zero area dropped and counted in
+// *dropped. Throws when none is left.
+std::vector<Face> drop_degenerate_faces(const std::vector<Face>& faces, const WeldedVertices& welded,
+                                        const PositionOrder& sorted, size_t* dropped) {
+  const std::vector<int32_t>& rank = sorted.rank;
+  const std::vector<int32_t>& order = sorted.order;
+  const std::vector<Eigen::Vector3d>& unique = welded.positions;
+  std::vector<Face> kept;
+  kept.reserve(faces.size());
+  for (const Face& f : faces) {
+    Face g{rank[welded.of_input[f[0]]], rank[welded.of_input[f[1]]], rank[welded.of_input[f[2]]]};
+    if (g[0] == g[1] || g[1] == g[2] || g[0] == g[2] ||
+        zero_area(unique[order[g[0]]], unique[order[g[1]]], unique[order[g[2]]])) {
+      ++*dropped;
+      continue;
+    }
+    const int first = (g[1] < g[0] && g[1] < g[2]) ? 1 : (g[2] < g[0] && g[2] < g[1]) ? 2 : 0;
+    std::rotate(g.begin(), g.begin() + first, g.end());
+    kept.push_back(g);
+  }
+  if (kept.empty())
+    throw InputError(InputErrorKind::malformed,
+                     "no face left: all " + std::to_string(faces.size()) +
+                         " faces are degenerate (repeated corners or zero area)");
+  return kept;
+}
+
+// The vertices the kept faces use, in sorted order, and the faces renumbered onto them
+// (vertices only degenerate faces used go; compaction keeps the sorted order). Throws
+// when more distinct vertices remain than the limit allows.
+std::vector<Eigen::Vector3d> compact_vertices(std::vector<Face>& kept,
+                                              const std::vector<Eigen::Vector3d>& unique,
+                                              const PositionOrder& sorted, const ImportLimits& limits) {
+  std::vector<int32_t> new_index(unique.size(), -1);
+  for (const Face& f : kept)
+    for (int32_t i : f) new_index[i] = 0;
+  int32_t next = 0;
+  for (int32_t& i : new_index)
+    if (i == 0) i = next++;
+  if (static_cast<size_t>(next) > limits.max_vertices)
+    throw InputError(InputErrorKind::too_large, "the mesh has " + std::to_string(next) +
+                                                    " distinct vertices; the limit is " +
+                                                    std::to_string(limits.max_vertices));
+  std::vector<Eigen::Vector3d> vertices;
+  vertices.reserve(next);
+  for (size_t r = 0; r < sorted.order.size(); ++r)
+    if (new_index[r] >= 0) vertices.push_back(unique[sorted.order[r]]);
+  for (Face& f : kept)
+    for (int32_t& i : f) i = new_index[i];
+  return vertices;
+}
+
+void set_bounding_box(MeshInfo& info, const std::vector<Eigen::Vector3d>& vertices) {
+  info.bbox_min = info.bbox_max = vertices.front();
+  for (const Eigen::Vector3d& p : vertices) {
+    info.bbox_min = info.bbox_min.cwiseMin(p);
+    info.bbox_max = info.bbox_max.cwiseMax(p);
+  }
 }
 
 }  // namespace
@@ -303,113 +478,21 @@ std::string mesh_hash(const Mesh& mesh) {
 ImportedMesh canonical_mesh(const std::vector<Eigen::Vector3d>& vertices_in_unit,
                             const std::vector<Face>& faces, LengthUnit unit,
                             const ImportLimits& limits) {
-  if (faces.empty()) throw InputError(InputErrorKind::malformed, "the mesh has no faces");
-  if (faces.size() > limits.max_faces)
-    throw InputError(InputErrorKind::too_large, "the mesh has " + std::to_string(faces.size()) +
-                                                    " faces; the limit is " +
-                                                    std::to_string(limits.max_faces));
-  const size_t n_in = vertices_in_unit.size();
-  if (n_in > size_t{std::numeric_limits<int32_t>::max()})
-    throw InputError(InputErrorKind::too_large,
-                     "the mesh has " + std::to_string(n_in) + " vertices");
-  const double scale = metres_per_unit(unit);
-
-  // Validate every index before touching positions, so a bad index is reported as
-  // such and not as whatever lies behind it.
-  for (size_t f = 0; f < faces.size(); ++f)
-    for (int32_t i : faces[f]) {
-      if (i < 0)
-        throw InputError(InputErrorKind::malformed, "face " + std::to_string(f) +
-                                                        " has a negative vertex index (" +
-                                                        std::to_string(i) + ")");
-      if (static_cast<size_t>(i) >= n_in)
-        throw InputError(InputErrorKind::malformed,
-                         "face " + std::to_string(f) + " refers to vertex " + std::to_string(i) +
-                             ", but there are only " + std::to_string(n_in) + " vertices");
-    }
-
-  // Weld the vertices that faces use. Unused ones are dropped, but a non-finite
-  // coordinate anywhere means the input is broken, so those are checked too.
-  const auto to_metres = [scale](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d(positive_zero(p.x() * scale), positive_zero(p.y() * scale),
-                           positive_zero(p.z() * scale));
-  };
-  const auto refuse_non_finite = [&](size_t v) {
-    const Eigen::Vector3d& p = vertices_in_unit[v];
-    throw InputError(InputErrorKind::malformed,
-                     "vertex " + std::to_string(v) + " has a non-finite coordinate (" +
-                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
-                         std::to_string(p.z()) + ")");
-  };
-  PositionWelder welder(std::min(n_in, 3 * faces.size()));
-  std::vector<int32_t> welded(n_in, -1);
-  for (const Face& f : faces)
-    for (int32_t i : f)
-      if (welded[i] < 0) {
-        const Eigen::Vector3d p = to_metres(vertices_in_unit[i]);
-        if (!p.allFinite()) refuse_non_finite(i);
-        welded[i] = welder.id(p);
-      }
-  for (size_t v = 0; v < n_in; ++v)
-    if (welded[v] < 0 && !to_metres(vertices_in_unit[v]).allFinite()) refuse_non_finite(v);
-  std::vector<Eigen::Vector3d>& unique = welder.positions();
-
-  // Sorted rank of each welded position.
-  std::vector<int32_t> order(unique.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int32_t a, int32_t b) { return lexicographic_less(unique[a], unique[b]); });
-  std::vector<int32_t> rank(unique.size());
-  for (size_t r = 0; r < order.size(); ++r) rank[order[r]] = static_cast<int32_t>(r);
-
+  check_counts(faces, vertices_in_unit.size(), limits);
+  check_indices(faces, vertices_in_unit.size());
   ImportedMesh out;
   out.info.unit = std::string(to_string(unit));
-  std::vector<Face>& kept = out.mesh.faces;
-  kept.reserve(faces.size());
-  for (const Face& f : faces) {
-    Face g{rank[welded[f[0]]], rank[welded[f[1]]], rank[welded[f[2]]]};
-    if (g[0] == g[1] || g[1] == g[2] || g[0] == g[2] ||
-        zero_area(unique[order[g[0]]], unique[order[g[1]]], unique[order[g[2]]])) {
-      ++out.info.degenerate_faces_dropped;
-      continue;
-    }
-    // Start at the smallest index; a rotation keeps the orientation.
-    const int first = (g[1] < g[0] && g[1] < g[2]) ? 1 : (g[2] < g[0] && g[2] < g[1]) ? 2 : 0;
-    std::rotate(g.begin(), g.begin() + first, g.end());
-    kept.push_back(g);
+  {
+    const WeldedVertices welded = weld_used_vertices(vertices_in_unit, faces, metres_per_unit(unit));
+    const PositionOrder sorted = sort_positions(welded.positions);
+    out.mesh.faces = drop_degenerate_faces(faces, welded, sorted, &out.info.degenerate_faces_dropped);
+    out.mesh.vertices = compact_vertices(out.mesh.faces, welded.positions, sorted, limits);
   }
-  welded = {};
-  if (kept.empty())
-    throw InputError(InputErrorKind::malformed,
-                     "no face left: all " + std::to_string(faces.size()) +
-                         " faces are degenerate (repeated corners or zero area)");
-
-  // Vertices only degenerate faces used go; compaction keeps the sorted order.
-  std::vector<int32_t> new_index(unique.size(), -1);
-  for (const Face& f : kept)
-    for (int32_t i : f) new_index[i] = 0;
-  int32_t next = 0;
-  for (int32_t& i : new_index)
-    if (i == 0) i = next++;
-  if (static_cast<size_t>(next) > limits.max_vertices)
-    throw InputError(InputErrorKind::too_large, "the mesh has " + std::to_string(next) +
-                                                    " distinct vertices; the limit is " +
-                                                    std::to_string(limits.max_vertices));
-  out.mesh.vertices.reserve(next);
-  for (size_t r = 0; r < order.size(); ++r)
-    if (new_index[r] >= 0) out.mesh.vertices.push_back(unique[order[r]]);
-  for (Face& f : kept)
-    for (int32_t& i : f) i = new_index[i];
   // Before the sort and the hash: a mesh and its mirror-wound copy are one geometry.
   // Swapping the last two corners keeps the smallest index first.
-  out.info.faces_reoriented = orient_faces_outward(kept, out.mesh.vertices);
-  std::sort(kept.begin(), kept.end());
-
-  out.info.bbox_min = out.info.bbox_max = out.mesh.vertices.front();
-  for (const Eigen::Vector3d& p : out.mesh.vertices) {
-    out.info.bbox_min = out.info.bbox_min.cwiseMin(p);
-    out.info.bbox_max = out.info.bbox_max.cwiseMax(p);
-  }
+  out.info.faces_reoriented = orient_faces_outward(out.mesh.faces, out.mesh.vertices);
+  std::sort(out.mesh.faces.begin(), out.mesh.faces.end());
+  set_bounding_box(out.info, out.mesh.vertices);
   out.info.mesh_id = mesh_hash(out.mesh);
   return out;
 }
