@@ -88,6 +88,9 @@ class ReplyReader {
   explicit ReplyReader(size_t max_triangles) : max_triangles_(max_triangles) {
     expect(&header_, sizeof header_);
   }
+  // It points into its own buffers while it reads: a copy would write into the original's.
+  ReplyReader(const ReplyReader&) = delete;
+  ReplyReader& operator=(const ReplyReader&) = delete;
 
   // Reads what the descriptor has. Returns false at end of file.
   bool read_some(int fd) {
@@ -182,6 +185,10 @@ class ReplyReader {
 class Child {
  public:
   explicit Child(pid_t pid) : pid_(pid) {}
+  // One owner per child: a copy would kill and reap it a second time (or another
+  // process that got its pid).
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
   ~Child() {
     if (!reaped_) {
       ::kill(pid_, SIGKILL);
@@ -261,6 +268,157 @@ double cpu_seconds(const rusage& u) {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
+
+// The steps of run_import_worker(), in the order it takes them.
+
+// Input on a socket (send() takes MSG_NOSIGNAL; write() on a pipe would raise SIGPIPE
+// in the whole server when the worker exits early), reply on a pipe. The child's ends
+// are moved off 0-2; ours read without blocking.
+struct WorkerChannels {
+  Fd to_worker, from_worker;  // ours
+  Fd child_in, child_out;     // the child's standard input and output, closed once spawned
+};
+WorkerChannels open_worker_channels() {
+  int sv[2], out[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) fail_system("socketpair");
+  WorkerChannels c;
+  c.to_worker = Fd(sv[0]);
+  c.child_in = Fd(sv[1]);
+  if (::pipe2(out, O_CLOEXEC) != 0) fail_system("pipe2");
+  c.from_worker = Fd(out[0]);
+  c.child_out = Fd(out[1]);
+  c.child_in = above_stdio(std::move(c.child_in));
+  c.child_out = above_stdio(std::move(c.child_out));
+  if (::fcntl(c.from_worker.get(), F_SETFL, O_NONBLOCK) != 0) fail_system("fcntl");
+  ::fcntl(c.from_worker.get(), F_SETPIPE_SZ, 1 << 20);  // fewer wake-ups for big replies
+  return c;
+}
+
+std::vector<std::string> worker_arguments(MeshFormat format, size_t input_bytes,
+                                          const ImportLimits& limits, size_t cpu_limit_s) {
+  return {"--format=" + std::string(to_string(format)),
+          "--input-bytes=" + std::to_string(input_bytes),
+          "--max-faces=" + std::to_string(limits.max_faces),
+          "--memory-bytes=" + std::to_string(limits.worker_memory_bytes),
+          "--cpu-seconds=" + std::to_string(cpu_limit_s)};
+}
+
+// Feeds `bytes` to the worker while reading its reply, in one poll loop, until the
+// reply ends, turns out broken, or the deadline passes (returns true then). Closes
+// both of our ends.
+bool exchange_with_worker(std::string_view bytes, WorkerChannels& c, ReplyReader& reply,
+                          Clock::time_point deadline) {
+  size_t sent = 0;
+  if (bytes.empty()) c.to_worker.reset();
+  bool timed_out = false;
+  for (bool open = true; open;) {
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd fds[2] = {{c.from_worker.get(), POLLIN, 0}, {c.to_worker.get(), POLLOUT, 0}};
+    const int n = ::poll(fds, 2, static_cast<int>(std::min<int64_t>(left.count(), 1000)));
+    if (n < 0 && errno != EINTR) fail_system("poll");
+    if (n <= 0) continue;
+    if (fds[1].revents) {
+      const size_t chunk = std::min<size_t>(bytes.size() - sent, size_t{1} << 20);
+      const ssize_t w =
+          ::send(c.to_worker.get(), bytes.data() + sent, chunk, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (w > 0) sent += static_cast<size_t>(w);
+      // The worker stopped reading (it failed or died): its reply tells why.
+      if (w < 0 && errno != EAGAIN && errno != EINTR) c.to_worker.reset();
+      if (sent == bytes.size()) c.to_worker.reset();  // EOF for the worker
+    }
+    if (fds[0].revents) {
+      open = reply.read_some(c.from_worker.get());
+      if (!reply.broken().empty()) break;
+    }
+  }
+  c.to_worker.reset();
+  c.from_worker.reset();
+  return timed_out;
+}
+
+// Reaps the worker (killed first when it timed out or broke the protocol, or when it
+// does not exit by the deadline: *timed_out then) and records its time and peak memory.
+void reap_worker(Child& child, const ReplyReader& reply, Clock::time_point start,
+                 Clock::time_point deadline, bool* timed_out, ImportStats& st) {
+  if (*timed_out || !reply.broken().empty()) child.kill();
+  if (!child.wait_until(deadline)) {
+    *timed_out = true;
+    child.kill();
+    child.wait();
+  }
+  st.worker_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (reply.complete() && reply.trailer().peak_rss_bytes > 0) {
+    st.worker_peak_rss_bytes = reply.trailer().peak_rss_bytes;
+    st.worker_peak_rss_exact = true;
+  } else {
+    st.worker_peak_rss_bytes = static_cast<size_t>(child.usage().ru_maxrss) * 1024;
+  }
+}
+
+// The InputError for a worker killed by a signal: a CPU limit, the OOM killer or a crash.
+[[noreturn]] void throw_for_signal(int sig, const rusage& usage, size_t cpu_limit_s,
+                                   const std::string& what) {
+  // RLIMIT_CPU sends SIGXCPU at the soft limit and SIGKILL at the hard one.
+  if (sig == SIGXCPU ||
+      (sig == SIGKILL && cpu_seconds(usage) >= static_cast<double>(cpu_limit_s)))
+    throw InputError(InputErrorKind::too_large,
+                     "the importer used more than " +
+                         describe_seconds(static_cast<double>(cpu_limit_s)) + " of CPU on " +
+                         what + ": it is too large or malformed");
+  const char* abbrev = sigabbrev_np(sig);
+  const std::string signal_name =
+      "signal " + std::to_string(sig) + (abbrev ? std::string(", SIG") + abbrev : "");
+  if (sig == SIGKILL)  // not ours and not the CPU limit: the kernel's OOM killer
+    throw InputError(InputErrorKind::too_large, "the importer was killed (" + signal_name +
+                                                    ") on " + what +
+                                                    ", most likely for running out of memory");
+  throw InputError(InputErrorKind::malformed, "the importer crashed on " + what + " (" +
+                                                  signal_name + "): the file is malformed");
+}
+
+// The triangles of a worker that answered and exited cleanly; otherwise the one error
+// that says how it ended.
+std::vector<Eigen::Vector3d> corners_or_error(ReplyReader& reply, const Child& child, bool timed_out,
+                                              const ImportLimits& limits, size_t cpu_limit_s,
+                                              const std::string& what, const std::string& worker_path) {
+  const int status = child.status();
+  // A broken reply first: the worker was killed for it, so its signal says nothing.
+  if (!reply.broken().empty())
+    throw InputError(InputErrorKind::malformed, "the importer gave an inconsistent answer on " +
+                                                    what + " (" + reply.broken() +
+                                                    "): the file is malformed");
+  if (timed_out)
+    throw InputError(InputErrorKind::too_large,
+                     "the importer took longer than " + describe_seconds(limits.worker_seconds) +
+                         " on " + what + ": it is too large or malformed");
+  if (WIFSIGNALED(status)) throw_for_signal(WTERMSIG(status), child.usage(), cpu_limit_s, what);
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (reply.complete()) {
+    const iw::ReplyHeader& h = reply.header();
+    if (h.status == iw::Status::ok && code == 0) return std::move(reply.corners());
+    if (code == iw::kErrorExitStatus) switch (h.status) {
+        case iw::Status::ok:
+          break;
+        case iw::Status::malformed:
+          throw InputError(InputErrorKind::malformed,
+                           "cannot read " + what + ": " + reply.message());
+        case iw::Status::too_large:
+          throw InputError(InputErrorKind::too_large, what + " is too large: " + reply.message());
+        case iw::Status::out_of_memory:
+          throw InputError(InputErrorKind::too_large,
+                           "the importer needed more than " +
+                               describe_bytes(limits.worker_memory_bytes) + " of memory on " +
+                               what + ": it is too large or malformed");
+      }
+  }
+  throw std::runtime_error("the import worker " + worker_path + " exited with status " +
+                           std::to_string(code) + " without a complete answer");
+}
+
 }  // namespace
 
 std::string find_import_worker(const std::string& configured_path) {
@@ -283,126 +441,20 @@ std::vector<Eigen::Vector3d> run_import_worker(std::string_view bytes, MeshForma
   const std::string what = "this " + upper(to_string(format)) + " file";
   const auto cpu_limit_s = static_cast<size_t>(std::max(1.0, std::ceil(limits.worker_seconds)));
 
-  // Input on a socket (send() takes MSG_NOSIGNAL; write() on a pipe would raise SIGPIPE
-  // in the whole server when the worker exits early), reply on a pipe.
-  int sv[2], out[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) fail_system("socketpair");
-  Fd to_worker(sv[0]), child_in(sv[1]);
-  if (::pipe2(out, O_CLOEXEC) != 0) fail_system("pipe2");
-  Fd from_worker(out[0]), child_out(out[1]);
-  child_in = above_stdio(std::move(child_in));
-  child_out = above_stdio(std::move(child_out));
-  if (::fcntl(from_worker.get(), F_SETFL, O_NONBLOCK) != 0) fail_system("fcntl");
-  ::fcntl(from_worker.get(), F_SETPIPE_SZ, 1 << 20);  // fewer wake-ups for big replies
-
+  WorkerChannels channels = open_worker_channels();
   const auto start = Clock::now();
   const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
                                     std::chrono::duration<double>(limits.worker_seconds));
-  Child child(spawn_worker(worker_path,
-                           {"--format=" + std::string(to_string(format)),
-                            "--input-bytes=" + std::to_string(bytes.size()),
-                            "--max-faces=" + std::to_string(limits.max_faces),
-                            "--memory-bytes=" + std::to_string(limits.worker_memory_bytes),
-                            "--cpu-seconds=" + std::to_string(cpu_limit_s)},
-                           child_in.get(), child_out.get()));
+  Child child(spawn_worker(worker_path, worker_arguments(format, bytes.size(), limits, cpu_limit_s),
+                           channels.child_in.get(), channels.child_out.get()));
   st.worker_started = true;
-  child_in.reset();
-  child_out.reset();
+  channels.child_in.reset();
+  channels.child_out.reset();
 
   ReplyReader reply(limits.max_faces);
-  size_t sent = 0;
-  if (bytes.empty()) to_worker.reset();
-  bool timed_out = false;
-  for (bool open = true; open;) {
-    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
-    if (left.count() <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd fds[2] = {{from_worker.get(), POLLIN, 0}, {to_worker.get(), POLLOUT, 0}};
-    const int n = ::poll(fds, 2, static_cast<int>(std::min<int64_t>(left.count(), 1000)));
-    if (n < 0 && errno != EINTR) fail_system("poll");
-    if (n <= 0) continue;
-    if (fds[1].revents) {
-      const size_t chunk = std::min<size_t>(bytes.size() - sent, size_t{1} << 20);
-      const ssize_t w =
-          ::send(to_worker.get(), bytes.data() + sent, chunk, MSG_NOSIGNAL | MSG_DONTWAIT);
-      if (w > 0) sent += static_cast<size_t>(w);
-      // The worker stopped reading (it failed or died): its reply tells why.
-      if (w < 0 && errno != EAGAIN && errno != EINTR) to_worker.reset();
-      if (sent == bytes.size()) to_worker.reset();  // EOF for the worker
-    }
-    if (fds[0].revents) {
-      open = reply.read_some(from_worker.get());
-      if (!reply.broken().empty()) break;
-    }
-  }
-  to_worker.reset();
-  from_worker.reset();
-  if (timed_out || !reply.broken().empty()) child.kill();
-  if (!child.wait_until(deadline)) {
-    timed_out = true;
-    child.kill();
-    child.wait();
-  }
-  st.worker_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  if (reply.complete() && reply.trailer().peak_rss_bytes > 0) {
-    st.worker_peak_rss_bytes = reply.trailer().peak_rss_bytes;
-    st.worker_peak_rss_exact = true;
-  } else {
-    st.worker_peak_rss_bytes = static_cast<size_t>(child.usage().ru_maxrss) * 1024;
-  }
-
-  const int status = child.status();
-  // A broken reply first: the worker was killed for it, so its signal says nothing.
-  if (!reply.broken().empty())
-    throw InputError(InputErrorKind::malformed, "the importer gave an inconsistent answer on " +
-                                                    what + " (" + reply.broken() +
-                                                    "): the file is malformed");
-  if (timed_out)
-    throw InputError(InputErrorKind::too_large,
-                     "the importer took longer than " + describe_seconds(limits.worker_seconds) +
-                         " on " + what + ": it is too large or malformed");
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    // RLIMIT_CPU sends SIGXCPU at the soft limit and SIGKILL at the hard one.
-    if (sig == SIGXCPU ||
-        (sig == SIGKILL && cpu_seconds(child.usage()) >= static_cast<double>(cpu_limit_s)))
-      throw InputError(InputErrorKind::too_large,
-                       "the importer used more than " +
-                           describe_seconds(static_cast<double>(cpu_limit_s)) + " of CPU on " +
-                           what + ": it is too large or malformed");
-    const char* abbrev = sigabbrev_np(sig);
-    const std::string signal_name =
-        "signal " + std::to_string(sig) + (abbrev ? std::string(", SIG") + abbrev : "");
-    if (sig == SIGKILL)  // not ours and not the CPU limit: the kernel's OOM killer
-      throw InputError(InputErrorKind::too_large, "the importer was killed (" + signal_name +
-                                                      ") on " + what +
-                                                      ", most likely for running out of memory");
-    throw InputError(InputErrorKind::malformed, "the importer crashed on " + what + " (" +
-                                                    signal_name + "): the file is malformed");
-  }
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  if (reply.complete()) {
-    const iw::ReplyHeader& h = reply.header();
-    if (h.status == iw::Status::ok && code == 0) return std::move(reply.corners());
-    if (code == iw::kErrorExitStatus) switch (h.status) {
-        case iw::Status::ok:
-          break;
-        case iw::Status::malformed:
-          throw InputError(InputErrorKind::malformed,
-                           "cannot read " + what + ": " + reply.message());
-        case iw::Status::too_large:
-          throw InputError(InputErrorKind::too_large, what + " is too large: " + reply.message());
-        case iw::Status::out_of_memory:
-          throw InputError(InputErrorKind::too_large,
-                           "the importer needed more than " +
-                               describe_bytes(limits.worker_memory_bytes) + " of memory on " +
-                               what + ": it is too large or malformed");
-      }
-  }
-  throw std::runtime_error("the import worker " + worker_path + " exited with status " +
-                           std::to_string(code) + " without a complete answer");
+  bool timed_out = exchange_with_worker(bytes, channels, reply, deadline);
+  reap_worker(child, reply, start, deadline, &timed_out, st);
+  return corners_or_error(reply, child, timed_out, limits, cpu_limit_s, what, worker_path);
 }
 
 }  // namespace quadgrasp
