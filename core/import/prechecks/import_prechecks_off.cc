@@ -77,52 +77,58 @@ uint64_t count_token(std::string_view t, const char* what) {
   return static_cast<uint64_t>(*n);
 }
 
-}  // namespace
-
-void precheck_off(std::string_view bytes, const ImportLimits& limits, AssimpNumberFix* fix) {
-  refuse_nul(bytes, "OFF");
-  OffReader in(bytes);
-
-  // [ST][C][N][4][n]OFF, or no keyword at all (the counts come first).
+// The header's counts: [ST][C][N][4][n]OFF, or no keyword at all (the counts come
+// first), then [dimension] vertices faces edges.
+struct OffHeader {
+  uint64_t vertices = 0, faces = 0;
+  uint64_t dimensions = 3;
+  bool homogeneous = false;
+  uint64_t numbers() const { return dimensions + (homogeneous ? 1 : 0); }  // per vertex line
+};
+OffHeader read_off_header(OffReader& in) {
+  OffHeader h;
   std::string_view first = in.token();
   std::string_view key = first;
-  bool homogeneous = false, has_dimension = false;
+  bool has_dimension = false;
   if (key.substr(0, 2) == "ST") key.remove_prefix(2);
   if (key.substr(0, 1) == "C") key.remove_prefix(1);
   if (key.substr(0, 1) == "N") key.remove_prefix(1);
-  if (key.substr(0, 1) == "4") key.remove_prefix(1), homogeneous = true;
+  if (key.substr(0, 1) == "4") key.remove_prefix(1), h.homogeneous = true;
   if (key.substr(0, 1) == "n") key.remove_prefix(1), has_dimension = true;
   std::string_view count0;
   if (key == "OFF") {
     count0 = in.token();
   } else if (parse_integer(first)) {
     count0 = first;
-    homogeneous = has_dimension = false;
+    h.homogeneous = has_dimension = false;
   } else {
     malformed("not an OFF file: it starts with " + quoted(first) + ", not 'OFF'");
   }
-  uint64_t dimensions = 3;
   if (has_dimension) {
-    dimensions = count_token(count0, "dimension");
+    h.dimensions = count_token(count0, "dimension");
     count0 = in.token();
-    if (dimensions < 1 || dimensions > 3)
-      malformed("OFF vertices of " + std::to_string(dimensions) + " dimensions are not supported");
+    if (h.dimensions < 1 || h.dimensions > 3)
+      malformed("OFF vertices of " + std::to_string(h.dimensions) + " dimensions are not supported");
   }
-  const uint64_t nv = count_token(count0, "vertex");
-  const uint64_t nf = count_token(in.token(), "face");
+  h.vertices = count_token(count0, "vertex");
+  h.faces = count_token(in.token(), "face");
   count_token(in.token(), "edge");
   in.skip_separators();
-  if (nv == 0) malformed("the OFF declares no vertices");
-  if (nf == 0) malformed("the OFF declares no faces");
+  if (h.vertices == 0) malformed("the OFF declares no vertices");
+  if (h.faces == 0) malformed("the OFF declares no faces");
+  return h;
+}
 
-  // Against the bytes first ("0 0 0\n" is the shortest vertex line, "1 0\n" the
-  // shortest face line): a count the file cannot hold is a broken file, not a big one.
-  const uint64_t numbers = dimensions + (homogeneous ? 1 : 0);
-  const uint64_t need = add_sat(mul_sat(nv, 2 * numbers), mul_sat(nf, 4));
-  if (need > in.remaining())
+// Against the bytes first ("0 0 0\n" is the shortest vertex line, "1 0\n" the shortest
+// face line): a count the file cannot hold is a broken file, not a big one. Then the
+// limits.
+void check_off_counts(const OffHeader& h, size_t remaining_bytes, const ImportLimits& limits) {
+  const uint64_t nv = h.vertices, nf = h.faces;
+  const uint64_t need = add_sat(mul_sat(nv, 2 * h.numbers()), mul_sat(nf, 4));
+  if (need > remaining_bytes)
     malformed("the OFF header declares " + std::to_string(nv) + " vertices and " +
               std::to_string(nf) + " faces, which need at least " + std::to_string(need) +
-              " bytes, but only " + std::to_string(in.remaining()) +
+              " bytes, but only " + std::to_string(remaining_bytes) +
               " follow: the header is wrong or the file is truncated");
   if (nv > limits.max_vertices)
     throw InputError(InputErrorKind::too_large, "the OFF has " + std::to_string(nv) +
@@ -132,52 +138,77 @@ void precheck_off(std::string_view bytes, const ImportLimits& limits, AssimpNumb
     throw InputError(InputErrorKind::too_large, "the OFF has " + std::to_string(nf) +
                                                     " faces; the limit is " +
                                                     std::to_string(limits.max_faces));
+}
 
-  const auto where = [&] { return "OFF line " + std::to_string(in.line_number()) + ": "; };
+std::string off_line(const OffReader& in) {
+  return "OFF line " + std::to_string(in.line_number()) + ": ";
+}
+
+// Every vertex line holds its numbers; the 3-D ones go to *fix (if given).
+void check_off_vertices(OffReader& in, const OffHeader& h, AssimpNumberFix* fix) {
+  const uint64_t numbers = h.numbers();
   std::string_view line;
-  for (uint64_t v = 0; v < nv; ++v) {
+  for (uint64_t v = 0; v < h.vertices; ++v) {
     if (!in.line(line))
-      malformed("the OFF declares " + std::to_string(nv) + " vertices but ends after " +
+      malformed("the OFF declares " + std::to_string(h.vertices) + " vertices but ends after " +
                 std::to_string(v) + ": the file is truncated");
     Tokens t(line);
     const std::string_view first_token = t.next();
     if (!first_token.empty() && first_token[0] == '#')
-      malformed(where() + "a comment between the vertices (the OFF reader would take it for one)");
+      malformed(off_line(in) + "a comment between the vertices (the OFF reader would take it for one)");
     std::string_view xyz[4];
     for (uint64_t k = 0; k < numbers; ++k) {
       const std::string_view x = xyz[k] = k == 0 ? first_token : t.next();
       if (x.empty())
-        malformed(where() + "vertex " + std::to_string(v) + " has fewer than " +
+        malformed(off_line(in) + "vertex " + std::to_string(v) + " has fewer than " +
                   std::to_string(numbers) + " coordinates");
-      if (!parse_real(x)) malformed(where() + quoted(x) + " is not a number");
+      if (!parse_real(x)) malformed(off_line(in) + quoted(x) + " is not a number");
     }
     // assimp divides homogeneous coordinates and pads lower dimensions: nothing to fix.
-    if (fix && numbers == 3 && dimensions == 3) fix->add_vertex(xyz[0], xyz[1], xyz[2]);
+    if (fix && numbers == 3 && h.dimensions == 3) fix->add_vertex(xyz[0], xyz[1], xyz[2]);
   }
+}
+
+// Every face line holds 1 to 9 indices in range; returns the triangles they make.
+uint64_t check_off_faces(OffReader& in, const OffHeader& h) {
+  const uint64_t nv = h.vertices;
+  std::string_view line;
   uint64_t triangles = 0;
-  for (uint64_t f = 0; f < nf; ++f) {
+  for (uint64_t f = 0; f < h.faces; ++f) {
     if (!in.line(line))
-      malformed("the OFF declares " + std::to_string(nf) + " faces but ends after " +
+      malformed("the OFF declares " + std::to_string(h.faces) + " faces but ends after " +
                 std::to_string(f) + ": the file is truncated");
     Tokens t(line);
     const std::string_view kt = t.next();
     const auto k = parse_integer(kt);
-    if (!k) malformed(where() + "expected a face's corner count, found " + quoted(kt));
+    if (!k) malformed(off_line(in) + "expected a face's corner count, found " + quoted(kt));
     if (*k < 1 || *k > 9)
-      malformed(where() + "a face of " + std::to_string(*k) +
+      malformed(off_line(in) + "a face of " + std::to_string(*k) +
                 " corners (the OFF reader takes 1 to 9)");
     for (int64_t c = 0; c < *k; ++c) {
       const std::string_view it = t.next();
       const auto i = parse_integer(it);
       if (!i)
-        malformed(where() + "face " + std::to_string(f) + " has fewer than " + std::to_string(*k) +
-                  " integer vertex indices");
+        malformed(off_line(in) + "face " + std::to_string(f) + " has fewer than " +
+                  std::to_string(*k) + " integer vertex indices");
       if (*i < 0 || static_cast<uint64_t>(*i) >= nv)
-        malformed(where() + "vertex index " + std::to_string(*i) + " is out of range (" +
+        malformed(off_line(in) + "vertex index " + std::to_string(*i) + " is out of range (" +
                   std::to_string(nv) + " vertices)");
     }
     if (*k >= 3) triangles += static_cast<uint64_t>(*k - 2);
   }
+  return triangles;
+}
+
+}  // namespace
+
+void precheck_off(std::string_view bytes, const ImportLimits& limits, AssimpNumberFix* fix) {
+  refuse_nul(bytes, "OFF");
+  OffReader in(bytes);
+  const OffHeader header = read_off_header(in);
+  check_off_counts(header, in.remaining(), limits);
+  check_off_vertices(in, header, fix);
+  const uint64_t triangles = check_off_faces(in, header);
   if (triangles == 0) malformed("the OFF's faces hold no triangle (only points and lines)");
   if (triangles > limits.max_faces)
     throw InputError(InputErrorKind::too_large,
