@@ -94,103 +94,102 @@ Neighbour* find(Neighbours& list, int32_t slot) {
   return it != list.end() && it->slot == slot ? &*it : nullptr;
 }
 
-}  // namespace
+using MergeQueue = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>>;
 
-// Lazy greedy merging over cluster slots.
-//
-// A live cluster lives in a slot (initially its face's index); when two merge, the
-// one with more neighbours keeps its slot and its queue entries, and only the other's
-// neighbours are moved over (small into large: O(n log n) list work overall, where
-// re-queueing every neighbour of a growing cluster on every merge costs O(n^1.5) on
-// fine meshes). A slot's version counts its merges, so an entry from before a merge is
-// known to be an estimate. Estimates are fitted only when they reach the top of the
-// queue (most never do: the pair is merged away first); a pair whose true error is no
-// longer the smallest goes back with the true key. A new pair's estimate is the larger
-// of the merged cluster's own error and the known errors of its parts with that
-// neighbour (a merged patch rarely fits better than its parts). The order stays
-// independent of any threshold, so the levels are prefixes of one merge sequence.
-MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, const Deadline& deadline) {
-  MergeTree tree;
-  const int32_t n = int32_t(mesh.faces.size());
-  tree.face_count = n;
-  tree.frame = normalized_frame(mesh);
-  tree.edges = mesh_edges(mesh);
-  const double s = tree.frame.scale;
-
-  // Moments live in slots (a live cluster's), summed in place on a merge.
-  std::vector<QuadricMoments> moments(n);
-  tree.node_faces.reserve(size_t(2) * n);
-  std::vector<Eigen::Vector3d> normals(n);
-  for (int32_t f = 0; f < n; ++f) {
-    const auto& F = mesh.faces[f];
-    const Eigen::Vector3d a = tree.frame.to_normalized(mesh.vertices[F[0]]),
-                          b = tree.frame.to_normalized(mesh.vertices[F[1]]),
-                          c = tree.frame.to_normalized(mesh.vertices[F[2]]);
-    moments[f] = triangle_moments(a, b, c);
-    tree.node_faces.push_back(1);
-    normals[f] = (b - a).cross(c - a).normalized();
-  }
-  deadline.check();
-
-  std::vector<int32_t> node_of(n);  // slot -> tree node
-  for (int32_t f = 0; f < n; ++f) node_of[f] = f;
-  std::vector<uint32_t> version(n, 0);
-  std::vector<char> alive(n, 1);
-  auto merged_error = [&](int32_t x, int32_t y) {
-    ++tree.fits;
-    return merge_error_m(moments[x], tree.node_faces[node_of[x]], moments[y], tree.node_faces[node_of[y]], options, s);
-  };
-  // Keep the live clusters' moments for every level whose threshold `error_m` passes.
+// The state of build_merge_tree()'s greedy merging, over cluster slots (below), with
+// its steps. Moments live in slots (a live cluster's), summed in place on a merge.
+struct GreedyMerging {
+  const ClusteringOptions& options;
+  MergeTree& tree;
+  int32_t n;       // faces: the first n slots and tree nodes
+  double scale;    // of the tree's normalized frame
+  std::vector<QuadricMoments> moments;
+  std::vector<int32_t> node_of;  // slot -> tree node
+  std::vector<uint32_t> version;
+  std::vector<char> alive;
+  std::vector<Neighbours> nbrs;
   size_t next_cut = 0;
-  auto cut_levels_below = [&](double error_m) {
+
+  GreedyMerging(const ClusteringOptions& o, MergeTree& t)
+      : options(o), tree(t), n(t.face_count), scale(t.frame.scale), moments(n), node_of(n),
+        version(n, 0), alive(n, 1), nbrs(n) {
+    for (int32_t f = 0; f < n; ++f) node_of[f] = f;
+  }
+
+  // One slot per face: its moments, a one-face tree node; returns the faces' normals.
+  std::vector<Eigen::Vector3d> start_from_faces(const Mesh& mesh) {
+    tree.node_faces.reserve(size_t(2) * n);
+    std::vector<Eigen::Vector3d> normals(n);
+    for (int32_t f = 0; f < n; ++f) {
+      const auto& F = mesh.faces[f];
+      const Eigen::Vector3d a = tree.frame.to_normalized(mesh.vertices[F[0]]),
+                            b = tree.frame.to_normalized(mesh.vertices[F[1]]),
+                            c = tree.frame.to_normalized(mesh.vertices[F[2]]);
+      moments[f] = triangle_moments(a, b, c);
+      tree.node_faces.push_back(1);
+      normals[f] = (b - a).cross(c - a).normalized();
+    }
+    return normals;
+  }
+
+  double merged_error(int32_t x, int32_t y) {
+    ++tree.fits;
+    return merge_error_m(moments[x], tree.node_faces[node_of[x]], moments[y], tree.node_faces[node_of[y]],
+                         options, scale);
+  }
+
+  // Faces joined by an edge that is no crease are neighbours; every such pair, fitted,
+  // is a first queue entry.
+  std::vector<Candidate> join_neighbours(const std::vector<Eigen::Vector3d>& normals) {
+    const double cos_crease = std::cos(options.crease_angle_deg * M_PI / 180.0);
+    for (const auto& e : tree.edges) {
+      if (e.f1 < 0 || e.f0 == e.f1) continue;
+      if (normals[e.f0].dot(normals[e.f1]) < cos_crease) continue;
+      nbrs[e.f0].push_back({e.f1, 0});
+      nbrs[e.f1].push_back({e.f0, 0});
+    }
+    std::vector<Candidate> initial;
+    initial.reserve(tree.edges.size());
+    for (int32_t f = 0; f < n; ++f) {
+      auto& v = nbrs[f];
+      std::sort(v.begin(), v.end(), [](const Neighbour& x, const Neighbour& y) { return x.slot < y.slot; });
+      v.erase(std::unique(v.begin(), v.end(),
+                          [](const Neighbour& x, const Neighbour& y) { return x.slot == y.slot; }),
+              v.end());
+      for (auto& g : v)
+        if (g.slot > f) initial.push_back({merged_error(f, g.slot), f, g.slot, 0, 0, true});
+    }
+    for (const auto& c : initial) find(nbrs[c.a], c.b)->error_m = find(nbrs[c.b], c.a)->error_m = c.error_m;
+    return initial;
+  }
+
+  // Whether the queue's top entry (popped, both slots alive, within max_error_m) is to
+  // be merged now: an estimate or a stale entry is fitted first, and goes back with
+  // its true key when that is no longer the smallest (or is dropped past max_error_m).
+  bool exact_and_smallest(Candidate& top, MergeQueue& queue) {
+    if (top.exact && top.version_a == version[top.a] && top.version_b == version[top.b]) return true;
+    top = {merged_error(top.a, top.b), top.a, top.b, version[top.a], version[top.b], true};
+    find(nbrs[top.a], top.b)->error_m = find(nbrs[top.b], top.a)->error_m = top.error_m;
+    if (!queue.empty() && top.error_m > queue.top().error_m) {
+      queue.push(top);
+      return false;
+    }
+    return !(top.error_m > options.max_error_m);
+  }
+
+  // Keep the live clusters' moments for every level whose threshold `error_m` passes.
+  void cut_levels_below(double error_m) {
     for (; next_cut < options.level_errors_m.size() && error_m > options.level_errors_m[next_cut]; ++next_cut) {
       LevelCut cut{options.level_errors_m[next_cut], tree.merges.size(), {}};
       for (int32_t slot = 0; slot < n; ++slot)
         if (alive[slot]) cut.moments.emplace(node_of[slot], moments[slot]);
       tree.cuts.push_back(std::move(cut));
     }
-  };
-
-  std::vector<Neighbours> nbrs(n);
-  const double cos_crease = std::cos(options.crease_angle_deg * M_PI / 180.0);
-  for (const auto& e : tree.edges) {
-    if (e.f1 < 0 || e.f0 == e.f1) continue;
-    if (normals[e.f0].dot(normals[e.f1]) < cos_crease) continue;
-    nbrs[e.f0].push_back({e.f1, 0});
-    nbrs[e.f1].push_back({e.f0, 0});
   }
-  std::vector<Candidate> initial;
-  initial.reserve(tree.edges.size());
-  for (int32_t f = 0; f < n; ++f) {
-    auto& v = nbrs[f];
-    std::sort(v.begin(), v.end(), [](const Neighbour& x, const Neighbour& y) { return x.slot < y.slot; });
-    v.erase(std::unique(v.begin(), v.end(), [](const Neighbour& x, const Neighbour& y) { return x.slot == y.slot; }),
-            v.end());
-    for (auto& g : v)
-      if (g.slot > f) initial.push_back({merged_error(f, g.slot), f, g.slot, 0, 0, true});
-  }
-  for (const auto& c : initial) find(nbrs[c.a], c.b)->error_m = find(nbrs[c.b], c.a)->error_m = c.error_m;
-  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue(std::greater<>{},
-                                                                               std::move(initial));
 
-  while (!queue.empty()) {
-    Candidate top = queue.top();
-    queue.pop();
-    if (!alive[top.a] || !alive[top.b]) continue;  // one side was merged into another slot
-    if (top.error_m > options.max_error_m) break;
-    if (!top.exact || top.version_a != version[top.a] || top.version_b != version[top.b]) {
-      top = {merged_error(top.a, top.b), top.a, top.b, version[top.a], version[top.b], true};
-      find(nbrs[top.a], top.b)->error_m = find(nbrs[top.b], top.a)->error_m = top.error_m;
-      if (!queue.empty() && top.error_m > queue.top().error_m) {
-        queue.push(top);
-        continue;
-      }
-      if (top.error_m > options.max_error_m) continue;
-    }
-    if ((tree.merges.size() & 1023) == 0) deadline.check();
-    cut_levels_below(top.error_m);
-
-    // The slot with more neighbours survives; the other one's neighbours move over.
+  // Merges the pair: the slot with more neighbours survives; the other one's
+  // neighbours move over, a new pair queued with its estimate.
+  void merge(const Candidate& top, MergeQueue& queue) {
     int32_t keep = top.a, gone = top.b;
     if (nbrs[gone].size() > nbrs[keep].size()) std::swap(keep, gone);
     const int32_t node = n + int32_t(tree.merges.size());
@@ -221,7 +220,43 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, c
     }
     Neighbours().swap(nbrs[gone]);
   }
-  cut_levels_below(std::numeric_limits<double>::infinity());
+};
+
+}  // namespace
+
+// Lazy greedy merging over cluster slots.
+//
+// A live cluster lives in a slot (initially its face's index); when two merge, the
+// one with more neighbours keeps its slot and its queue entries, and only the other's
+// neighbours are moved over (small into large: O(n log n) list work overall, where
+// re-queueing every neighbour of a growing cluster on every merge costs O(n^1.5) on
+// fine meshes). A slot's version counts its merges, so an entry from before a merge is
+// known to be an estimate. Estimates are fitted only when they reach the top of the
+// queue (most never do: the pair is merged away first); a pair whose true error is no
+// longer the smallest goes back with the true key. A new pair's estimate is the larger
+// of the merged cluster's own error and the known errors of its parts with that
+// neighbour (a merged patch rarely fits better than its parts). The order stays
+// independent of any threshold, so the levels are prefixes of one merge sequence.
+MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, const Deadline& deadline) {
+  MergeTree tree;
+  tree.face_count = int32_t(mesh.faces.size());
+  tree.frame = normalized_frame(mesh);
+  tree.edges = mesh_edges(mesh);
+  GreedyMerging merging(options, tree);
+  const std::vector<Eigen::Vector3d> normals = merging.start_from_faces(mesh);
+  deadline.check();
+  MergeQueue queue(std::greater<>{}, merging.join_neighbours(normals));
+  while (!queue.empty()) {
+    Candidate top = queue.top();
+    queue.pop();
+    if (!merging.alive[top.a] || !merging.alive[top.b]) continue;  // one side was merged into another slot
+    if (top.error_m > options.max_error_m) break;
+    if (!merging.exact_and_smallest(top, queue)) continue;
+    if ((tree.merges.size() & 1023) == 0) deadline.check();
+    merging.cut_levels_below(top.error_m);
+    merging.merge(top, queue);
+  }
+  merging.cut_levels_below(std::numeric_limits<double>::infinity());
   return tree;
 }
 
