@@ -183,6 +183,77 @@ std::optional<GraspSource> held_source(const PlanningContext& c, const GraspEval
   return source;
 }
 
+// The steps of plan_uncached(), in the order it takes them.
+
+// Every candidate's seed (contact, then collision, backed off where blocked) and the
+// surfaces it is judged on; the survivors, in candidate order; the others counted.
+struct Seeds {
+  std::vector<GraspEvaluation> evaluations;
+  std::vector<GraspSurfaces> surfaces;
+  std::vector<size_t> alive;
+};
+Seeds seed_candidates(const PlanningContext& c, const CandidateSet& set, const PlanOptions& options,
+                      const Checker& checker, ThreadPool* pool, PlanStats& stats) {
+  const size_t n = set.candidates.size();
+  Seeds seeds{std::vector<GraspEvaluation>(n), std::vector<GraspSurfaces>(n), {}};
+  parallel_for(pool, n, [&](size_t i) {
+    if ((i & 15) == 0) options.deadline.check();
+    seeds.surfaces[i] = surfaces_for(c, set.candidates[i].source, options.contact_model);
+    seeds.evaluations[i] = checker.seed(set.candidates[i].X_OG, seeds.surfaces[i]);
+  });
+  for (size_t i = 0; i < n; ++i) {
+    if (seeds.evaluations[i].reject == RejectReason::none) seeds.alive.push_back(i);
+    else ++stats.rejected[seeds.evaluations[i].reject];
+  }
+  return seeds;
+}
+
+// The one ranking: by refined index, ties by candidate index (refined is in candidate
+// order), so equal scores keep their order across runs and worker counts. Repeats
+// (refinement can bring two seeds to one pose) are dropped over the whole ranking: a
+// pose is a repeat of a better one, whatever max_grasps is. Indices into refined.
+std::vector<size_t> distinct_ranking(const std::vector<GraspEvaluation>& refined, PlanStats& stats) {
+  std::vector<size_t> order(refined.size());
+  for (size_t j = 0; j < order.size(); ++j) order[j] = j;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return refined[a].stability_index > refined[b].stability_index; });
+  std::vector<size_t> distinct;
+  for (size_t j : order) {
+    const bool repeat = std::any_of(distinct.begin(), distinct.end(),
+                                    [&](size_t kept) { return same_grasp_pose(refined[kept].X_OG, refined[j].X_OG); });
+    if (repeat) ++stats.duplicates;
+    else distinct.push_back(j);
+  }
+  return distinct;
+}
+
+// Down the ranking until max_grasps are kept: epsilon (and the label of what the pads
+// hold) for a batch of as many as are still missing, in parallel, then kept in order.
+void keep_down_ranking(const PlanningContext& c, const CandidateSet& set, const PlanOptions& options,
+                       const std::vector<size_t>& alive, const std::vector<GraspEvaluation>& refined,
+                       const std::vector<size_t>& distinct, ThreadPool* pool, PlanResult& result) {
+  const GripperParams& g = options.gripper;
+  for (size_t next = 0; next < distinct.size() && result.grasps.size() < options.max_grasps;) {
+    const size_t batch = std::min(distinct.size() - next, options.max_grasps - result.grasps.size());
+    std::vector<Grasp> grasps(batch);
+    parallel_for(pool, batch, [&](size_t b) {
+      const size_t j = distinct[next + b];
+      const GraspEvaluation& e = refined[j];
+      grasps[b] = to_grasp(e, held_source(c, e, set.candidates[alive[j]].source, g));
+      grasps[b].epsilon = epsilon_of(c, grasps[b], g);
+    });
+    for (Grasp& grasp : grasps) {
+      if (!(grasp.epsilon > 0)) {
+        ++result.stats.rejected[RejectReason::not_force_closure];
+        if (!options.allow_non_force_closure) continue;
+      }
+      if (result.grasps.size() < options.max_grasps) result.grasps.push_back(std::move(grasp));
+    }
+    next += batch;
+    options.deadline.check();
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -248,21 +319,8 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
 
   const auto scene = make_scene_collision_model(options.scene);
   const Checker checker{c, scene.get(), options.scene.object_pose(), g};
-
-  // Seed evaluation of every candidate.
-  const size_t n = set.candidates.size();
-  std::vector<GraspEvaluation> seeds(n);
-  std::vector<GraspSurfaces> surfaces(n);
-  parallel_for(pool, n, [&](size_t i) {
-    if ((i & 15) == 0) options.deadline.check();
-    surfaces[i] = surfaces_for(c, set.candidates[i].source, options.contact_model);
-    seeds[i] = checker.seed(set.candidates[i].X_OG, surfaces[i]);
-  });
-  std::vector<size_t> alive;
-  for (size_t i = 0; i < n; ++i) {
-    if (seeds[i].reject == RejectReason::none) alive.push_back(i);
-    else ++result.stats.rejected[seeds[i].reject];
-  }
+  const Seeds seeds = seed_candidates(c, set, options, checker, pool, result.stats);
+  const std::vector<size_t>& alive = seeds.alive;
 
   // Refine every survivor: no bound on what refinement gains is known that is tighter
   // than the pads' own (μ·sqrt(w² + l²), about twice the best index on a bottle), so
@@ -270,48 +328,13 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
   std::vector<GraspEvaluation> refined(alive.size());
   parallel_for(pool, alive.size(), [&](size_t j) {
     if ((j & 15) == 0) options.deadline.check();
-    refined[j] = checker.refine(seeds[alive[j]], surfaces[alive[j]]);
+    refined[j] = checker.refine(seeds.evaluations[alive[j]], seeds.surfaces[alive[j]]);
   });
   result.stats.refined = alive.size();
-  // The one ranking: by refined index, ties by candidate index (alive is in candidate
-  // order), so equal scores keep their order across runs and worker counts.
-  std::vector<size_t> order(alive.size());
-  for (size_t j = 0; j < order.size(); ++j) order[j] = j;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return refined[a].stability_index > refined[b].stability_index; });
-
-  // Drop repeats (refinement can bring two seeds to one pose) over the whole ranking:
-  // a pose is a repeat of a better one, whatever max_grasps is.
-  std::vector<size_t> distinct;
-  for (size_t j : order) {
-    const bool repeat = std::any_of(distinct.begin(), distinct.end(),
-                                    [&](size_t kept) { return same_grasp_pose(refined[kept].X_OG, refined[j].X_OG); });
-    if (repeat) ++result.stats.duplicates;
-    else distinct.push_back(j);
-  }
+  const std::vector<size_t> distinct = distinct_ranking(refined, result.stats);
   options.deadline.check();
 
-  // Down the ranking until max_grasps are kept: epsilon (and the label of what the pads
-  // hold) for a batch of as many as are still missing, in parallel, then kept in order.
-  for (size_t next = 0; next < distinct.size() && result.grasps.size() < options.max_grasps;) {
-    const size_t batch = std::min(distinct.size() - next, options.max_grasps - result.grasps.size());
-    std::vector<Grasp> grasps(batch);
-    parallel_for(pool, batch, [&](size_t b) {
-      const size_t j = distinct[next + b];
-      const GraspEvaluation& e = refined[j];
-      grasps[b] = to_grasp(e, held_source(c, e, set.candidates[alive[j]].source, g));
-      grasps[b].epsilon = epsilon_of(c, grasps[b], g);
-    });
-    for (Grasp& grasp : grasps) {
-      if (!(grasp.epsilon > 0)) {
-        ++result.stats.rejected[RejectReason::not_force_closure];
-        if (!options.allow_non_force_closure) continue;
-      }
-      if (result.grasps.size() < options.max_grasps) result.grasps.push_back(std::move(grasp));
-    }
-    next += batch;
-    options.deadline.check();
-  }
+  keep_down_ranking(c, set, options, alive, refined, distinct, pool, result);
   for (size_t k = 0; k < result.grasps.size(); ++k) result.grasps[k].id = result.grasps[k].rank = int(k);
   result.stats.returned = result.grasps.size();
   return result;
