@@ -146,106 +146,116 @@ FirstTouch refine_first_touch(const Cast& cast, double w, double l, double y, do
   return {t, at[0], at[1]};
 }
 
-// The pressing proper. cast(y, z, t_max) is the entry distance of the pad ray from
-// (0, y, z)_P along +x_P, or anything ≥ t_max; cast.row(y0, dy, n, z, t_max, t) the
-// same for n rays from (0, y0 + i·dy, z)_P.
+// The steps of press(), in the order it takes them. cast(y, z, t_max) is the entry
+// distance of the pad ray from (0, y, z)_P along +x_P, or anything ≥ t_max;
+// cast.row(y0, dy, n, z, t_max, t) the same for n rays from (0, y0 + i·dy, z)_P.
+
+// The coarse lattice over the whole pad, nodes on its edges and corners too: node (i, j)
+// at (−w/2 + i·hy, −l/2 + j·hz), its entry distance at t[j·(cy + 1) + i].
+struct CoarseLattice {
+  int cy = 0, cz = 0;      // spans along y and z
+  double hy = 0, hz = 0;   // node spacing, m
+  double t_min_m = kInf;   // the nearest entry over the nodes, at node k_min
+  int k_min = -1;          // −1: no ray hits
+};
 template <class Cast>
-PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, double l, double depth,
-                 const PadSampling& sampling) {
-  PadContact out;
-  out.n_O = -X_OP.linear().col(0);
-
-  // Coarse lattice, nodes on the pad's edges and corners too.
+CoarseLattice cast_coarse_lattice(const Cast& cast, double w, double l, const PadSampling& sampling,
+                                  std::vector<double>& t) {
+  CoarseLattice c;
   const double span = std::max(w, l) / sampling.coarse_spans;
-  const int cy = std::max(1, static_cast<int>(std::lround(w / span)));
-  const int cz = std::max(1, static_cast<int>(std::lround(l / span)));
-  const double hy = w / cy, hz = l / cz;
-  thread_local std::vector<double> tls_coarse;
-  std::vector<double>& coarse = tls_coarse;
-  coarse.resize(static_cast<size_t>(cy + 1) * (cz + 1));
-  double t_coarse = kInf;
-  int k_coarse = -1;
-  for (int j = 0; j <= cz; ++j)
-    cast.row(-w / 2, hy, cy + 1, -l / 2 + j * hz, kInf, &coarse[j * (cy + 1)]);
-  for (int k = 0; k < static_cast<int>(coarse.size()); ++k)
-    if (coarse[k] < t_coarse) t_coarse = coarse[k], k_coarse = k;
-  if (k_coarse < 0) return out;
+  c.cy = std::max(1, static_cast<int>(std::lround(w / span)));
+  c.cz = std::max(1, static_cast<int>(std::lround(l / span)));
+  c.hy = w / c.cy, c.hz = l / c.cz;
+  t.resize(static_cast<size_t>(c.cy + 1) * (c.cz + 1));
+  for (int j = 0; j <= c.cz; ++j)
+    cast.row(-w / 2, c.hy, c.cy + 1, -l / 2 + j * c.hz, kInf, &t[j * (c.cy + 1)]);
+  for (int k = 0; k < static_cast<int>(t.size()); ++k)
+    if (t[k] < c.t_min_m) c.t_min_m = t[k], c.k_min = k;
+  return c;
+}
 
-  // The pressed nodes' box, grown by a span: the region reaches at most a span past
-  // its outermost pressed node (it is inside {t < t_coarse + δ} since t_min ≤ t_coarse).
-  const double t_cut = t_coarse + depth;
-  int i0 = cy, i1 = 0, j0 = cz, j1 = 0;
-  for (int j = 0; j <= cz; ++j)
-    for (int i = 0; i <= cy; ++i)
-      if (coarse[static_cast<size_t>(j) * (cy + 1) + i] < t_cut) {
+// A rectangle of the pad plane, pad coordinates (m).
+struct PadRectangle {
+  double y_lo, y_hi, z_lo, z_hi;
+};
+
+// The box of the nodes nearer than t_cut, grown by a span: the region reaches at most a
+// span past its outermost pressed node (it is inside {t < t_coarse + δ} since
+// t_min ≤ t_coarse).
+PadRectangle pressed_nodes_box(const CoarseLattice& c, const std::vector<double>& t, double w, double l,
+                               double t_cut) {
+  int i0 = c.cy, i1 = 0, j0 = c.cz, j1 = 0;
+  for (int j = 0; j <= c.cz; ++j)
+    for (int i = 0; i <= c.cy; ++i)
+      if (t[static_cast<size_t>(j) * (c.cy + 1) + i] < t_cut) {
         i0 = std::min(i0, i), i1 = std::max(i1, i);
         j0 = std::min(j0, j), j1 = std::max(j1, j);
       }
-  const double y_lo = -w / 2 + std::max(0, i0 - 1) * hy, y_hi = -w / 2 + std::min(cy, i1 + 1) * hy;
-  const double z_lo = -l / 2 + std::max(0, j0 - 1) * hz, z_hi = -l / 2 + std::min(cz, j1 + 1) * hz;
+  return {-w / 2 + std::max(0, i0 - 1) * c.hy, -w / 2 + std::min(c.cy, i1 + 1) * c.hy,
+          -l / 2 + std::max(0, j0 - 1) * c.hz, -l / 2 + std::min(c.cz, j1 + 1) * c.hz};
+}
 
-  // Fine cells: square-ish, about N of them over a box (at least 4 across it), on a
-  // lattice that starts at the pad's edges so that the pad's edges are cell edges (s
-  // jumps there; the midpoint rule does not mind a jump on a cell edge). One more cell
-  // on each side of the box that is not a pad edge, so that the region's edge never
-  // falls in the grid's outermost cells (it needs a neighbour beyond to be seen).
-  // Rays may stop a further δ past the cut: the cells just outside the region keep a
-  // finite (negative) indentation, which places the region's edge inside the edge cells.
-  // The grid holds t (+inf: no contact) until converted to g below.
-  thread_local PressureGrid tls_grid;
-  PressureGrid& grid = tls_grid;
-  const double t_far = t_cut + depth;
-  const auto sample_grid = [&](double y_lo, double y_hi, double z_lo, double z_hi) {
-    const double Ly = y_hi - y_lo, Lz = z_hi - z_lo;
-    const double side = std::min({std::sqrt(Ly * Lz / sampling.fine_cells), Ly / 4, Lz / 4});
-    const int My = std::max(1, static_cast<int>(std::lround(w / side)));
-    const int Mz = std::max(1, static_cast<int>(std::lround(l / side)));
-    const double dy = w / My, dz = l / Mz;
-    const int iy0 = std::max(0, static_cast<int>(std::floor((y_lo + w / 2) / dy)) - 1);
-    const int iy1 = std::min(My, static_cast<int>(std::ceil((y_hi + w / 2) / dy)) + 1);
-    const int iz0 = std::max(0, static_cast<int>(std::floor((z_lo + l / 2) / dz)) - 1);
-    const int iz1 = std::min(Mz, static_cast<int>(std::ceil((z_hi + l / 2) / dz)) + 1);
-    const int ny = iy1 - iy0, nz = iz1 - iz0;
-    grid.y0_m = -w / 2 + iy0 * dy, grid.z0_m = -l / 2 + iz0 * dz;
-    grid.ny = ny, grid.nz = nz;
-    grid.dy_m = dy, grid.dz_m = dz;
-    grid.g.resize(static_cast<size_t>(ny) * nz);
-    for (int iz = 0; iz < nz; ++iz)
-      cast.row(grid.y_at(0), grid.dy_m, ny, grid.z_at(iz), t_far, &grid.g[iz * ny]);
-    for (double& t : grid.g)
-      if (!(t < t_far)) t = kInf;
-  };
-  const auto grid_minimum = [&] {
-    int k_min = -1;
-    for (int k = 0; k < static_cast<int>(grid.g.size()); ++k)
-      if (k_min < 0 ? grid.g[k] < kInf : grid.g[k] < grid.g[k_min]) k_min = k;
-    return k_min;
-  };
-  const auto to_indentation = [&](double t_min) {
-    for (double& v : grid.g) v = depth - (v - t_min);  // +inf → −inf: no contact
-  };
+// Fine cells: square-ish, about fine_cells of them over the box (at least 4 across it),
+// on a lattice that starts at the pad's edges so that the pad's edges are cell edges (s
+// jumps there; the midpoint rule does not mind a jump on a cell edge). One more cell on
+// each side of the box that is not a pad edge, so that the region's edge never falls in
+// the grid's outermost cells (it needs a neighbour beyond to be seen). Sets the grid's
+// cells and casts their rays into t (the ray distances; grid.g is left for
+// indent()); rays stop at t_far, a further δ past the cut, so the cells just outside
+// the region keep a finite (negative) indentation, which places the region's edge
+// inside the edge cells. +inf: no contact.
+template <class Cast>
+void cast_fine_grid(const Cast& cast, double w, double l, const PadRectangle& box, int fine_cells,
+                    double t_far, PressureGrid& grid, std::vector<double>& t) {
+  const double Ly = box.y_hi - box.y_lo, Lz = box.z_hi - box.z_lo;
+  const double side = std::min({std::sqrt(Ly * Lz / fine_cells), Ly / 4, Lz / 4});
+  const int My = std::max(1, static_cast<int>(std::lround(w / side)));
+  const int Mz = std::max(1, static_cast<int>(std::lround(l / side)));
+  const double dy = w / My, dz = l / Mz;
+  const int iy0 = std::max(0, static_cast<int>(std::floor((box.y_lo + w / 2) / dy)) - 1);
+  const int iy1 = std::min(My, static_cast<int>(std::ceil((box.y_hi + w / 2) / dy)) + 1);
+  const int iz0 = std::max(0, static_cast<int>(std::floor((box.z_lo + l / 2) / dz)) - 1);
+  const int iz1 = std::min(Mz, static_cast<int>(std::ceil((box.z_hi + l / 2) / dz)) + 1);
+  const int ny = iy1 - iy0, nz = iz1 - iz0;
+  grid.y0_m = -w / 2 + iy0 * dy, grid.z0_m = -l / 2 + iz0 * dz;
+  grid.ny = ny, grid.nz = nz;
+  grid.dy_m = dy, grid.dz_m = dz;
+  t.resize(static_cast<size_t>(ny) * nz);
+  for (int iz = 0; iz < nz; ++iz)
+    cast.row(grid.y_at(0), grid.dy_m, ny, grid.z_at(iz), t_far, &t[iz * ny]);
+  for (double& ti : t)
+    if (!(ti < t_far)) ti = kInf;
+}
 
-  sample_grid(y_lo, y_hi, z_lo, z_hi);
-  // Refine from the better seed, with that grid's spacing as the first step.
-  const int k_fine = grid_minimum();
-  const FirstTouch touch =
-      k_fine >= 0 && grid.g[k_fine] < t_coarse
-          ? refine_first_touch(cast, w, l, grid.y_at(k_fine % grid.ny), grid.z_at(k_fine / grid.ny),
-                               grid.g[k_fine], grid.dy_m, grid.dz_m)
-          : refine_first_touch(cast, w, l, -w / 2 + (k_coarse % (cy + 1)) * hy,
-                               -l / 2 + (k_coarse / (cy + 1)) * hz, t_coarse, hy, hz);
-  double t_min = touch.t_m;
-  to_indentation(t_min);
-  PressureStats stats = integrate_pressure(grid);
+// The index of the nearest finite ray distance, −1 when none is.
+int nearest_ray(const std::vector<double>& t) {
+  int k_min = -1;
+  for (int k = 0; k < static_cast<int>(t.size()); ++k)
+    if (k_min < 0 ? t[k] < kInf : t[k] < t[k_min]) k_min = k;
+  return k_min;
+}
 
-  // A speck or a short sliver (a needle's tip, a thin rib, a sharp edge met end-on) is
-  // smaller than the box the coarse lattice gave: its few cells resolve neither e_n nor
-  // the area (one cell has e_n = 0), and one narrower than a cell is not seen at all
-  // although the pad is δ into it at the first touch. Sample again over the cells that
-  // are pressed and the first touch, grown by a cell, until enough cells carry it (or
-  // the passes run out: then it is integrated as it is, a finite speck).
-  // An eighth of the cells asked for: a region that fills less of its box than that is a
-  // speck to the grid (the shape fit wants 12 samples, the area's edge a few rows).
+// The grid's indentations from its rays' distances, the pad δ past the first touch at
+// t_min: g = δ − (t − t_min), +inf → −inf: no contact.
+void indent(PressureGrid& grid, const std::vector<double>& t, double depth, double t_min) {
+  grid.g.resize(t.size());
+  for (size_t k = 0; k < t.size(); ++k) grid.g[k] = depth - (t[k] - t_min);
+}
+
+// A speck or a short sliver (a needle's tip, a thin rib, a sharp edge met end-on) is
+// smaller than the box the coarse lattice gave: its few cells resolve neither e_n nor
+// the area (one cell has e_n = 0), and one narrower than a cell is not seen at all
+// although the pad is δ into it at the first touch. Sample again over the cells that
+// are pressed and the first touch, grown by a cell, until enough cells carry it (or
+// the passes run out: then it is integrated as it is, a finite speck). An eighth of
+// the cells asked for: a region that fills less of its box than that is a speck to the
+// grid (the shape fit wants 12 samples, the area's edge a few rows). The finer grid may
+// see the surface closer than the first touch did: *t_min follows it.
+template <class Cast>
+PressureStats resample_small_region(const Cast& cast, double w, double l, double depth,
+                                    const PadSampling& sampling, double t_far, const FirstTouch& touch,
+                                    PressureGrid& grid, std::vector<double>& t, double* t_min,
+                                    PressureStats stats) {
   constexpr int kMaxResamplings = 3;
   const int min_pressed_cells = std::max(16, sampling.fine_cells / 8);
   for (int pass = 0; pass < kMaxResamplings && stats.pressed_cells < min_pressed_cells; ++pass) {
@@ -257,14 +267,50 @@ PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, doub
           lo_z = std::min(lo_z, grid.z_at(iz)), hi_z = std::max(hi_z, grid.z_at(iz));
         }
     const double grow_y = 1.5 * grid.dy_m, grow_z = 1.5 * grid.dz_m;
-    sample_grid(std::max(-w / 2, lo_y - grow_y), std::min(w / 2, hi_y + grow_y),
-                std::max(-l / 2, lo_z - grow_z), std::min(l / 2, hi_z + grow_z));
-    // The finer grid may see the surface closer than the first touch did.
-    const int k = grid_minimum();
-    if (k >= 0) t_min = std::min(t_min, grid.g[k]);
-    to_indentation(t_min);
+    const PadRectangle box{std::max(-w / 2, lo_y - grow_y), std::min(w / 2, hi_y + grow_y),
+                           std::max(-l / 2, lo_z - grow_z), std::min(l / 2, hi_z + grow_z)};
+    cast_fine_grid(cast, w, l, box, sampling.fine_cells, t_far, grid, t);
+    const int k = nearest_ray(t);
+    if (k >= 0) *t_min = std::min(*t_min, t[k]);
+    indent(grid, t, depth, *t_min);
     stats = integrate_pressure(grid);
   }
+  return stats;
+}
+
+// The pressing proper: the coarse lattice finds the first touch and the pressed box,
+// a fine grid over the box the indentation; the first touch is refined from the better
+// seed of the two, with that grid's spacing as the first step.
+template <class Cast>
+PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, double l, double depth,
+                 const PadSampling& sampling) {
+  PadContact out;
+  out.n_O = -X_OP.linear().col(0);
+
+  thread_local std::vector<double> tls_coarse_t;
+  const CoarseLattice coarse = cast_coarse_lattice(cast, w, l, sampling, tls_coarse_t);
+  if (coarse.k_min < 0) return out;
+  const double t_cut = coarse.t_min_m + depth;
+  const PadRectangle box = pressed_nodes_box(coarse, tls_coarse_t, w, l, t_cut);
+
+  thread_local PressureGrid tls_grid;
+  thread_local std::vector<double> tls_fine_t;
+  PressureGrid& grid = tls_grid;
+  std::vector<double>& t = tls_fine_t;  // the fine grid's ray distances
+  const double t_far = t_cut + depth;
+  cast_fine_grid(cast, w, l, box, sampling.fine_cells, t_far, grid, t);
+  const int k_fine = nearest_ray(t);
+  const FirstTouch touch =
+      k_fine >= 0 && t[k_fine] < coarse.t_min_m
+          ? refine_first_touch(cast, w, l, grid.y_at(k_fine % grid.ny), grid.z_at(k_fine / grid.ny),
+                               t[k_fine], grid.dy_m, grid.dz_m)
+          : refine_first_touch(cast, w, l, -w / 2 + (coarse.k_min % (coarse.cy + 1)) * coarse.hy,
+                               -l / 2 + (coarse.k_min / (coarse.cy + 1)) * coarse.hz, coarse.t_min_m,
+                               coarse.hy, coarse.hz);
+  double t_min = touch.t_m;
+  indent(grid, t, depth, t_min);
+  const PressureStats stats = resample_small_region(cast, w, l, depth, sampling, t_far, touch, grid, t,
+                                                    &t_min, integrate_pressure(grid));
 
   out.touched = true;
   out.first_touch_m = t_min;

@@ -32,7 +32,8 @@ struct PressureGrid {
   double dy_m = 0, dz_m = 0;  // cell size
   int ny = 0, nz = 0;         // cells along y and z
   std::vector<double> g;  // ny·nz indentations δ − h at the cell centres, index iz·ny + iy;
-                          // any length unit (the stats below are ratios or carry it)
+                          // any length unit (the stats below are ratios or carry it);
+                          // only ever indentations (a caller keeps ray distances apart)
 
   double y_at(int iy) const { return y0_m + (iy + 0.5) * dy_m; }
   double z_at(int iz) const { return z0_m + (iz + 0.5) * dz_m; }
