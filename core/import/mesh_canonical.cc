@@ -315,6 +315,23 @@ size_t orient_faces_outward(std::vector<Face>& faces, const std::vector<Eigen::V
   return reversed;
 }
 
+}  // namespace
+
+std::string mesh_hash(const Mesh& mesh) {
+  Sha256LittleEndian sha;
+  sha.u64(mesh.vertices.size());
+  sha.u64(mesh.faces.size());
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    sha.f64(p.x());
+    sha.f64(p.y());
+    sha.f64(p.z());
+  }
+  for (const Face& f : mesh.faces)
+    for (int32_t i : f) sha.u32(static_cast<uint32_t>(i));
+  return sha.hex();
+}
+
+namespace {
 
 // The steps of canonical_mesh(), in the order it takes them.
 
@@ -460,20 +477,6 @@ void set_bounding_box(MeshInfo& info, const std::vector<Eigen::Vector3d>& vertic
 }
 
 }  // namespace
-
-std::string mesh_hash(const Mesh& mesh) {
-  Sha256LittleEndian sha;
-  sha.u64(mesh.vertices.size());
-  sha.u64(mesh.faces.size());
-  for (const Eigen::Vector3d& p : mesh.vertices) {
-    sha.f64(p.x());
-    sha.f64(p.y());
-    sha.f64(p.z());
-  }
-  for (const Face& f : mesh.faces)
-    for (int32_t i : f) sha.u32(static_cast<uint32_t>(i));
-  return sha.hex();
-}
 
 ImportedMesh canonical_mesh(const std::vector<Eigen::Vector3d>& vertices_in_unit,
                             const std::vector<Face>& faces, LengthUnit unit,
