@@ -9,7 +9,3 @@ add_library(quadgrasp_import STATIC ${import_sources})
 target_link_libraries(quadgrasp_import PUBLIC quadgrasp_common PRIVATE OpenSSL::Crypto)
 target_include_directories(quadgrasp_import PRIVATE
   $<TARGET_PROPERTY:assimp::assimp,INTERFACE_INCLUDE_DIRECTORIES>)
-# fast_atof.h's overflow warning calls assimp's DefaultLogger, so the library is linked
-# for that symbol (as core was before the split); no assimp reader runs in this
-# process: the worker still parses every file.
-target_link_libraries(quadgrasp_import PRIVATE assimp::assimp)
