@@ -16,7 +16,7 @@ endif()
 # fcl::CollisionObjectd against Debian's shared libfcl (DESIGN §1.6).
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
-add_compile_options(-Wall -Wextra -Wno-deprecated-declarations)
+add_compile_options(-Wall -Wextra)
 
 # Every executable lands in build/bin so the importer can find its worker beside it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -7,8 +7,6 @@
 // distinct, takes ~1.5 s on this machine's shared cores).
 #include "core/import/mesh_canonical.h"
 
-#include <openssl/evp.h>
-
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -21,6 +19,7 @@
 #include <stdexcept>
 
 #include "core/common/errors.h"
+#include "core/common/sha256.h"
 
 namespace quadgrasp {
 namespace {
@@ -101,48 +100,21 @@ bool zero_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::
   return e1.cross(e2).norm() <= kDegenerateSine * e1.norm() * e2.norm();
 }
 
-// Little-endian bytes of the canonical form, fed to SHA-256 in 64 KiB pieces.
+// Little-endian bytes of the canonical form, fed to SHA-256 (which buffers them).
 class Sha256LittleEndian {
  public:
-  Sha256LittleEndian() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
-    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
-      throw std::runtime_error("OpenSSL cannot start a SHA-256 digest");
-  }
-  void u64(uint64_t x) {
-    for (int b = 0; b < 8; ++b) byte(static_cast<unsigned char>(x >> (8 * b)));
-  }
-  void u32(uint32_t x) {
-    for (int b = 0; b < 4; ++b) byte(static_cast<unsigned char>(x >> (8 * b)));
-  }
+  void u64(uint64_t x) { bytes(x, 8); }
+  void u32(uint32_t x) { bytes(x, 4); }
   void f64(double x) { u64(std::bit_cast<uint64_t>(x)); }
-  std::string hex() {
-    flush();
-    unsigned char digest[EVP_MAX_MD_SIZE];
-    unsigned int n = 0;
-    if (EVP_DigestFinal_ex(ctx_.get(), digest, &n) != 1)
-      throw std::runtime_error("OpenSSL cannot finish a SHA-256 digest");
-    static constexpr char kHex[] = "0123456789abcdef";
-    std::string out;
-    for (unsigned int i = 0; i < n; ++i) {
-      out.push_back(kHex[digest[i] >> 4]);
-      out.push_back(kHex[digest[i] & 15]);
-    }
-    return out;
-  }
+  std::string hex() { return sha_.hex(); }
 
  private:
-  void byte(unsigned char c) {
-    buffer_[used_++] = c;
-    if (used_ == sizeof buffer_) flush();
+  void bytes(uint64_t x, int n) {
+    unsigned char b[8];
+    for (int i = 0; i < n; ++i) b[i] = static_cast<unsigned char>(x >> (8 * i));
+    sha_.update(b, size_t(n));
   }
-  void flush() {
-    if (used_ && EVP_DigestUpdate(ctx_.get(), buffer_, used_) != 1)
-      throw std::runtime_error("OpenSSL cannot update a SHA-256 digest");
-    used_ = 0;
-  }
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx_;
-  unsigned char buffer_[1 << 16];
-  size_t used_ = 0;
+  Sha256 sha_;
 };
 
 // Turns every closed component outward; returns how many faces it reversed.

@@ -1,21 +1,16 @@
 #include "server/http/api_key.h"
 
 #include <openssl/crypto.h>
-#include <openssl/sha.h>
 
 #include <cctype>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/common/sha256.h"
+
 namespace quadgrasp::server {
 namespace {
-
-std::array<unsigned char, 32> sha256(std::string_view s) {
-  std::array<unsigned char, 32> d{};
-  SHA256(reinterpret_cast<const unsigned char*>(s.data()), s.size(), d.data());
-  return d;
-}
 
 std::string_view trimmed(std::string_view s) {
   const char* ws = " \t\r\n";

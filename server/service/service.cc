@@ -1,7 +1,5 @@
 #include "server/service/service.h"
 
-#include <openssl/evp.h>
-
 #include <cstdio>
 
 #include "api/plan_answer.h"
@@ -10,6 +8,7 @@
 #include "api/segment_answer.h"
 #include "api/warnings.h"
 #include "core/common/errors.h"
+#include "core/common/sha256.h"
 #include "core/planning/planner.h"
 #include "server/service/problem.h"
 
@@ -24,9 +23,8 @@ double ms_since(Clock::time_point t) {
 
 // SHA-256 of what a mesh was sent as: its kind, format and unit, then its bytes.
 std::string source_digest(const api::MeshPayload& payload, LengthUnit unit) {
-  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
-  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
-  auto feed = [&](const void* p, size_t n) { EVP_DigestUpdate(ctx, p, n); };
+  Sha256 sha;
+  auto feed = [&](const void* p, size_t n) { sha.update(p, n); };
   const std::string unit_name(to_string(unit));
   if (const auto* file = std::get_if<api::MeshFile>(&payload)) {
     const std::string head =
@@ -41,17 +39,7 @@ std::string source_digest(const api::MeshPayload& payload, LengthUnit unit) {
     feed(arrays.vertices.data(), arrays.vertices.size() * sizeof(Eigen::Vector3d));
     feed(arrays.faces.data(), arrays.faces.size() * sizeof(Face));
   }
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  EVP_DigestFinal_ex(ctx, digest, &length);
-  EVP_MD_CTX_free(ctx);
-  std::string hex;
-  for (unsigned i = 0; i < length; ++i) {
-    char buf[3];
-    std::snprintf(buf, sizeof buf, "%02x", digest[i]);
-    hex += buf;
-  }
-  return hex;
+  return sha.hex();
 }
 
 // The unit this request read its mesh in; empty (the cached mesh's) for a mesh_id.

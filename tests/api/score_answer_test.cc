@@ -25,7 +25,7 @@ ScoreResult scored(RejectReason reject) {
 }
 
 api::Json answer_of(const ScoreResult& r) {
-  return api::score_answer("id", false, GripperParams{}, r, std::nullopt, api::Json::object());
+  return api::score_answer("id", false, GripperParams{}, r, std::nullopt, api::Json::object(), {});
 }
 
 TEST(ScoreAnswer, RejectedPoseHasNullFiguresAndKeepsItsPose) {
