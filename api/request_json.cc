@@ -3,7 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <set>
+#include <map>
+#include <numbers>
 #include <sstream>
 
 #include "core/common/errors.h"
@@ -33,25 +34,16 @@ GripperParams parse_gripper(const Json& j) {
   GripperParams g;
   if (j.is_null()) return g;
   if (!j.is_object()) bad("gripper: must be an object");
-  static const std::set<std::string> known = {"max_opening",      "min_opening",   "pad_width",     "pad_length",
-                                              "finger_thickness", "finger_length", "palm_size",     "closing_depth",
-                                              "friction",         "pregrasp_distance", "clearance"};
   for (const auto& [key, value] : j.items()) {
-    if (!known.count(key)) bad("gripper." + key + ": unknown field (known: max_opening, min_opening, pad_width, pad_length, finger_thickness, finger_length, palm_size, closing_depth, friction, pregrasp_distance, clearance)");
-    const std::string field = "gripper." + key;
-    if (key == "palm_size") g.palm_size = numbers(value, field, 3);
-    else {
-      const double v = number(value, field);
-      if (key == "max_opening") g.max_opening = v;
-      else if (key == "min_opening") g.min_opening = v;
-      else if (key == "pad_width") g.pad_width = v;
-      else if (key == "pad_length") g.pad_length = v;
-      else if (key == "finger_thickness") g.finger_thickness = v;
-      else if (key == "finger_length") g.finger_length = v;
-      else if (key == "closing_depth") g.closing_depth = v;
-      else if (key == "friction") g.friction = v;
-      else if (key == "pregrasp_distance") g.pregrasp_distance = v;
-      else if (key == "clearance") g.clearance = v;
+    const GripperField* f = find_gripper_field(key);
+    if (!f) bad("gripper." + key + ": unknown field (known: " + gripper_field_names() + ")");
+    const std::string name = "gripper." + key;
+    double* v = f->values(g);
+    if (f->count() == 1) {
+      *v = number(value, name);
+    } else {
+      const Eigen::VectorXd given = numbers(value, name, size_t(f->count()));
+      for (int i = 0; i < f->count(); ++i) v[i] = given[i];
     }
   }
   validate(g);
@@ -59,17 +51,18 @@ GripperParams parse_gripper(const Json& j) {
 }
 
 Json gripper_json(const GripperParams& g) {
-  return {{"max_opening", g.max_opening},
-          {"min_opening", g.min_opening},
-          {"pad_width", g.pad_width},
-          {"pad_length", g.pad_length},
-          {"finger_thickness", g.finger_thickness},
-          {"finger_length", g.finger_length},
-          {"palm_size", to_json(g.palm_size)},
-          {"closing_depth", g.closing_depth},
-          {"friction", g.friction},
-          {"pregrasp_distance", g.pregrasp_distance},
-          {"clearance", g.clearance}};
+  Json out = Json::object();
+  for (const GripperField& f : gripper_fields()) {
+    const double* v = f.values(g);
+    if (f.count() == 1) {
+      out[f.name] = *v;
+    } else {
+      Json values = Json::array();
+      for (int i = 0; i < f.count(); ++i) values.push_back(to_json_number(v[i]));
+      out[f.name] = values;
+    }
+  }
+  return out;
 }
 
 Eigen::Isometry3d parse_pose(const Json& j, const char* field, PoseForms forms) {
@@ -116,7 +109,7 @@ Eigen::Isometry3d parse_pose(const Json& j, const char* field, PoseForms forms) 
     const double da = Eigen::AngleAxisd(X.linear().transpose() * X_matrix.linear()).angle();
     if (dp > 1e-6 || da > 1e-6) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "they are %.3g m and %.3g° apart", dp, da * 180 / M_PI);
+      std::snprintf(buf, sizeof buf, "they are %.3g m and %.3g° apart", dp, da * 180 / std::numbers::pi);
       bad(name + ": matrix and position/orientation disagree (" + buf + "); send one form of the pose");
     }
   }

@@ -10,25 +10,61 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <span>
+#include <string>
+#include <string_view>
 
 namespace quadgrasp {
 
-// Every length in metres; the defaults are DESIGN §3's.
+// Every length in metres; the defaults are DESIGN §3's. What each member means, its
+// unit and range are its row in the field table below (gripper.cc): a member without
+// a row fails to compile there.
 struct GripperParams {
   double max_opening = 0.085;
   double min_opening = 0.0;
-  double pad_width = 0.022;   // along y_G
-  double pad_length = 0.038;  // along z_G
+  double pad_width = 0.022;
+  double pad_length = 0.038;
   double finger_thickness = 0.008;
-  double finger_length = 0.06;  // palm face to fingertip
+  double finger_length = 0.06;
   Eigen::Vector3d palm_size = Eigen::Vector3d(0.09, 0.04, 0.03);
-  double closing_depth = 0.002;  // δ: how far each pad presses past first touch
-  double friction = 0.5;         // μ, pad on object
+  double closing_depth = 0.002;
+  double friction = 0.5;
   double pregrasp_distance = 0.05;
-  double clearance = 0.005;  // extra opening per side on the approach
+  double clearance = 0.005;
 };
 
-// Throws InputError (invalid_argument) naming the first field out of range.
+// The one table of the gripper's fields (gripper.cc), in DESIGN §3's order: it drives
+// the JSON parsing and echo (api/request_json.cc), validate() and the plan memo's key
+// (planner.cc). A field is `count` doubles: a scalar (1) or a 3-vector (palm_size);
+// every value must lie in the field's range, lo < v ≤ hi (lo ≤ v ≤ hi when
+// lo_closed; hi may be +∞). Its default is GripperParams's initializer.
+// A new field: a member above, a row in the table, and its documentation (README's
+// gripper section, api/openapi.json's Gripper and GripperInput).
+struct GripperField {
+  const char* name;  // the C++ member's and the JSON field's
+  double GripperParams::*scalar = nullptr;          // one of these two is set
+  Eigen::Vector3d GripperParams::*vector = nullptr;
+  const char* unit;  // "m", or "" for a pure number
+  const char* noun;  // how a range message names the value: "a length", ""
+  double lo, hi;
+  bool lo_closed;
+  const char* doc;  // one line
+
+  int count() const { return scalar ? 1 : 3; }
+  double* values(GripperParams& g) const { return scalar ? &(g.*scalar) : (g.*vector).data(); }
+  const double* values(const GripperParams& g) const { return scalar ? &(g.*scalar) : (g.*vector).data(); }
+  bool in_range(double v) const;
+  // "must be a length in (0, 2] m": what validate() says of a value out of range.
+  std::string range_text() const;
+};
+std::span<const GripperField> gripper_fields();
+const GripperField* find_gripper_field(std::string_view name);  // null if none
+// "max_opening, min_opening, ...": the field names in table order.
+std::string gripper_field_names();
+
+// Throws InputError (invalid_argument) naming the first field out of range (each
+// field's own range in table order), then the first rule between two fields broken
+// (min_opening < max_opening, pad_length ≤ finger_length, closing_depth < pad_width).
 void validate(const GripperParams& gripper);
 
 }  // namespace quadgrasp

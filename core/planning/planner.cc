@@ -192,12 +192,11 @@ namespace {
 std::optional<std::string> memo_key(const PlanOptions& o) {
   std::string key;
   auto put = [&](double v) { key.append(reinterpret_cast<const char*>(&v), sizeof v); };
-  const GripperParams& g = o.gripper;
-  for (double v : {g.max_opening, g.min_opening, g.pad_width, g.pad_length, g.finger_thickness, g.finger_length,
-                   g.palm_size.x(), g.palm_size.y(), g.palm_size.z(), g.closing_depth, g.friction,
-                   g.pregrasp_distance, g.clearance, double(o.max_grasps), double(o.contact_model),
-                   double(o.allow_non_force_closure)})
-    put(v);
+  for (const GripperField& f : gripper_fields()) {  // every field, from the one table
+    const double* v = f.values(o.gripper);
+    for (int i = 0; i < f.count(); ++i) put(v[i]);
+  }
+  for (double v : {double(o.max_grasps), double(o.contact_model), double(o.allow_non_force_closure)}) put(v);
   const Eigen::Matrix4d X_WO = o.scene.object_pose().matrix();
   for (int i = 0; i < 16; ++i) put(X_WO(i));
   for (const Obstacle& obstacle : o.scene.obstacles) {
