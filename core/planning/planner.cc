@@ -12,7 +12,24 @@ struct PlanMemo {
   static constexpr size_t kEntries = 32;
   std::mutex mutex;
   std::deque<std::pair<std::string, PlanResult>> entries;  // oldest first
+  size_t bytes = sizeof(PlanMemo);                          // of all the entries, see entry_bytes()
 };
+
+namespace {
+
+// What one memoised plan holds: its key, its grasps (with their sources' cluster
+// lists) and its stats' maps, counted by capacity, plus the deque's share of a slot.
+size_t entry_bytes(const std::string& key, const PlanResult& r) {
+  constexpr size_t kMapNode = 4 * sizeof(void*);  // a std::map node's links and colour
+  size_t bytes = sizeof(std::pair<std::string, PlanResult>) + key.capacity() +
+                 r.grasps.capacity() * sizeof(Grasp) +
+                 r.stats.rejected.size() * (kMapNode + sizeof(std::pair<const RejectReason, size_t>));
+  for (const Grasp& g : r.grasps)
+    if (g.source) bytes += g.source->clusters.capacity() * sizeof(g.source->clusters[0]);
+  return bytes;
+}
+
+}  // namespace
 
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation) {
   PlanningContext c;
@@ -227,10 +244,21 @@ PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool
   PlanResult result = plan_uncached(c, options, pool);
   if (key) {
     std::lock_guard lock(c.memo->mutex);
-    c.memo->entries.emplace_back(*key, result);
-    if (c.memo->entries.size() > PlanMemo::kEntries) c.memo->entries.pop_front();
+    const auto& [k, r] = c.memo->entries.emplace_back(*key, result);
+    c.memo->bytes += entry_bytes(k, r);
+    if (c.memo->entries.size() > PlanMemo::kEntries) {
+      const auto& [old_key, old_result] = c.memo->entries.front();
+      c.memo->bytes -= entry_bytes(old_key, old_result);
+      c.memo->entries.pop_front();
+    }
   }
   return result;
+}
+
+size_t plan_memo_bytes(const PlanningContext& c) {
+  if (!c.memo) return 0;
+  std::lock_guard lock(c.memo->mutex);
+  return c.memo->bytes;
 }
 
 PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool) {

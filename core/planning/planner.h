@@ -60,7 +60,7 @@ struct PlanningContext {
   MassProperties mass;
   // plan() is a pure function of the context and its options: the last 32 results
   // are kept, so a fleet asking the same question again gets it answered at once.
-  // Thread-safe; shared by copies of the context.
+  // Thread-safe; shared by copies of the context. Its size: plan_memo_bytes().
   std::shared_ptr<PlanMemo> memo;
 };
 // Keeps pointers to mesh and segmentation: they must outlive the context.
@@ -100,6 +100,10 @@ struct PlanResult {
 PlanResult plan(const PlanningContext& context, const PlanOptions& options, ThreadPool* pool = nullptr);
 // The same without looking in or filling the context's memo (benchmarks, tests).
 PlanResult plan_uncached(const PlanningContext& context, const PlanOptions& options, ThreadPool* pool = nullptr);
+// What the context's memo holds now, in bytes (its results by capacity; 0 without a
+// memo). It grows with each plan memoised, up to 32 results; the server's cache
+// charges it to the entry that holds the context. Thread-safe.
+size_t plan_memo_bytes(const PlanningContext& context);
 
 // Score one pose. With a source (as a plan answer gives it) the pads are judged against
 // its target; without one, each pad against whatever it touches first. `reject` tells

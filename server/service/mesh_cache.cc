@@ -1,5 +1,6 @@
 #include "server/service/mesh_cache.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace quadgrasp::server {
@@ -120,9 +121,24 @@ void MeshCache::insert_locked(const std::string& key, const Entry& entry,
   ++mesh->second.entries;
   remember_locked(mesh->second, digest, mesh_id);
   lru_.push_front(key);
-  slots_.emplace(key, Slot{entry, mesh_id, lru_.begin()});
-  bytes_ += entry->bytes;
-  while (bytes_ > capacity_ && lru_.size() > 1) {
+  const size_t memo_bytes = plan_memo_bytes(entry->context);
+  slots_.emplace(key, Slot{entry, mesh_id, lru_.begin(), memo_bytes});
+  bytes_ += entry->bytes + memo_bytes;
+  evict_to_fit_locked(1);
+}
+
+void MeshCache::charge_memo(const Entry& entry) {
+  std::lock_guard lock(mutex_);
+  auto it = std::find_if(slots_.begin(), slots_.end(), [&](const auto& s) { return s.second.entry == entry; });
+  if (it == slots_.end()) return;  // evicted meanwhile, or never kept
+  const size_t now = plan_memo_bytes(entry->context);
+  bytes_ = bytes_ - it->second.memo_bytes + now;
+  it->second.memo_bytes = now;
+  evict_to_fit_locked(0);
+}
+
+void MeshCache::evict_to_fit_locked(size_t keep) {
+  while (bytes_ > capacity_ && lru_.size() > keep) {
     remove_locked(lru_.back());
     ++evictions_;
   }
@@ -131,7 +147,7 @@ void MeshCache::insert_locked(const std::string& key, const Entry& entry,
 void MeshCache::remove_locked(const std::string& key) {
   auto it = slots_.find(key);
   if (it == slots_.end()) return;
-  bytes_ -= it->second.entry->bytes;
+  bytes_ -= it->second.entry->bytes + it->second.memo_bytes;
   lru_.erase(it->second.lru);
   auto mesh = meshes_.find(it->second.mesh_id);
   slots_.erase(it);
@@ -161,7 +177,7 @@ std::optional<MeshCache::MeshInfo> MeshCache::describe(const std::string& mesh_i
   for (const auto& key : lru_) {
     const Slot& slot = slots_.at(key);
     if (slot.mesh_id == mesh_id)
-      info.segmentations.push_back({slot.entry->levels, slot.entry->bytes});
+      info.segmentations.push_back({slot.entry->levels, slot.entry->bytes + slot.memo_bytes});
   }
   return info;
 }

@@ -3,8 +3,11 @@
 // moments), so a plan on a mesh sent before skips import, segmentation and builds.
 //
 // Bounded by bytes: least recently used entries are evicted until the estimate of
-// everything held (meshes once each, plus every entry) fits capacity_bytes. An entry
-// larger than the whole capacity is not kept. A mesh is held while at least one of its
+// everything held (meshes once each, plus every entry with its plan memo) fits
+// capacity_bytes. An entry larger than the whole capacity is not kept. An entry's plan
+// memo (planner.h) grows as plans on it are remembered: charge_memo() after a plan
+// charges its current size to the entry and evicts, least recently used first (the
+// entry itself last), until the cache fits again. A mesh is held while at least one of its
 // entries is. Estimates count the allocated arrays (vectors by capacity) and, for the
 // FCL model, kFclBytesPerFace measured on the analytic meshes; about 1.2 KB per face
 // in all for four levels.
@@ -76,7 +79,7 @@ class MeshCache {
 
   struct SegmentationInfo {
     std::vector<double> levels;
-    size_t bytes = 0;
+    size_t bytes = 0;  // the entry's, with its plan memo's
   };
   struct MeshInfo {
     std::shared_ptr<const ImportedMesh> imported;
@@ -84,6 +87,10 @@ class MeshCache {
     std::vector<SegmentationInfo> segmentations;  // most recently used first
   };
   std::optional<MeshInfo> describe(const std::string& mesh_id);
+
+  // Re-reads the size of the entry's plan memo (plan_memo_bytes()) and charges it to
+  // the entry, evicting to stay within capacity. Nothing for an entry not held.
+  void charge_memo(const Entry& entry);
 
   // Drops the mesh and all its entries; false if it was not held.
   bool erase(const std::string& mesh_id);
@@ -99,6 +106,7 @@ class MeshCache {
     Entry entry;
     std::string mesh_id;
     std::list<std::string>::iterator lru;
+    size_t memo_bytes = 0;  // charged by charge_memo(), part of bytes_
   };
   struct MeshRecord {
     std::shared_ptr<const ImportedMesh> imported;
@@ -110,6 +118,7 @@ class MeshCache {
   void insert_locked(const std::string& key, const Entry& entry, const std::string& digest);
   void remove_locked(const std::string& key);
   void remember_locked(MeshRecord& record, const std::string& digest, const std::string& mesh_id);
+  void evict_to_fit_locked(size_t keep);  // keep: entries spared, most recent first
 
   const size_t capacity_;
   mutable std::mutex mutex_;

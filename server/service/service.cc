@@ -198,6 +198,7 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
   const auto start = Clock::now();
   const PlanResult result = compute_.run(
       [&] { return quadgrasp::plan(r.entry->context, options, &compute_.pool()); }, clock.deadline);
+  cache_.charge_memo(r.entry);  // the plan may have been memoised: the cache counts it
   const api::Json timing = {{"import", r.import_ms},
                             {"segment", r.segment_ms},
                             {"plan", ms_since(start)},

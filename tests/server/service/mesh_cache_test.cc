@@ -2,6 +2,7 @@
 #include "server/service/mesh_cache.h"
 
 #include <atomic>
+#include <cstdio>
 #include <future>
 #include <thread>
 
@@ -129,6 +130,85 @@ TEST(MeshCache, SourceDigestsNameAHeldMeshUntilItIsEvicted) {
   EXPECT_EQ(cache.mesh_id_for_source("digest-of-a.stl"), "a");
   put(cache, "b", 600);  // evicts a
   EXPECT_FALSE(cache.mesh_id_for_source("digest-of-a.stl"));
+}
+
+// An entry made for real (segmentation, planning context) of a shape.
+MeshCache::Entry put_prepared(MeshCache& cache, const std::string& id, Mesh mesh) {
+  auto imported = std::make_shared<ImportedMesh>();
+  imported->mesh = std::move(mesh);
+  imported->info.mesh_id = id;
+  MeshCache::Outcome outcome;
+  return cache.get_or_make(
+      id, "0.002", [&] { return prepare_mesh(imported, {0.002}, Deadline()); }, &outcome);
+}
+
+// Plans with a new friction each time (each one memoised) and charges the memo.
+void plan_and_charge(MeshCache& cache, const MeshCache::Entry& entry, int times, double first_friction) {
+  for (int i = 0; i < times; ++i) {
+    PlanOptions options;
+    options.gripper.friction = first_friction + 0.01 * i;
+    plan(entry->context, options);
+    cache.charge_memo(entry);
+  }
+}
+
+TEST(MeshCache, MemoisedPlansAreChargedToTheirEntry) {
+  MeshCache cache(size_t{1} << 30);
+  const auto entry = put_prepared(cache, "hourglass", make_hourglass(0.02, 0.03, 0.05, 0.5));
+  ASSERT_TRUE(cache.find("hourglass", "0.002"));
+  const size_t before = cache.bytes();
+  const size_t empty_memo = plan_memo_bytes(entry->context);
+  size_t last = before;
+  for (int i = 0; i < 3; ++i) {
+    plan_and_charge(cache, entry, 1, 0.5 + 0.01 * i);
+    EXPECT_GT(cache.bytes(), last) << "plan " << i << " was memoised but not counted";
+    last = cache.bytes();
+  }
+  const size_t memo = plan_memo_bytes(entry->context);
+  EXPECT_EQ(cache.bytes() - before, memo - empty_memo);
+  std::printf("plan memo: %zu bytes for 3 plans of %zu grasps: %.0f bytes per memoised plan\n",
+              memo - empty_memo, plan(entry->context, PlanOptions{}).grasps.size(),
+              double(memo - empty_memo) / 3);
+  // Answered from the memo: nothing new to count.
+  plan_and_charge(cache, entry, 1, 0.5);
+  EXPECT_EQ(cache.bytes(), last);
+  const auto info = cache.describe("hourglass");
+  ASSERT_TRUE(info);
+  EXPECT_EQ(info->segmentations.at(0).bytes, entry->bytes + memo);
+  // The memo keeps 32 plans: its bytes stop growing.
+  plan_and_charge(cache, entry, 33, 0.6);
+  const size_t full = cache.bytes();
+  plan_and_charge(cache, entry, 5, 0.2);
+  EXPECT_NEAR(double(cache.bytes()), double(full), 0.05 * double(full - before));
+  EXPECT_TRUE(cache.erase("hourglass"));
+  EXPECT_EQ(cache.bytes(), 0u);
+}
+
+TEST(MeshCache, GrowingMemosEvictTheLeastRecentlyUsedToKeepTheBound) {
+  MeshCache probe(size_t{1} << 30);
+  put_prepared(probe, "sphere", make_sphere(0.04));
+  put_prepared(probe, "hourglass", make_hourglass(0.02, 0.03, 0.05, 0.5));
+  // Room for both entries and a little memo, not for ten plans.
+  MeshCache cache(probe.bytes() + 2000);
+  put_prepared(cache, "sphere", make_sphere(0.04));
+  const auto hourglass = put_prepared(cache, "hourglass", make_hourglass(0.02, 0.03, 0.05, 0.5));
+  ASSERT_EQ(cache.entries(), 2u);
+  for (int i = 0; i < 10; ++i) {
+    plan_and_charge(cache, hourglass, 1, 0.5 + 0.01 * i);
+    EXPECT_LE(cache.bytes(), cache.capacity());
+  }
+  EXPECT_FALSE(cache.find("sphere", "0.002")) << "the least recently used entry was kept over the bound";
+  EXPECT_TRUE(cache.find("hourglass", "0.002"));
+  EXPECT_EQ(cache.evictions(), 1u);
+  // An entry whose memo alone outgrows the whole cache goes too.
+  MeshCache one(size_t{1} << 30);
+  put_prepared(one, "hourglass", make_hourglass(0.02, 0.03, 0.05, 0.5));
+  MeshCache small(one.bytes() + 2000);
+  const auto alone = put_prepared(small, "hourglass", make_hourglass(0.02, 0.03, 0.05, 0.5));
+  ASSERT_TRUE(small.find("hourglass", "0.002"));
+  for (int i = 0; i < 32 && small.entries(); ++i) plan_and_charge(small, alone, 1, 0.5 + 0.01 * i);
+  EXPECT_EQ(small.entries(), 0u);
+  EXPECT_EQ(small.bytes(), 0u);
 }
 
 TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
