@@ -5,6 +5,8 @@
 #include <string>
 
 #include "core/common/errors.h"
+#include "core/common/parse_number.h"
+#include "core/segmentation/face_clustering.h"
 
 namespace quadgrasp::api {
 
@@ -14,19 +16,32 @@ std::vector<double> parse_levels(std::string_view list) {
   while (start <= list.size()) {
     size_t end = list.find(',', start);
     if (end == std::string_view::npos) end = list.size();
-    const std::string item(list.substr(start, end - start));
-    char* stop = nullptr;
-    const double value = std::strtod(item.c_str(), &stop);
-    if (item.empty() || stop != item.c_str() + item.size() || !std::isfinite(value) || value <= 0 ||
-        value > 1)
+    const std::string_view item = list.substr(start, end - start);
+    const std::optional<double> value = parse_double(item, Blanks::leading);
+    if (!value || !std::isfinite(*value) || *value <= 0 || *value > 1)
       throw InputError(InputErrorKind::invalid_argument,
-                       "levels: '" + item + "' is not an error threshold in metres (a number in (0, 1], e.g. 0.002)");
-    levels.push_back(value);
-    if (levels.size() > 16)
-      throw InputError(InputErrorKind::invalid_argument, "levels: at most 16 thresholds");
+                       "levels: '" + std::string(item) +
+                           "' is not an error threshold in metres (a number in (0, 1], e.g. 0.002)");
+    levels.push_back(*value);
+    if (levels.size() > kMaxLevels)
+      throw InputError(InputErrorKind::invalid_argument,
+                       "levels: at most " + std::to_string(kMaxLevels) + " thresholds");
     start = end + 1;
   }
   return levels;
 }
+
+std::string levels_text(std::span<const double> levels_m) {
+  std::string text;
+  for (double v : levels_m) {
+    char buf[32];
+    const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    if (!text.empty()) text += ',';
+    text.append(buf, ec == std::errc() ? end : buf);
+  }
+  return text;
+}
+
+std::string default_levels_text() { return levels_text(kDefaultLevels_m); }
 
 }  // namespace quadgrasp::api

@@ -21,10 +21,12 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "core/common/parse_number.h"
 #include "core/planning/collision_filter.h"
 #include "core/import/mesh_import.h"
 #include "core/planning/planner.h"
@@ -99,7 +101,7 @@ View view_of_grasp(const Eigen::Isometry3d& X_OG) {
   Vector3d side = X_OG.linear().col(0);
   side -= side.dot(back) * back + side.dot(z_up) * z_up;
   side = side.norm() > 1e-6 ? Vector3d(side.normalized()) : Vector3d(z_up.cross(back));
-  const double around = 40 * M_PI / 180, above = 25 * M_PI / 180;
+  const double around = 40 * std::numbers::pi / 180, above = 25 * std::numbers::pi / 180;
   View v;
   const Vector3d horizontal_dir = std::cos(around) * back + std::sin(around) * side;
   v.towards_camera = (std::cos(above) * horizontal_dir + std::sin(above) * z_up).normalized();
@@ -149,9 +151,9 @@ int main(int argc, char** argv) {
     if (arg == "--unit" && i + 1 < argc)
       unit_name = argv[++i];
     else if (arg == "--level" && i + 1 < argc)
-      level_m = std::atof(argv[++i]);
+      level_m = parse_double(argv[++i]).value_or(0);
     else if (arg == "--size" && i + 1 < argc)
-      size_px = std::atof(argv[++i]);
+      size_px = parse_double(argv[++i]).value_or(0);
     else if (arg == "--table")
       table = true;
     else if (!arg.empty() && arg[0] != '-')

@@ -17,6 +17,7 @@
 // on this VM every fresh page costs ~10 µs), plus those kept at each level cut.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -27,8 +28,13 @@
 
 namespace quadgrasp {
 
+// The default segmentation levels, rms error thresholds in metres (DESIGN §3's
+// `--levels`, the API's `levels`): SegmentationOptions, the command line and the
+// requests all take them from here.
+inline constexpr std::array<double, 4> kDefaultLevels_m = {0.001, 0.002, 0.004, 0.008};
+
 struct ClusteringOptions {
-  double max_error_m = 0.008;   // stop merging past the coarsest level
+  double max_error_m = kDefaultLevels_m.back();  // stop merging past the coarsest level
   // Thresholds whose levels will be cut (ascending, each ≤ max_error_m): the tree keeps
   // the moments of the clusters alive at each cut, and only those.
   std::vector<double> level_errors_m;

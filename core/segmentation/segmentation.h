@@ -21,7 +21,7 @@
 namespace quadgrasp {
 
 struct SegmentationOptions {
-  std::vector<double> levels_m = {0.001, 0.002, 0.004, 0.008};  // rms error thresholds
+  std::vector<double> levels_m{kDefaultLevels_m.begin(), kDefaultLevels_m.end()};  // rms error thresholds
   ClusteringOptions clustering;  // max_error_m is raised to the largest level
 };
 

@@ -25,6 +25,7 @@
 
 #include "server/import_worker/assimp_reader.h"
 #include "core/common/errors.h"
+#include "core/common/parse_number.h"
 #include "core/import/import_worker_protocol.h"
 #include "core/import/mesh_import.h"
 
@@ -128,7 +129,10 @@ size_t peak_rss_bytes(int status_fd) {
   buf[n] = '\0';
   const char* line = std::strstr(buf, "VmHWM:");
   if (!line) return 0;
-  return std::strtoull(line + 6, nullptr, 10) * 1024;  // the kernel reports kB
+  std::string_view kb(line + 6);  // "   1234 kB\n...": the kernel reports kB
+  kb.remove_prefix(std::min(kb.find_first_not_of(" \t"), kb.size()));
+  kb = kb.substr(0, kb.find_first_not_of("0123456789"));
+  return quadgrasp::parse_integer<size_t>(kb).value_or(0) * 1024;
 }
 
 int reply_error(iw::Status status, std::string message, int status_fd) {

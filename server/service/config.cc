@@ -1,6 +1,10 @@
 #include "server/service/config.h"
 
+#include <optional>
 #include <stdexcept>
+
+#include "core/common/parse_number.h"
+#include "core/import/mesh_import.h"
 
 namespace quadgrasp::server {
 namespace {
@@ -31,7 +35,7 @@ void add_serve_options(CLI::App& app, ServeConfig& c) {
       ->transform(bytes);
   flag(app, "--max-faces", c.max_faces, "QUADGRASP_MAX_FACES",
        "Largest mesh, in faces (and vertices); larger gets 413")
-      ->check(CLI::Range(size_t{1}, size_t{2'000'000}));
+      ->check(CLI::Range(size_t{1}, ImportLimits{}.max_faces));
   flag(app, "--timeout", c.timeout_seconds, "QUADGRASP_TIMEOUT",
        "Seconds a request may take from its first byte; past it the answer is 504")
       ->check(CLI::Range(0.1, 3600.0));
@@ -73,11 +77,10 @@ void validate(ServeConfig& c) {
   if (c.host.size() > 2 && c.host.front() == '[' && c.host.back() == ']')
     c.host = c.host.substr(1, c.host.size() - 2);
   const std::string port = c.listen.substr(colon + 1);
-  char* end = nullptr;
-  const long p = std::strtol(port.c_str(), &end, 10);
-  if (*end != '\0' || p < 0 || p > 65535)
+  const std::optional<long> p = parse_integer<long>(port, Blanks::leading);
+  if (!p || *p < 0 || *p > 65535)
     throw std::invalid_argument("--listen: '" + port + "' is not a port number");
-  c.port = int(p);
+  c.port = int(*p);
   if (c.max_body_bytes < 1024) throw std::invalid_argument("--max-body-bytes: at least 1024");
   if (c.max_inflight_body_bytes < c.max_body_bytes)
     throw std::invalid_argument("--max-inflight-body-bytes: must be at least --max-body-bytes");

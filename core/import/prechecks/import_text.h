@@ -1,8 +1,8 @@
 // Small text-scanning helpers for the import pre-checks (ASCII STL, PLY, OFF, OBJ).
 //
 // Nothing here allocates per token: the pre-checks walk files of hundreds of MB.
-// Numbers are read with std::from_chars (locale-free); a leading '+' is accepted as C's
-// strtod and assimp's fast_atof accept it.
+// Numbers are read by core/common/parse_number.h (std::from_chars, locale-free); a
+// leading '+' is accepted as C's strtod and assimp's fast_atof accept it.
 #pragma once
 
 #include <charconv>
@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "core/common/errors.h"
+#include "core/common/parse_number.h"
 
 namespace quadgrasp::import_text {
 
@@ -22,21 +23,8 @@ inline bool is_space(char c) {
   return is_blank(c) || c == '\r' || c == '\n';
 }
 
-inline std::optional<double> parse_real(std::string_view t) {
-  if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
-  double x = 0;
-  auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
-  if (ec != std::errc() || p != t.data() + t.size()) return std::nullopt;
-  return x;
-}
-
-inline std::optional<int64_t> parse_integer(std::string_view t) {
-  if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
-  int64_t x = 0;
-  auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), x);
-  if (ec != std::errc() || p != t.data() + t.size()) return std::nullopt;
-  return x;
-}
+inline std::optional<double> parse_real(std::string_view t) { return parse_double(t); }
+inline std::optional<int64_t> parse_integer(std::string_view t) { return quadgrasp::parse_integer<int64_t>(t); }
 
 // A token for an error message: at most 24 characters, unprintable bytes as '?'.
 inline std::string quoted(std::string_view t) {
