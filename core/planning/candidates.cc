@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace quadgrasp {
 
@@ -98,7 +99,7 @@ void constriction_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
 
 void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, const SegmentationLevel& level,
                            int level_index, const GripperParams& g) {
-  const double cos_facing = std::cos(10.0 * M_PI / 180.0);
+  const double cos_facing = std::cos(10.0 * std::numbers::pi / 180.0);
   for (const Cluster& p : level.clusters) {
     if (p.form.type != QuadricType::plane || !cluster_can_hold_a_pad(p, g)) continue;
     const Eigen::Vector3d n_p = axis(p.form, 2), u = axis(p.form, 0), v = axis(p.form, 1);
@@ -140,7 +141,7 @@ bool cluster_can_hold_a_pad(const Cluster& c, const GripperParams& g) {
 }
 
 bool same_grasp_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  const double cos5 = std::cos(5.0 * M_PI / 180.0);
+  const double cos5 = std::cos(5.0 * std::numbers::pi / 180.0);
   return (a.translation() - b.translation()).norm() <= 1e-3 && a.linear().col(2).dot(b.linear().col(2)) > cos5 &&
          std::abs(a.linear().col(0).dot(b.linear().col(0))) > cos5;
 }

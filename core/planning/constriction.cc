@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
 namespace quadgrasp {
 
@@ -47,7 +48,7 @@ PlaneSection plane_section(const QuadricCoefficients& f, const Plane& plane) {
   } else {
     out.axis_major = a1.normalized(), out.axis_minor = a0.normalized(), out.radius_major = r1, out.radius_minor = r0;
   }
-  out.area = M_PI * r0 * r1;
+  out.area = std::numbers::pi * r0 * r1;
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <queue>
 
 #include "core/geometry/quadric_fit.h"
@@ -152,7 +153,7 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, c
   };
 
   std::vector<Neighbours> nbrs(n);
-  const double cos_crease = std::cos(options.crease_angle_deg * M_PI / 180.0);
+  const double cos_crease = std::cos(options.crease_angle_deg * std::numbers::pi / 180.0);
   for (const auto& e : tree.edges) {
     if (e.f1 < 0 || e.f0 == e.f1) continue;
     if (normals[e.f0].dot(normals[e.f1]) < cos_crease) continue;

@@ -7,6 +7,7 @@
 #include "api/json_geometry.h"
 #include <string>
 
+#include "api/options.h"
 #include "core/import/mesh_import.h"
 
 namespace quadgrasp::cli {

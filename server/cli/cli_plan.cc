@@ -8,6 +8,7 @@
 #include "api/plan_answer.h"
 #include "api/request_json.h"
 #include "api/scene_json.h"
+#include "api/service_request.h"
 #include "api/warnings.h"
 #include "core/common/errors.h"
 #include "core/import/mesh_canonical.h"
@@ -86,7 +87,7 @@ void add_plan_command(CLI::App& root, PlanArgs& args) {
   add_common(*app, args.mesh, args.levels, args.gripper_path, args.object_pose_path, args.obstacles_path,
              args.contact_model);
   app->add_option("--max-grasps", args.max_grasps, "How many grasps to return")
-      ->check(CLI::Range(1, 1000))
+      ->check(CLI::Range(size_t{1}, api::kMaxGraspsLimit))
       ->capture_default_str();
   app->add_flag("--allow-non-force-closure", args.allow_non_force_closure,
                 "Also return grasps that are not force closure (epsilon 0)");

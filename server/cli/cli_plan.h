@@ -1,16 +1,17 @@
 #pragma once
 
+#include "core/planning/planner.h"
 #include "server/cli/cli_common.h"
 
 namespace quadgrasp::cli {
 
 struct PlanArgs {
   MeshArgs mesh;
-  std::string levels = "0.001,0.002,0.004,0.008";
+  std::string levels = api::default_levels_text();
   std::string gripper_path;
   std::string object_pose_path;
   std::string obstacles_path;
-  size_t max_grasps = 10;
+  size_t max_grasps = PlanOptions{}.max_grasps;
   std::string contact_model = "quadric";
   bool allow_non_force_closure = false;
   int workers = 2;
@@ -20,7 +21,7 @@ int run_plan(const PlanArgs& args);
 
 struct ScoreArgs {
   MeshArgs mesh;
-  std::string levels = "0.001,0.002,0.004,0.008";
+  std::string levels = api::default_levels_text();
   std::string grasp_path;
   std::string gripper_path;
   std::string object_pose_path;

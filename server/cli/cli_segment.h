@@ -6,7 +6,7 @@ namespace quadgrasp::cli {
 
 struct SegmentArgs {
   MeshArgs mesh;
-  std::string levels = "0.001,0.002,0.004,0.008";
+  std::string levels = api::default_levels_text();
   bool face_ids = false;
 };
 void add_segment_command(CLI::App& root, SegmentArgs& args);

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "server/cli/cli_common.h"
 #include "server/http/api_key.h"
 #include "server/http/http_server.h"
 #include "server/http/json_log.h"
@@ -31,7 +32,7 @@ int run_serve(server::ServeConfig& config) {
     validate(config);
   } catch (const std::invalid_argument& e) {
     log_json({{"event", "error"}, {"message", e.what()}});
-    return 2;
+    return kExitBadInput;
   }
   std::optional<ApiKey> key;
   Metrics metrics;
@@ -44,7 +45,7 @@ int run_serve(server::ServeConfig& config) {
     port = http_storage->bind();
   } catch (const std::runtime_error& e) {
     log_json({{"event", "error"}, {"message", e.what()}});
-    return 1;
+    return kExitFailure;
   }
   HttpServer& http = *http_storage;
 
@@ -55,8 +56,8 @@ int run_serve(server::ServeConfig& config) {
   bool done = false;
   std::thread watchdog;
   auto force_exit = [](const char* why) {
-    log_json({{"event", "exit"}, {"reason", why}, {"status", 1}});
-    std::_Exit(1);
+    log_json({{"event", "exit"}, {"reason", why}, {"status", kExitFailure}});
+    std::_Exit(kExitFailure);
   };
   ShutdownSignal signals(
       [&](int signo) {
@@ -93,8 +94,8 @@ int run_serve(server::ServeConfig& config) {
   }
   drained.notify_all();
   if (watching.joinable()) watching.join();
-  log_json({{"event", "exit"}, {"status", 0}});
-  return 0;
+  log_json({{"event", "exit"}, {"status", kExitOk}});
+  return kExitOk;
 }
 
 }  // namespace quadgrasp::cli
