@@ -2,6 +2,7 @@
 // meshes with truth.json, real scans). Skipped when ../shared is absent: the same
 // properties are pinned on generated meshes by segmentation_test and planner_test.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <chrono>
 #include <filesystem>
@@ -23,7 +24,7 @@ ImportedMesh load(const std::string& path, LengthUnit unit = LengthUnit::m) {
 }
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / M_PI;
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / std::numbers::pi;
 }
 
 // A hyperboloid at some level with its waist at z (within dz) and radius r (within dr).

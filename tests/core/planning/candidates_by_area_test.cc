@@ -2,6 +2,7 @@
 // is triangulated: a CAD box of 12 triangles gets the plane-pair grasps of the same box
 // subdivided, and the cubes among Debian's assimp test models get grasps.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -41,7 +42,7 @@ std::unique_ptr<Planned> plan_on(Mesh mesh, size_t max_grasps = 100) {
 int closing_axis(const Grasp& g) {
   const Eigen::Vector3d x = g.X_OG.linear().col(0);
   for (int a = 0; a < 3; ++a)
-    if (std::abs(x[a]) > std::cos(2.0 * M_PI / 180)) return a;
+    if (std::abs(x[a]) > std::cos(2.0 * std::numbers::pi / 180)) return a;
   return -1;
 }
 

@@ -8,6 +8,7 @@
 // of the table's 24 (or 8) poses per source half are mirror images of the other half:
 // generate_candidates keeps one of each pair and counts the other as a duplicate.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -318,14 +319,14 @@ TEST(SameGraspPose, MirrorImagesAreTheSameGraspWithinOneMillimetreAndFiveDegrees
   EXPECT_TRUE(same_grasp_pose(A, grasp_pose({0.0009, 0, 0}, {0, 0, -1}, {1, 0, 0})));
   EXPECT_FALSE(same_grasp_pose(A, grasp_pose({0.0011, 0, 0}, {0, 0, -1}, {1, 0, 0})));
   auto tilted = [](double deg) {
-    const double t = deg * M_PI / 180;
+    const double t = deg * std::numbers::pi / 180;
     return grasp_pose({0, 0, 0}, {0, std::sin(t), -std::cos(t)},
                       {1, 0, 0});  // approach tilted about x
   };
   EXPECT_TRUE(same_grasp_pose(A, tilted(4)));
   EXPECT_FALSE(same_grasp_pose(A, tilted(6)));
   auto twisted = [](double deg) {
-    const double t = deg * M_PI / 180;
+    const double t = deg * std::numbers::pi / 180;
     return grasp_pose({0, 0, 0}, {0, 0, -1},
                       {std::cos(t), std::sin(t), 0});  // closing turned about z
   };

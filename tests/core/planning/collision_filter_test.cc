@@ -1,6 +1,7 @@
 // The collision filter: each rejection reason on a constructed case, and an
 // independent referee over every grasp planned with a table under the object.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -215,7 +216,7 @@ namespace {
 // pads in two patches.
 Mesh waisted_bottle(double body_r, double waist_r, double waist_z, double half_span, double shoulder_z) {
   const double neck_r = 0.0125, neck_z = shoulder_z + 0.035, top = neck_z + 0.03;
-  auto blend = [](double a, double b, double t) { return a + (b - a) * 0.5 * (1 - std::cos(M_PI * t)); };
+  auto blend = [](double a, double b, double t) { return a + (b - a) * 0.5 * (1 - std::cos(std::numbers::pi * t)); };
   RevolutionProfile profile;
   profile.radius = [=](double z) {
     if (std::abs(z - waist_z) < half_span) return blend(waist_r, body_r, std::abs(z - waist_z) / half_span);

@@ -2,6 +2,7 @@
 // §1.4, the paper's §IV-D) on quadrics with closed-form answers, each in its own frame
 // and after a rigid motion (the check must not depend on where the object stands).
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -73,7 +74,7 @@ TEST_P(Constriction, CcpOfACircleOfPointsIsItsPlaneThroughItsCentre) {
   const Eigen::Isometry3d X = X_OL();
   std::vector<Eigen::Vector3d> circle;
   for (int i = 0; i < 24; ++i) {
-    const double t = 2 * M_PI * i / 24;
+    const double t = 2 * std::numbers::pi * i / 24;
     circle.push_back(X * Eigen::Vector3d(0.017 * std::cos(t), 0.017 * std::sin(t), 0.03));
   }
   const auto ccp = fit_common_cutting_plane(circle);
@@ -100,7 +101,7 @@ TEST_P(Constriction, EllipsoidCutThroughItsCentreGivesItsTwoRadiiAlongItsAxes) {
   ASSERT_TRUE(s.ellipse);
   EXPECT_NEAR(s.radius_major, 0.05, 1e-9);
   EXPECT_NEAR(s.radius_minor, 0.03, 1e-9);
-  EXPECT_NEAR(s.area, M_PI * 0.05 * 0.03, 1e-12);
+  EXPECT_NEAR(s.area, std::numbers::pi * 0.05 * 0.03, 1e-12);
   EXPECT_LT((s.center - X.translation()).norm(), 1e-9);
   EXPECT_NEAR(std::abs(s.axis_major.dot(X.linear().col(0))), 1.0, 1e-9);
   EXPECT_NEAR(std::abs(s.axis_minor.dot(X.linear().col(1))), 1.0, 1e-9);
@@ -124,7 +125,7 @@ TEST_P(Constriction, FusedSpheresCreaseIsAConstrictionAtTheClosedFormPlane) {
   // The crease circle's points, as the boundary between the two clusters gives them.
   std::vector<Eigen::Vector3d> crease;
   for (int i = 0; i < 32; ++i) {
-    const double t = 2 * M_PI * (i + 0.3) / 32;
+    const double t = 2 * std::numbers::pi * (i + 0.3) / 32;
     crease.push_back(X * Eigen::Vector3d(rho * std::cos(t), rho * std::sin(t), z0));
   }
   const auto ccp = fit_common_cutting_plane(crease);
@@ -141,7 +142,7 @@ TEST_P(Constriction, FusedSpheresCreaseIsAConstrictionAtTheClosedFormPlane) {
   for (const PlaneSection* s : {&check.section_a, &check.section_b}) {
     EXPECT_NEAR(s->radius_major, rho, 1e-9);  // both sections are the crease circle
     EXPECT_NEAR(s->radius_minor, rho, 1e-9);
-    EXPECT_NEAR(s->area, M_PI * rho * rho, 1e-12);
+    EXPECT_NEAR(s->area, std::numbers::pi * rho * rho, 1e-12);
     EXPECT_LT((s->center - X * Eigen::Vector3d(0, 0, z0)).norm(), 1e-9);
     EXPECT_NEAR(s->axis_major.dot(ccp->normal), 0, 1e-12);
     EXPECT_NEAR(s->axis_minor.dot(ccp->normal), 0, 1e-12);
@@ -151,10 +152,10 @@ TEST_P(Constriction, FusedSpheresCreaseIsAConstrictionAtTheClosedFormPlane) {
   // s′ on each side, closed form: the shifted planes cut the spheres in wider circles.
   const PlaneSection a2 = plane_section(upper, local_plane(z0 + kPadHalfWidth, X));
   const PlaneSection b2 = plane_section(lower, local_plane(z0 - kPadHalfWidth, X));
-  EXPECT_NEAR(a2.area, M_PI * (r2 * r2 - std::pow(d - z0 - kPadHalfWidth, 2)), 1e-12);
-  EXPECT_NEAR(b2.area, M_PI * (r1 * r1 - std::pow(z0 - kPadHalfWidth, 2)), 1e-12);
-  EXPECT_GT(a2.area, M_PI * rho * rho);
-  EXPECT_GT(b2.area, M_PI * rho * rho);
+  EXPECT_NEAR(a2.area, std::numbers::pi * (r2 * r2 - std::pow(d - z0 - kPadHalfWidth, 2)), 1e-12);
+  EXPECT_NEAR(b2.area, std::numbers::pi * (r1 * r1 - std::pow(z0 - kPadHalfWidth, 2)), 1e-12);
+  EXPECT_GT(a2.area, std::numbers::pi * rho * rho);
+  EXPECT_GT(b2.area, std::numbers::pi * rho * rho);
 
   // Told the wrong sides, each shift moves into the other sphere: its section shrinks.
   EXPECT_FALSE(check_constriction(upper, lower, *ccp, -upper_side, kPadHalfWidth).constriction);
@@ -178,7 +179,7 @@ TEST_P(Constriction, HyperboloidWaistIsAConstrictionOfItself) {
 // With a cone narrowing above (a bottle's shoulder) its section shrinks as well.
 TEST_P(Constriction, CylinderMeetingAConeIsNotAConstriction) {
   const Eigen::Isometry3d X = X_OL();
-  const double R = 0.03, k = std::tan(30 * M_PI / 180);
+  const double R = 0.03, k = std::tan(30 * std::numbers::pi / 180);
   const QuadricCoefficients pipe = cylinder(R, X);
   for (double slope : {k, -k}) {
     const QuadricCoefficients funnel = cone(R, slope, X);
@@ -190,9 +191,9 @@ TEST_P(Constriction, CylinderMeetingAConeIsNotAConstriction) {
     EXPECT_NEAR(check.section_b.radius_major, R, 1e-9);
     const PlaneSection in_cone = plane_section(funnel, local_plane(kPadHalfWidth, X));
     const PlaneSection in_pipe = plane_section(pipe, local_plane(-kPadHalfWidth, X));
-    EXPECT_NEAR(in_cone.area, M_PI * std::pow(R + slope * kPadHalfWidth, 2), 1e-12)
+    EXPECT_NEAR(in_cone.area, std::numbers::pi * std::pow(R + slope * kPadHalfWidth, 2), 1e-12)
         << "slope " << slope;
-    EXPECT_NEAR(in_pipe.area, M_PI * R * R, 1e-12);
+    EXPECT_NEAR(in_pipe.area, std::numbers::pi * R * R, 1e-12);
     EXPECT_FALSE(check.constriction) << "slope " << slope;
   }
 }

@@ -2,6 +2,7 @@
 // answer is known: a spherical cap on a flat disc (no one quadric fits both), and two
 // planes meeting at a straight crease.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -39,7 +40,7 @@ CapOnDisc cap_on_disc(double R, double a, double disc_r, int cap_rings = 8, int 
   m.vertices.push_back({0, 0, height(0)});
   for (double r : ring_r)
     for (int s = 0; s < segments; ++s) {
-      const double t = 2 * M_PI * s / segments;
+      const double t = 2 * std::numbers::pi * s / segments;
       m.vertices.push_back({r * std::cos(t), r * std::sin(t), height(r)});
     }
   auto at = [&](int ring, int s) { return int32_t(1 + ring * segments + (s % segments)); };
@@ -51,7 +52,7 @@ CapOnDisc cap_on_disc(double R, double a, double disc_r, int cap_rings = 8, int 
       m.faces.push_back({at(ring, s), at(ring + 1, s + 1), at(ring, s + 1)});
     }
   }
-  out.crease_deg = std::asin(a / R) * 180 / M_PI;
+  out.crease_deg = std::asin(a / R) * 180 / std::numbers::pi;
   return out;
 }
 
@@ -59,7 +60,7 @@ CapOnDisc cap_on_disc(double R, double a, double disc_r, int cap_rings = 8, int 
 // x > 0, so their normals meet at `deg`. The first half of the faces are the flat one's.
 Mesh hinge(double deg, double side = 0.04, int n = 8) {
   Mesh m;
-  const double t = deg * M_PI / 180;
+  const double t = deg * std::numbers::pi / 180;
   for (int i = -n; i <= n; ++i)
     for (int j = 0; j <= n; ++j) {
       const double s = side * i / n, y = side * j / n;

@@ -1,6 +1,7 @@
 // Segmentation of meshes with known answers (made by the project's own generators,
 // so these run without ../shared), in their own frame and after a rigid motion.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -21,7 +22,7 @@ std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
 }
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / M_PI;
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / std::numbers::pi;
 }
 
 // A cluster found, expressed back in the object frame O.
