@@ -9,12 +9,15 @@ namespace quadgrasp {
 namespace {
 
 void check(int ok, const char* step) {
-  if (ok != 1) throw std::runtime_error(std::string("OpenSSL cannot ") + step + " a SHA-256 digest");
+  if (ok != 1)
+    throw std::runtime_error(std::string("OpenSSL cannot ") + step + " a SHA-256 digest");
 }
 
 }  // namespace
 
-void Sha256::FreeContext::operator()(evp_md_ctx_st* ctx) const { EVP_MD_CTX_free(ctx); }
+void Sha256::FreeContext::operator()(evp_md_ctx_st* ctx) const {
+  EVP_MD_CTX_free(ctx);
+}
 
 Sha256::Sha256() : ctx_(EVP_MD_CTX_new()) {
   if (!ctx_) throw std::runtime_error("OpenSSL cannot allocate a SHA-256 digest");
@@ -48,7 +51,8 @@ Sha256::Digest Sha256::digest() {
   Digest d{};
   unsigned int n = 0;
   check(EVP_DigestFinal_ex(ctx_.get(), d.data(), &n), "finish");
-  if (n != d.size()) throw std::runtime_error("OpenSSL gave a SHA-256 digest of " + std::to_string(n) + " bytes");
+  if (n != d.size())
+    throw std::runtime_error("OpenSSL gave a SHA-256 digest of " + std::to_string(n) + " bytes");
   finished_ = true;
   return d;
 }

@@ -60,7 +60,8 @@ TEST(GripperFields, EveryFieldIsEchoedInTableOrderAndReadsBack) {
   std::vector<std::string> names;
   for (const GripperField& f : gripper_fields()) names.push_back(f.name);
   EXPECT_EQ(keys, names);
-  for (const GripperField& f : gripper_fields()) EXPECT_EQ(echo[f.name], values_json(f, g)) << f.name;
+  for (const GripperField& f : gripper_fields())
+    EXPECT_EQ(echo[f.name], values_json(f, g)) << f.name;
   const GripperParams back = parse_gripper(echo);
   for (const GripperField& f : gripper_fields())
     for (int i = 0; i < f.count(); ++i) EXPECT_EQ(f.values(back)[i], f.values(g)[i]) << f.name;
@@ -78,7 +79,8 @@ TEST(GripperFields, EveryValueOutOfItsRangeIsRefusedByName) {
           validate(g);
           ADD_FAILURE() << "accepted";
         } catch (const InputError& e) {
-          EXPECT_EQ(std::string(e.what()), std::string("gripper.") + f.name + ": " + f.range_text());
+          EXPECT_EQ(std::string(e.what()),
+                    std::string("gripper.") + f.name + ": " + f.range_text());
         }
       }
     }
@@ -93,13 +95,15 @@ TEST(GripperFields, RangeMessagesAreTheOnesClientsKnow) {
   EXPECT_EQ(find_gripper_field("friction")->range_text(), "must be in (0, 5]");
   EXPECT_EQ(find_gripper_field("clearance")->range_text(), "must be in [0, 0.5] m");
   EXPECT_EQ(gripper_field_names(),
-            "max_opening, min_opening, pad_width, pad_length, finger_thickness, finger_length, palm_size, "
+            "max_opening, min_opening, pad_width, pad_length, finger_thickness, finger_length, "
+            "palm_size, "
             "closing_depth, friction, pregrasp_distance, clearance");
   try {
     parse_gripper(Json{{"closing_dept", 0.002}});
     ADD_FAILURE() << "a misspelt field was accepted";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "gripper.closing_dept: unknown field (known: " + gripper_field_names() + ")");
+    EXPECT_EQ(std::string(e.what()),
+              "gripper.closing_dept: unknown field (known: " + gripper_field_names() + ")");
   }
 }
 
@@ -115,7 +119,8 @@ TEST(GripperFields, EveryFieldChangesThePlanMemoKey) {
   const Segmentation nothing;
   PlanningContext emptied = context;
   emptied.segmentation = &nothing;
-  ASSERT_FALSE(plan(emptied, options).grasps.empty()) << "the memo did not answer the same question";
+  ASSERT_FALSE(plan(emptied, options).grasps.empty())
+      << "the memo did not answer the same question";
   for (const GripperField& f : gripper_fields()) {
     for (int i = 0; i < f.count(); ++i) {
       PlanOptions changed = options;

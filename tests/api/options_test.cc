@@ -21,11 +21,13 @@ TEST(Options, LevelsReadAsBeforeInAnyLocale) {
   EXPECT_EQ(levels_text(parse_levels("1e-3,0.25")), "0.001,0.25");
   for (const char* bad : {"", "0.001,", "0,001", "0.001 ", "0", "2", "nan", "inf", "x"})
     EXPECT_THROW(parse_levels(bad), InputError) << "'" << bad << "'";
-  EXPECT_NO_THROW(parse_levels("0.001,0.002,0.003,0.004,0.005,0.006,0.007,0.008,0.009,0.01,0.011,0.012,0.013,"
-                               "0.014,0.015,0.016"));
+  EXPECT_NO_THROW(
+      parse_levels("0.001,0.002,0.003,0.004,0.005,0.006,0.007,0.008,0.009,0.01,0.011,0.012,0.013,"
+                   "0.014,0.015,0.016"));
   try {
-    parse_levels("0.001,0.002,0.003,0.004,0.005,0.006,0.007,0.008,0.009,0.01,0.011,0.012,0.013,0.014,0.015,"
-                 "0.016,0.017");
+    parse_levels(
+        "0.001,0.002,0.003,0.004,0.005,0.006,0.007,0.008,0.009,0.01,0.011,0.012,0.013,0.014,0.015,"
+        "0.016,0.017");
     ADD_FAILURE() << "17 levels accepted";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "levels: at most 16 thresholds");
