@@ -6,6 +6,6 @@
 file(GLOB import_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/prechecks/*.cc)
 add_library(quadgrasp_import STATIC ${import_sources})
-target_link_libraries(quadgrasp_import PUBLIC quadgrasp_common PRIVATE OpenSSL::Crypto)
+target_link_libraries(quadgrasp_import PUBLIC quadgrasp_common)
 target_include_directories(quadgrasp_import PRIVATE
   $<TARGET_PROPERTY:assimp::assimp,INTERFACE_INCLUDE_DIRECTORIES>)

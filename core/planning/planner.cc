@@ -12,7 +12,24 @@ struct PlanMemo {
   static constexpr size_t kEntries = 32;
   std::mutex mutex;
   std::deque<std::pair<std::string, PlanResult>> entries;  // oldest first
+  size_t bytes = sizeof(PlanMemo);                          // of all the entries, see entry_bytes()
 };
+
+namespace {
+
+// What one memoised plan holds: its key, its grasps (with their sources' cluster
+// lists) and its stats' maps, counted by capacity, plus the deque's share of a slot.
+size_t entry_bytes(const std::string& key, const PlanResult& r) {
+  constexpr size_t kMapNode = 4 * sizeof(void*);  // a std::map node's links and colour
+  size_t bytes = sizeof(std::pair<std::string, PlanResult>) + key.capacity() +
+                 r.grasps.capacity() * sizeof(Grasp) +
+                 r.stats.rejected.size() * (kMapNode + sizeof(std::pair<const RejectReason, size_t>));
+  for (const Grasp& g : r.grasps)
+    if (g.source) bytes += g.source->clusters.capacity() * sizeof(g.source->clusters[0]);
+  return bytes;
+}
+
+}  // namespace
 
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation) {
   PlanningContext c;
@@ -263,12 +280,11 @@ namespace {
 std::optional<std::string> memo_key(const PlanOptions& o) {
   std::string key;
   auto put = [&](double v) { key.append(reinterpret_cast<const char*>(&v), sizeof v); };
-  const GripperParams& g = o.gripper;
-  for (double v : {g.max_opening, g.min_opening, g.pad_width, g.pad_length, g.finger_thickness, g.finger_length,
-                   g.palm_size.x(), g.palm_size.y(), g.palm_size.z(), g.closing_depth, g.friction,
-                   g.pregrasp_distance, g.clearance, double(o.max_grasps), double(o.contact_model),
-                   double(o.allow_non_force_closure)})
-    put(v);
+  for (const GripperField& f : gripper_fields()) {  // every field, from the one table
+    const double* v = f.values(o.gripper);
+    for (int i = 0; i < f.count(); ++i) put(v[i]);
+  }
+  for (double v : {double(o.max_grasps), double(o.contact_model), double(o.allow_non_force_closure)}) put(v);
   const Eigen::Matrix4d X_WO = o.scene.object_pose().matrix();
   for (int i = 0; i < 16; ++i) put(X_WO(i));
   for (const Obstacle& obstacle : o.scene.obstacles) {
@@ -299,10 +315,21 @@ PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool
   PlanResult result = plan_uncached(c, options, pool);
   if (key) {
     std::lock_guard lock(c.memo->mutex);
-    c.memo->entries.emplace_back(*key, result);
-    if (c.memo->entries.size() > PlanMemo::kEntries) c.memo->entries.pop_front();
+    const auto& [k, r] = c.memo->entries.emplace_back(*key, result);
+    c.memo->bytes += entry_bytes(k, r);
+    if (c.memo->entries.size() > PlanMemo::kEntries) {
+      const auto& [old_key, old_result] = c.memo->entries.front();
+      c.memo->bytes -= entry_bytes(old_key, old_result);
+      c.memo->entries.pop_front();
+    }
   }
   return result;
+}
+
+size_t plan_memo_bytes(const PlanningContext& c) {
+  if (!c.memo) return 0;
+  std::lock_guard lock(c.memo->mutex);
+  return c.memo->bytes;
 }
 
 PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -141,7 +142,7 @@ struct GreedyMerging {
   // Faces joined by an edge that is no crease are neighbours; every such pair, fitted,
   // is a first queue entry.
   std::vector<Candidate> join_neighbours(const std::vector<Eigen::Vector3d>& normals) {
-    const double cos_crease = std::cos(options.crease_angle_deg * M_PI / 180.0);
+    const double cos_crease = std::cos(options.crease_angle_deg * std::numbers::pi / 180.0);
     for (const auto& e : tree.edges) {
       if (e.f1 < 0 || e.f0 == e.f1) continue;
       if (normals[e.f0].dot(normals[e.f1]) < cos_crease) continue;

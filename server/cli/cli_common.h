@@ -7,6 +7,7 @@
 #include "api/json_geometry.h"
 #include <string>
 
+#include "api/options.h"
 #include "core/import/mesh_import.h"
 #include "core/planning/grasp_evaluation.h"
 #include "core/planning/gripper.h"

@@ -5,6 +5,7 @@
 
 #include "api/options.h"
 #include "api/plan_answer.h"
+#include "api/service_request.h"
 #include "api/warnings.h"
 #include "core/planning/planner.h"
 
@@ -15,7 +16,7 @@ void add_plan_command(CLI::App& root, PlanArgs& args) {
   add_planning_args(*app, args.mesh, args.levels, args.gripper_path, args.object_pose_path, args.obstacles_path,
                     args.contact_model);
   app->add_option("--max-grasps", args.max_grasps, "How many grasps to return")
-      ->check(CLI::Range(1, 1000))
+      ->check(CLI::Range(size_t{1}, api::kMaxGraspsLimit))
       ->capture_default_str();
   app->add_flag("--allow-non-force-closure", args.allow_non_force_closure,
                 "Also return grasps that are not force closure (epsilon 0)");

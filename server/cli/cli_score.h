@@ -7,7 +7,7 @@ namespace quadgrasp::cli {
 
 struct ScoreArgs {
   MeshArgs mesh;
-  std::string levels = "0.001,0.002,0.004,0.008";
+  std::string levels = api::default_levels_text();
   std::string grasp_path;
   std::string gripper_path;
   std::string object_pose_path;
