@@ -19,9 +19,10 @@ std::vector<double> parse_levels(std::string_view list) {
     const std::string_view item = list.substr(start, end - start);
     const std::optional<double> value = parse_double(item, Blanks::leading);
     if (!value || !std::isfinite(*value) || *value <= 0 || *value > 1)
-      throw InputError(InputErrorKind::invalid_argument,
-                       "levels: '" + std::string(item) +
-                           "' is not an error threshold in metres (a number in (0, 1], e.g. 0.002)");
+      throw InputError(
+          InputErrorKind::invalid_argument,
+          "levels: '" + std::string(item) +
+              "' is not an error threshold in metres (a number in (0, 1], e.g. 0.002)");
     levels.push_back(*value);
     if (levels.size() > kMaxLevels)
       throw InputError(InputErrorKind::invalid_argument,
@@ -42,6 +43,8 @@ std::string levels_text(std::span<const double> levels_m) {
   return text;
 }
 
-std::string default_levels_text() { return levels_text(kDefaultLevels_m); }
+std::string default_levels_text() {
+  return levels_text(kDefaultLevels_m);
+}
 
 }  // namespace quadgrasp::api

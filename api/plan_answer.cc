@@ -7,8 +7,11 @@ namespace quadgrasp::api {
 
 Json source_json(const std::optional<GraspSource>& source) {
   if (!source) return nullptr;
-  Json j = {{"type", std::string(to_string(source->type))}, {"level", source->level}, {"clusters", source->clusters}};
-  if (source->ccp) j["ccp"] = {{"point", to_json(source->ccp->point)}, {"normal", to_json(source->ccp->normal)}};
+  Json j = {{"type", std::string(to_string(source->type))},
+            {"level", source->level},
+            {"clusters", source->clusters}};
+  if (source->ccp)
+    j["ccp"] = {{"point", to_json(source->ccp->point)}, {"normal", to_json(source->ccp->normal)}};
   return j;
 }
 
@@ -22,7 +25,10 @@ Json grasp_json(const Grasp& g, const std::optional<Eigen::Isometry3d>& X_WO) {
                         {"stress_model", std::string(to_string(c.stress_model))},
                         {"e_n", c.e_n},
                         {"area", c.area}});
-  Json j = {{"id", g.id}, {"rank", g.rank}, {"source", source_json(g.source)}, {"pose", pose_json(g.X_OG)}};
+  Json j = {{"id", g.id},
+            {"rank", g.rank},
+            {"source", source_json(g.source)},
+            {"pose", pose_json(g.X_OG)}};
   if (X_WO) j["pose_world"] = pose_json(*X_WO * g.X_OG);
   j["approach"] = to_json(Eigen::Vector3d(g.X_OG.linear().col(2)));
   j["closing"] = to_json(Eigen::Vector3d(g.X_OG.linear().col(0)));
@@ -53,20 +59,23 @@ Json stats_json(const PlanStats& s) {
           {"limit_surface_edges", kLimitSurfaceEdges}};
 }
 
-Json plan_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const PlanResult& result,
-                 const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms,
-                 const std::vector<std::string>& warnings) {
+Json plan_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper,
+                 const PlanResult& result, const std::optional<Eigen::Isometry3d>& X_WO,
+                 const Json& timing_ms, const std::vector<std::string>& warnings) {
   Json grasps = Json::array();
   for (const Grasp& g : result.grasps) grasps.push_back(grasp_json(g, X_WO));
-  return {{"mesh_id", mesh_id},         {"cached", cached},
-          {"gripper", gripper_json(gripper)}, {"grasps", grasps},
-          {"stats", stats_json(result.stats)}, {"warnings", warnings},
+  return {{"mesh_id", mesh_id},
+          {"cached", cached},
+          {"gripper", gripper_json(gripper)},
+          {"grasps", grasps},
+          {"stats", stats_json(result.stats)},
+          {"warnings", warnings},
           {"timing_ms", timing_ms}};
 }
 
-Json score_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const ScoreResult& result,
-                  const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms,
-                  const std::vector<std::string>& warnings) {
+Json score_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper,
+                  const ScoreResult& result, const std::optional<Eigen::Isometry3d>& X_WO,
+                  const Json& timing_ms, const std::vector<std::string>& warnings) {
   const bool held = result.reject == RejectReason::none;
   Json grasp = grasp_json(result.grasp, X_WO);
   // A rejected pose holds nothing: its figures are null, not zeros that read as a grasp

@@ -29,11 +29,11 @@ Json grasp_json(const Grasp& grasp, const std::optional<Eigen::Isometry3d>& X_WO
 Json source_json(const std::optional<GraspSource>& source);
 Json stats_json(const PlanStats& stats);
 
-Json plan_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const PlanResult& result,
-                 const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms,
-                 const std::vector<std::string>& warnings);
-Json score_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper, const ScoreResult& result,
-                  const std::optional<Eigen::Isometry3d>& X_WO, const Json& timing_ms,
-                  const std::vector<std::string>& warnings);
+Json plan_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper,
+                 const PlanResult& result, const std::optional<Eigen::Isometry3d>& X_WO,
+                 const Json& timing_ms, const std::vector<std::string>& warnings);
+Json score_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper,
+                  const ScoreResult& result, const std::optional<Eigen::Isometry3d>& X_WO,
+                  const Json& timing_ms, const std::vector<std::string>& warnings);
 
 }  // namespace quadgrasp::api

@@ -12,7 +12,9 @@
 namespace quadgrasp::api {
 namespace {
 
-[[noreturn]] void bad(const std::string& message) { throw InputError(InputErrorKind::invalid_argument, message); }
+[[noreturn]] void bad(const std::string& message) {
+  throw InputError(InputErrorKind::invalid_argument, message);
+}
 
 double number(const Json& j, const std::string& field) {
   if (!j.is_number()) bad(field + ": must be a number");
@@ -22,7 +24,8 @@ double number(const Json& j, const std::string& field) {
 }
 
 Eigen::VectorXd numbers(const Json& j, const std::string& field, size_t n) {
-  if (!j.is_array() || j.size() != n) bad(field + ": must be an array of " + std::to_string(n) + " numbers");
+  if (!j.is_array() || j.size() != n)
+    bad(field + ": must be an array of " + std::to_string(n) + " numbers");
   Eigen::VectorXd v(n);
   for (size_t i = 0; i < n; ++i) v[i] = number(j[i], field + "[" + std::to_string(i) + "]");
   return v;
@@ -89,7 +92,8 @@ Eigen::Isometry3d parse_pose(const Json& j, const char* field, PoseForms forms) 
     X_matrix.translation() = M.block<3, 1>(0, 3);
     if (!has_parts) return X_matrix;
     if (forms == PoseForms::one)
-      bad(name + ": both matrix and position/orientation given; send one form of the pose, not both");
+      bad(name +
+          ": both matrix and position/orientation given; send one form of the pose, not both");
   }
 
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -98,10 +102,12 @@ Eigen::Isometry3d parse_pose(const Json& j, const char* field, PoseForms forms) 
     const Eigen::VectorXd q = numbers(j["orientation"], name + ".orientation", 4);
     const double norm = q.norm();
     if (!(norm > 1e-6))
-      bad(name + ".orientation: not a rotation: a quaternion (x, y, z, w) of norm 0 (the identity is [0, 0, 0, 1])");
+      bad(name +
+          ".orientation: not a rotation: a quaternion (x, y, z, w) of norm 0 (the identity is [0, "
+          "0, 0, 1])");
     if (std::abs(norm - 1) > kQuaternionNormTolerance)
-      bad(name + ".orientation: not a unit quaternion (x, y, z, w): its norm is " + std::to_string(norm) +
-          " (a norm within 1e-3 of 1 is normalised)");
+      bad(name + ".orientation: not a unit quaternion (x, y, z, w): its norm is " +
+          std::to_string(norm) + " (a norm within 1e-3 of 1 is normalised)");
     X.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
   }
   if (has_matrix) {  // PoseForms::agreeing: both forms, as in an answer's pose
@@ -109,8 +115,10 @@ Eigen::Isometry3d parse_pose(const Json& j, const char* field, PoseForms forms) 
     const double da = Eigen::AngleAxisd(X.linear().transpose() * X_matrix.linear()).angle();
     if (dp > 1e-6 || da > 1e-6) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "they are %.3g m and %.3g° apart", dp, da * 180 / std::numbers::pi);
-      bad(name + ": matrix and position/orientation disagree (" + buf + "); send one form of the pose");
+      std::snprintf(buf, sizeof buf, "they are %.3g m and %.3g° apart", dp,
+                    da * 180 / std::numbers::pi);
+      bad(name + ": matrix and position/orientation disagree (" + buf +
+          "); send one form of the pose");
     }
   }
   return X;
@@ -138,11 +146,14 @@ std::optional<GraspSource> parse_source(const Json& j) {
       {"constriction", GraspSourceType::constriction},
       {"plane_pair", GraspSourceType::plane_pair}};
   if (!j.contains("type") || !j["type"].is_string() || !types.count(j["type"].get<std::string>()))
-    bad("grasp.source.type: must be one of ellipsoid, elliptic_cylinder, one_sheet_hyperboloid, constriction, plane_pair");
+    bad("grasp.source.type: must be one of ellipsoid, elliptic_cylinder, one_sheet_hyperboloid, "
+        "constriction, plane_pair");
   s.type = types.at(j["type"].get<std::string>());
-  if (!j.contains("level") || !j["level"].is_number_integer()) bad("grasp.source.level: must be an integer");
+  if (!j.contains("level") || !j["level"].is_number_integer())
+    bad("grasp.source.level: must be an integer");
   s.level = j["level"].get<int>();
-  if (!j.contains("clusters") || !j["clusters"].is_array() || j["clusters"].empty() || j["clusters"].size() > 2)
+  if (!j.contains("clusters") || !j["clusters"].is_array() || j["clusters"].empty() ||
+      j["clusters"].size() > 2)
     bad("grasp.source.clusters: must be an array of one or two cluster ids");
   for (const auto& c : j["clusters"]) {
     if (!c.is_number_integer()) bad("grasp.source.clusters: must be integers");
@@ -163,10 +174,12 @@ std::optional<GraspSource> parse_source(const Json& j) {
 
 void check_source(const GraspSource& s, const Segmentation& segmentation) {
   if (s.level < 0 || size_t(s.level) >= segmentation.levels.size())
-    bad("grasp.source.level: no such level in this segmentation (it has " + std::to_string(segmentation.levels.size()) + ")");
+    bad("grasp.source.level: no such level in this segmentation (it has " +
+        std::to_string(segmentation.levels.size()) + ")");
   for (const int id : s.clusters)
     if (id < 0 || size_t(id) >= segmentation.levels[s.level].clusters.size())
-      bad("grasp.source.clusters: no cluster " + std::to_string(id) + " at level " + std::to_string(s.level));
+      bad("grasp.source.clusters: no cluster " + std::to_string(id) + " at level " +
+          std::to_string(s.level));
 }
 
 GraspRequest parse_grasp(const Json& grasp) {

@@ -11,13 +11,16 @@
 namespace quadgrasp::api {
 namespace {
 
-[[noreturn]] void bad(const std::string& message) { throw InputError(InputErrorKind::invalid_argument, message); }
+[[noreturn]] void bad(const std::string& message) {
+  throw InputError(InputErrorKind::invalid_argument, message);
+}
 
 Eigen::Vector3d vector3(const Json& j, const std::string& field) {
   if (!j.is_array() || j.size() != 3) bad(field + ": must be an array of 3 numbers");
   Eigen::Vector3d v;
   for (int i = 0; i < 3; ++i) {
-    if (!j[i].is_number() || !std::isfinite(j[i].get<double>())) bad(field + ": must be 3 finite numbers");
+    if (!j[i].is_number() || !std::isfinite(j[i].get<double>()))
+      bad(field + ": must be 3 finite numbers");
     v[i] = j[i].get<double>();
   }
   return v;
@@ -29,7 +32,9 @@ std::string checked_type(const Json& o, const std::string& name) {
     bad(name + ": must be an object with a type (plane, box or mesh)");
   const std::string type = o["type"].get<std::string>();
   static const std::map<std::string, std::set<std::string>> fields = {
-      {"plane", {"type", "point", "normal"}}, {"box", {"type", "pose", "size"}}, {"mesh", {"type", "mesh_id", "mesh"}}};
+      {"plane", {"type", "point", "normal"}},
+      {"box", {"type", "pose", "size"}},
+      {"mesh", {"type", "mesh_id", "mesh"}}};
   const auto known = fields.find(type);
   if (known == fields.end()) bad(name + ".type: '" + type + "' is not one of plane, box, mesh");
   for (const auto& [key, value] : o.items())
@@ -39,7 +44,8 @@ std::string checked_type(const Json& o, const std::string& name) {
       bad(name + "." + key + ": unknown field of a " + type + " obstacle (known: " + list + ")");
     }
   for (const auto& key : known->second)
-    if (type != "mesh" && !o.contains(key)) bad(name + "." + key + ": required for a " + type + " obstacle");
+    if (type != "mesh" && !o.contains(key))
+      bad(name + "." + key + ": required for a " + type + " obstacle");
   return type;
 }
 
@@ -74,7 +80,8 @@ ObstacleRequest obstacle(const Json& o, const std::string& name) {
     ObstacleBox b;
     b.X_WB = parse_pose(o["pose"], (name + ".pose").c_str());
     b.size = vector3(o.value("size", Json()), name + ".size");
-    if (!(b.size.minCoeff() > 0) || b.size.maxCoeff() > 100) bad(name + ".size: must be 3 lengths in (0, 100] m");
+    if (!(b.size.minCoeff() > 0) || b.size.maxCoeff() > 100)
+      bad(name + ".size: must be 3 lengths in (0, 100] m");
     return b;
   }
   return mesh_obstacle(o, name);
@@ -87,7 +94,8 @@ SceneRequest parse_scene(const Json& obstacles, const Json& object_pose) {
   if (!object_pose.is_null()) scene.X_WO = parse_pose(object_pose, "object_pose");
   if (obstacles.is_null()) return scene;
   if (!obstacles.is_array()) bad("obstacles: must be a list");
-  if (obstacles.size() > kMaxObstacles) bad("obstacles: at most " + std::to_string(kMaxObstacles) + " obstacles");
+  if (obstacles.size() > kMaxObstacles)
+    bad("obstacles: at most " + std::to_string(kMaxObstacles) + " obstacles");
   for (size_t i = 0; i < obstacles.size(); ++i)
     scene.obstacles.push_back(obstacle(obstacles[i], "obstacles[" + std::to_string(i) + "]"));
   return scene;
@@ -99,12 +107,16 @@ Scene resolve_scene(const SceneRequest& request, const ObstacleMeshSource& sourc
   for (size_t i = 0; i < request.obstacles.size(); ++i) {
     const auto* ref = std::get_if<MeshObstacleRef>(&request.obstacles[i]);
     if (!ref) {
-      std::visit([&](const auto& o) {
-        if constexpr (!std::is_same_v<std::decay_t<decltype(o)>, MeshObstacleRef>) scene.obstacles.push_back(o);
-      }, request.obstacles[i]);
+      std::visit(
+          [&](const auto& o) {
+            if constexpr (!std::is_same_v<std::decay_t<decltype(o)>, MeshObstacleRef>)
+              scene.obstacles.push_back(o);
+          },
+          request.obstacles[i]);
       continue;
     }
-    const std::shared_ptr<const ImportedMesh> held = ref->mesh_id ? source.find(*ref->mesh_id, i) : source.import(*ref->mesh);
+    const std::shared_ptr<const ImportedMesh> held =
+        ref->mesh_id ? source.find(*ref->mesh_id, i) : source.import(*ref->mesh);
     if (!held) bad("obstacles[" + std::to_string(i) + "]: no mesh");
     scene.obstacles.push_back(ObstacleMesh{std::shared_ptr<const Mesh>(held, &held->mesh)});
   }

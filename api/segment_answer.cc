@@ -27,14 +27,15 @@ Json cluster_json(const Cluster& c, bool face_ids) {
 }
 
 Json segment_answer(const ImportedMesh& imported, const Segmentation& segmentation, bool cached,
-                              const SegmentAnswerOptions& options, const Json& timing_ms) {
+                    const SegmentAnswerOptions& options, const Json& timing_ms) {
   Json levels = Json::array();
   for (const auto& level : segmentation.levels) {
     Json clusters = Json::array();
     for (const auto& c : level.clusters) clusters.push_back(cluster_json(c, options.face_ids));
     Json adjacency = Json::array();
     for (const auto& b : level.boundaries) adjacency.push_back({b.a, b.b});
-    levels.push_back({{"max_error", level.max_error_m}, {"clusters", clusters}, {"adjacency", adjacency}});
+    levels.push_back(
+        {{"max_error", level.max_error_m}, {"clusters", clusters}, {"adjacency", adjacency}});
   }
   const MeshInfo& info = imported.info;
   const std::string unit = options.unit.empty() ? info.unit : options.unit;

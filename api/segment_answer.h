@@ -27,7 +27,7 @@ struct SegmentAnswerOptions {
 };
 
 Json segment_answer(const ImportedMesh& mesh, const Segmentation& segmentation, bool cached,
-                              const SegmentAnswerOptions& options, const Json& timing_ms);
+                    const SegmentAnswerOptions& options, const Json& timing_ms);
 
 Json cluster_json(const Cluster& cluster, bool face_ids);
 

@@ -204,7 +204,8 @@ PlanRequest parse_plan_request(const Json& body) {
   r.max_grasps = max_grasps_from_json(field(body, "max_grasps"));
   r.contact_model = contact_model_from_json(field(body, "contact_model"));
   const Json& allow = field(body, "allow_non_force_closure");
-  if (!allow.is_null() && !allow.is_boolean()) bad("allow_non_force_closure: must be true or false");
+  if (!allow.is_null() && !allow.is_boolean())
+    bad("allow_non_force_closure: must be true or false");
   r.allow_non_force_closure = allow.is_boolean() && allow.get<bool>();
   r.scene = parse_scene(field(body, "obstacles"), field(body, "object_pose"));
   return r;
@@ -238,7 +239,8 @@ SegmentRequest segment_request_from_query(std::string bytes, std::optional<MeshF
 
 PlanRequest plan_request_from_query(std::string bytes, std::optional<MeshFormat> format,
                                     const QueryParams& params) {
-  const Query q(params, {"unit", "format", "levels", "max_grasps", "contact_model", "allow_non_force_closure"});
+  const Query q(params, {"unit", "format", "levels", "max_grasps", "contact_model",
+                         "allow_non_force_closure"});
   PlanRequest r;
   r.mesh = mesh_ref_from_query(std::move(bytes), format, q);
   r.levels = levels_from_query(q);

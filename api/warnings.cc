@@ -33,14 +33,22 @@ std::string format_box(const Eigen::Vector3d& size) {
 
 std::string_view reject_explanation(RejectReason r) {
   switch (r) {
-    case RejectReason::width: return "what lies between the pads is outside the stroke";
-    case RejectReason::no_contact: return "a pad touches nothing on its way in";
-    case RejectReason::off_target: return "a pad lands off the target surface";
-    case RejectReason::collision: return "the gripper hits the object";
-    case RejectReason::obstacle: return "the gripper hits an obstacle";
-    case RejectReason::degenerate_contact: return "a pad's contact is a sliver or a speck";
-    case RejectReason::not_force_closure: return "the grasp is not force closure (epsilon 0)";
-    case RejectReason::none: break;
+    case RejectReason::width:
+      return "what lies between the pads is outside the stroke";
+    case RejectReason::no_contact:
+      return "a pad touches nothing on its way in";
+    case RejectReason::off_target:
+      return "a pad lands off the target surface";
+    case RejectReason::collision:
+      return "the gripper hits the object";
+    case RejectReason::obstacle:
+      return "the gripper hits an obstacle";
+    case RejectReason::degenerate_contact:
+      return "a pad's contact is a sliver or a speck";
+    case RejectReason::not_force_closure:
+      return "the grasp is not force closure (epsilon 0)";
+    case RejectReason::none:
+      break;
   }
   return "";
 }
@@ -63,10 +71,11 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
     // By decreasing count; ties in the order of the enum (std::map's order).
     std::stable_sort(reasons.begin(), reasons.end(),
                      [](const auto& a, const auto& b) { return a.first > b.first; });
-    std::string out = "no grasp: " + std::to_string(rejected) + " candidate" + (rejected == 1 ? "" : "s") +
-                      " rejected (";
+    std::string out = "no grasp: " + std::to_string(rejected) + " candidate" +
+                      (rejected == 1 ? "" : "s") + " rejected (";
     for (size_t i = 0; i < reasons.size(); ++i)
-      out += (i ? ", " : "") + std::string(to_string(reasons[i].second)) + " " + std::to_string(reasons[i].first);
+      out += (i ? ", " : "") + std::string(to_string(reasons[i].second)) + " " +
+             std::to_string(reasons[i].first);
     out += ")";
     if (reasons[0].second == RejectReason::width)
       out += "; the object is " + format_box(size) + " (bounding box), the stroke " + stroke(g);
@@ -76,7 +85,8 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
     return "no grasp: " + std::to_string(s.candidates) + " candidates, none kept";
   if (size.minCoeff() > g.max_opening)
     return "no grasp: no candidate: the object is " + format_box(size) +
-           " (bounding box), wider than max_opening " + format_length(g.max_opening) + " along every side";
+           " (bounding box), wider than max_opening " + format_length(g.max_opening) +
+           " along every side";
   const Cluster* largest = nullptr;
   size_t clusters = 0;
   if (in.segmentation)
@@ -87,9 +97,9 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
       }
   if (!largest) return "no grasp: no candidate: the segmentation has no cluster";
   return "no grasp: no candidate: no cluster is large enough to carry a pad (the largest has " +
-         std::to_string(largest->faces.size()) + " face" + (largest->faces.size() == 1 ? "" : "s") + " and " +
-         format_area(largest->area_m2) + "; the pad is " + format_length(g.pad_width) + " × " +
-         format_length(g.pad_length) + ")";
+         std::to_string(largest->faces.size()) + " face" + (largest->faces.size() == 1 ? "" : "s") +
+         " and " + format_area(largest->area_m2) + "; the pad is " + format_length(g.pad_width) +
+         " × " + format_length(g.pad_length) + ")";
 }
 
 std::string unit_hint(double largest_side_m, std::string_view unit) {
@@ -126,11 +136,13 @@ std::vector<std::string> below_planes(const Mesh& mesh, const Scene& scene) {
       deepest = std::max(deepest, depth);
     }
     if (deepest <= kBelowPlane_m) continue;
-    out.push_back("the object lies up to " + format_length(deepest) + " below obstacles[" + std::to_string(i) +
-                  "] (a plane): " + std::to_string(behind) + " of its " + std::to_string(mesh.vertices.size()) +
-                  " vertices are behind it; " +
-                  (scene.X_WO ? "is object_pose right?"
-                              : "is the plane right? (no object_pose was given: the world frame is the object's)"));
+    out.push_back(
+        "the object lies up to " + format_length(deepest) + " below obstacles[" +
+        std::to_string(i) + "] (a plane): " + std::to_string(behind) + " of its " +
+        std::to_string(mesh.vertices.size()) + " vertices are behind it; " +
+        (scene.X_WO
+             ? "is object_pose right?"
+             : "is the plane right? (no object_pose was given: the world frame is the object's)"));
   }
   return out;
 }
@@ -152,7 +164,8 @@ std::vector<std::string> answer_warnings(const WarningInputs& in) {
 
   if (in.plan && in.gripper && in.plan->grasps.empty()) out.push_back(plan_no_grasp(in, size));
   if (in.score && in.score->reject != RejectReason::none) {
-    std::string why = "no grasp: this pose is rejected (" + std::string(to_string(in.score->reject)) + ": " +
+    std::string why = "no grasp: this pose is rejected (" +
+                      std::string(to_string(in.score->reject)) + ": " +
                       std::string(reject_explanation(in.score->reject));
     if (in.score->reject == RejectReason::width && in.gripper) why += " " + stroke(*in.gripper);
     out.push_back(why + ")");
@@ -161,12 +174,13 @@ std::vector<std::string> answer_warnings(const WarningInputs& in) {
   const double largest = size.maxCoeff();
   const std::string_view unit = in.unit.empty() ? std::string_view(info.unit) : in.unit;
   if (largest > kLargeObject_m)
-    out.push_back("the object is " + format_length(largest) + " across (the largest side of its bounding box), over " +
+    out.push_back("the object is " + format_length(largest) +
+                  " across (the largest side of its bounding box), over " +
                   format_length(kLargeObject_m) + ": " + unit_hint(largest, unit));
   else if (largest < kSmallObject_m)
     out.push_back("the object is " + format_length(largest) +
-                  " across (the largest side of its bounding box), under " + format_length(kSmallObject_m) + ": " +
-                  unit_hint(largest, unit));
+                  " across (the largest side of its bounding box), under " +
+                  format_length(kSmallObject_m) + ": " + unit_hint(largest, unit));
 
   if (in.mesh && in.scene) {
     auto planes = below_planes(*in.mesh, *in.scene);
@@ -175,7 +189,8 @@ std::vector<std::string> answer_warnings(const WarningInputs& in) {
 
   if (info.faces_reoriented > 0)
     out.push_back(std::to_string(info.faces_reoriented) +
-                  (info.faces_reoriented == 1 ? " face was" : " faces were") + " reoriented to face outward");
+                  (info.faces_reoriented == 1 ? " face was" : " faces were") +
+                  " reoriented to face outward");
   return out;
 }
 

@@ -21,8 +21,8 @@
 #include <string_view>
 #include <vector>
 
-#include "core/planning/gripper.h"
 #include "core/common/mesh.h"
+#include "core/planning/gripper.h"
 #include "core/planning/planner.h"
 #include "core/planning/scene.h"
 #include "core/segmentation/segmentation.h"
@@ -41,7 +41,7 @@ struct WarningInputs {
   std::string_view unit = {};      // the unit this request read the mesh in; empty: info->unit
   const Mesh* mesh = nullptr;      // with a scene: the vertices checked against its planes
   const Scene* scene = nullptr;
-  const GripperParams* gripper = nullptr;  // plan and score
+  const GripperParams* gripper = nullptr;      // plan and score
   const Segmentation* segmentation = nullptr;  // plan: the largest cluster, when no candidate
   const PlanResult* plan = nullptr;            // plan: no grasp and why
   const ScoreResult* score = nullptr;          // score: a rejected pose

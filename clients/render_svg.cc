@@ -27,11 +27,11 @@
 #include <vector>
 
 #include "core/common/parse_number.h"
-#include "core/planning/collision_filter.h"
+#include "core/geometry/triangle_bvh.h"
 #include "core/import/mesh_import.h"
+#include "core/planning/collision_filter.h"
 #include "core/planning/planner.h"
 #include "core/segmentation/segmentation.h"
-#include "core/geometry/triangle_bvh.h"
 
 namespace {
 

@@ -13,7 +13,8 @@ namespace quadgrasp {
 
 class DeadlineExceeded : public std::runtime_error {
  public:
-  DeadlineExceeded() : std::runtime_error("the request's deadline passed before the work finished") {}
+  DeadlineExceeded()
+      : std::runtime_error("the request's deadline passed before the work finished") {}
 };
 
 class Deadline {

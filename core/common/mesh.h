@@ -25,7 +25,7 @@ struct Mesh {
 
 // What the importer says about a mesh besides its geometry.
 struct MeshInfo {
-  std::string mesh_id;  // hex SHA-256 of the canonical binary form
+  std::string mesh_id;     // hex SHA-256 of the canonical binary form
   std::string unit = "m";  // the unit the input was written in (vertices are metres)
   size_t degenerate_faces_dropped = 0;
   // Faces whose winding was reversed so that every closed component faces outward

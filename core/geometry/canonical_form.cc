@@ -10,11 +10,16 @@ namespace quadgrasp {
 
 std::string_view to_string(QuadricType type) {
   switch (type) {
-    case QuadricType::ellipsoid: return "ellipsoid";
-    case QuadricType::elliptic_cylinder: return "elliptic_cylinder";
-    case QuadricType::one_sheet_hyperboloid: return "one_sheet_hyperboloid";
-    case QuadricType::plane: return "plane";
-    case QuadricType::other: return "other";
+    case QuadricType::ellipsoid:
+      return "ellipsoid";
+    case QuadricType::elliptic_cylinder:
+      return "elliptic_cylinder";
+    case QuadricType::one_sheet_hyperboloid:
+      return "one_sheet_hyperboloid";
+    case QuadricType::plane:
+      return "plane";
+    case QuadricType::other:
+      return "other";
   }
   return "other";
 }
@@ -34,7 +39,8 @@ void set_extent(CanonicalForm& form, const std::vector<Eigen::Vector3d>& points)
   if (points.empty()) form.extent_min.setZero(), form.extent_max.setZero();
 }
 
-// Rows of R_CO (and q) from the columns of R_cols in `order`, makes the frame right-handed, sets radii.
+// Rows of R_CO (and q) from the columns of R_cols in `order`, makes the frame right-handed, sets
+// radii.
 void arrange(CanonicalForm& form, const Eigen::Matrix3d& R_cols, const Eigen::Vector3d& q,
              const std::array<int, 3>& order, int flat_axis) {
   for (int r = 0; r < 3; ++r) {
@@ -47,8 +53,8 @@ void arrange(CanonicalForm& form, const Eigen::Matrix3d& R_cols, const Eigen::Ve
 
 }  // namespace
 
-CanonicalForm canonical_form(const QuadricCoefficients& f, const std::vector<Eigen::Vector3d>& points,
-                             double rms_error_m) {
+CanonicalForm canonical_form(const QuadricCoefficients& f,
+                             const std::vector<Eigen::Vector3d>& points, double rms_error_m) {
   CanonicalForm form;
   const Eigen::Matrix3d A = quadratic_part(f);
   const Eigen::Vector3d b = f.segment<3>(6);
@@ -97,7 +103,8 @@ CanonicalForm canonical_form(const QuadricCoefficients& f, const std::vector<Eig
   for (int i = 0; i < 3; ++i)
     if (i != k && lambda[i] * f0_k < 0) rho_min = std::min(rho_min, std::sqrt(-f0_k / lambda[i]));
   if (rho_min < 1e299 && std::abs(f0_k) > 0) {
-    const double drift = rho_min * (std::abs(lambda[k]) * e * e + std::abs(beta[k]) * e) / (2 * std::abs(f0_k));
+    const double drift =
+        rho_min * (std::abs(lambda[k]) * e * e + std::abs(beta[k]) * e) / (2 * std::abs(f0_k));
     if (drift <= std::max(rms_error_m, 1e-3 * rho_min)) {
       Eigen::Vector3d q = -lambda / f0_k;
       form.center = mu + R * u0;
@@ -105,8 +112,8 @@ CanonicalForm canonical_form(const QuadricCoefficients& f, const std::vector<Eig
       const bool both_positive = q[i0] > 0 && q[i1] > 0;
       form.type = both_positive ? QuadricType::elliptic_cylinder : QuadricType::other;
       // Decreasing radius = increasing q.
-      std::array<int, 3> order = q[i0] <= q[i1] ? std::array<int, 3>{i0, i1, k}
-                                               : std::array<int, 3>{i1, i0, k};
+      std::array<int, 3> order =
+          q[i0] <= q[i1] ? std::array<int, 3>{i0, i1, k} : std::array<int, 3>{i1, i0, k};
       arrange(form, R, q, order, k);
       set_extent(form, points);
       return form;

@@ -17,8 +17,8 @@
 //
 // The canonical frame C: origin at the centre, axes x_C, y_C, z_C in that order,
 // right-handed. R_CO holds them as rows (the answer's `axes`, rows: DESIGN §3), so
-// u = R_CO (p_OQ − p_OC) are a point's canonical coordinates. The extent is the min and max of the patch's
-// vertices in canonical coordinates (metres). Pure function.
+// u = R_CO (p_OQ − p_OC) are a point's canonical coordinates. The extent is the min and max of the
+// patch's vertices in canonical coordinates (metres). Pure function.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,10 +34,11 @@ std::string_view to_string(QuadricType type);
 
 struct CanonicalForm {
   QuadricType type = QuadricType::other;
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // p_OC: C's origin in O, metres
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();    // p_OC: C's origin in O, metres
   Eigen::Matrix3d R_CO = Eigen::Matrix3d::Identity();  // rows: x_C, y_C, z_C in O
   Eigen::Vector3d q = Eigen::Vector3d::Zero();         // 1/m²; 0 where flat
-  Eigen::Vector3d radii = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // m; NaN where q ≈ 0
+  Eigen::Vector3d radii =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());  // m; NaN where q ≈ 0
   Eigen::Vector3d extent_min = Eigen::Vector3d::Zero();  // canonical coordinates, m
   Eigen::Vector3d extent_max = Eigen::Vector3d::Zero();
 
@@ -46,8 +47,8 @@ struct CanonicalForm {
 
 // f in object coordinates (metres); points = the patch's vertices (metres);
 // rms_error_m = the fit's rms error, the noise floor for the cylinder test.
-CanonicalForm canonical_form(const QuadricCoefficients& f_O, const std::vector<Eigen::Vector3d>& points,
-                             double rms_error_m);
+CanonicalForm canonical_form(const QuadricCoefficients& f_O,
+                             const std::vector<Eigen::Vector3d>& points, double rms_error_m);
 
 // The canonical form of a plane fit: its centroid and its frame F (R_OF: columns x_F,
 // y_F, z_F = the normal) in object coordinates.

@@ -9,7 +9,8 @@ namespace quadgrasp {
 bool inside_mesh(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
   if (bvh.nodes.empty()) return false;
   Eigen::Vector3d inv;
-  for (int i = 0; i < 3; ++i) inv[i] = std::abs(d[i]) > 1e-300 ? 1 / d[i] : std::copysign(1e300, d[i]);
+  for (int i = 0; i < 3; ++i)
+    inv[i] = std::abs(d[i]) > 1e-300 ? 1 / d[i] : std::copysign(1e300, d[i]);
   double best = std::numeric_limits<double>::infinity();
   bool leaving = false;
   int32_t stack[128];

@@ -19,7 +19,8 @@
 
 namespace quadgrasp {
 
-using QuadricCoefficients = Eigen::Matrix<double, 10, 1>;  // over p = [x², y², z², xy, yz, zx, x, y, z, 1]
+using QuadricCoefficients =
+    Eigen::Matrix<double, 10, 1>;  // over p = [x², y², z², xy, yz, zx, x, y, z, 1]
 
 struct QuadricFit {
   QuadricCoefficients coefficients = QuadricCoefficients::Zero();  // unit norm
@@ -30,8 +31,8 @@ struct QuadricFit {
 // z_F the normal. In the moments' normalized frame N, which is O shifted and scaled
 // (never turned), so R_NF is also R_OF.
 struct PlaneFit {
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // p_NFo
-  Eigen::Matrix3d R_NF = Eigen::Matrix3d::Identity();  // columns: F's axes; col 2 = normal
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();   // p_NFo
+  Eigen::Matrix3d R_NF = Eigen::Matrix3d::Identity();   // columns: F's axes; col 2 = normal
   Eigen::Vector3d variances = Eigen::Vector3d::Zero();  // along each axis
   double mean_sq_distance = 0;                          // = variances[2]
 };

@@ -76,7 +76,9 @@ void accumulate(QuadricMoments& out, const Eigen::Vector3d& p, double w) {
 
 }  // namespace
 
-int monomial_index(int a, int b, int c) { return table().index[a][b][c]; }
+int monomial_index(int a, int b, int c) {
+  return table().index[a][b][c];
+}
 
 QuadricMoments triangle_moments(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                 const Eigen::Vector3d& c) {
@@ -109,7 +111,8 @@ Eigen::Matrix<double, 9, 9> gradient_matrix(const QuadricMoments& moments) {
   for (int i = 0; i < 9; ++i)
     for (int j = i; j < 9; ++j) {
       double s = 0;
-      for (int k = 0; k < g.count[i][j]; ++k) s += g.terms[i][j][k].coef * moments.m[g.terms[i][j][k].moment];
+      for (int k = 0; k < g.count[i][j]; ++k)
+        s += g.terms[i][j][k].coef * moments.m[g.terms[i][j][k].moment];
       N(i, j) = N(j, i) = s;
     }
   return N;

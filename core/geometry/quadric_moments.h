@@ -19,7 +19,7 @@ namespace quadgrasp {
 // x_n = (x - center) / scale, with x in metres.
 struct NormalizedFrame {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // metres
-  double scale = 1.0;                                 // metres per normalized unit
+  double scale = 1.0;                                // metres per normalized unit
   Eigen::Vector3d to_normalized(const Eigen::Vector3d& p_OQ) const {
     return (p_OQ - center) / scale;
   }

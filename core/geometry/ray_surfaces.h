@@ -25,8 +25,8 @@
 #include <optional>
 #include <vector>
 
-#include "core/geometry/canonical_form.h"
 #include "core/common/mesh.h"
+#include "core/geometry/canonical_form.h"
 #include "core/geometry/quadric_fit.h"
 #include "core/geometry/triangle_bvh.h"
 
@@ -106,8 +106,8 @@ inline double quadratic_entry(double A, double B, double C) {
 double ray_entry(const QuadricPiece& piece, const Eigen::Vector3d& p, const Eigen::Vector3d& d);
 double ray_entry(const QuadricRaySurface& surface, const Eigen::Vector3d& p,
                  const Eigen::Vector3d& d);
-// Nearest front-face entry of the ray from S, p_OS + t·d_O, with t < t_max (a caller that only needs near hits saves
-// the far traversal), else +inf.
+// Nearest front-face entry of the ray from S, p_OS + t·d_O, with t < t_max (a caller that only
+// needs near hits saves the far traversal), else +inf.
 double ray_entry(const MeshRaySurface& surface, const Eigen::Vector3d& p_OS,
                  const Eigen::Vector3d& d_O, double t_max = kNoHit);
 

@@ -29,7 +29,9 @@ struct NotANumber : std::runtime_error {
   explicit NotANumber(Parts&&...) : std::runtime_error("not a number") {}
 };
 
-float positive_zero(float x) { return x == 0 ? 0.0f : x; }
+float positive_zero(float x) {
+  return x == 0 ? 0.0f : x;
+}
 
 struct Both {
   float assimp, exact;

@@ -268,7 +268,6 @@ double cpu_seconds(const rusage& u) {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-
 // The steps of run_import_worker(), in the order it takes them.
 
 // Input on a socket (send() takes MSG_NOSIGNAL; write() on a pipe would raise SIGPIPE
@@ -363,12 +362,11 @@ void reap_worker(Child& child, const ReplyReader& reply, Clock::time_point start
 [[noreturn]] void throw_for_signal(int sig, const rusage& usage, size_t cpu_limit_s,
                                    const std::string& what) {
   // RLIMIT_CPU sends SIGXCPU at the soft limit and SIGKILL at the hard one.
-  if (sig == SIGXCPU ||
-      (sig == SIGKILL && cpu_seconds(usage) >= static_cast<double>(cpu_limit_s)))
+  if (sig == SIGXCPU || (sig == SIGKILL && cpu_seconds(usage) >= static_cast<double>(cpu_limit_s)))
     throw InputError(InputErrorKind::too_large,
                      "the importer used more than " +
-                         describe_seconds(static_cast<double>(cpu_limit_s)) + " of CPU on " +
-                         what + ": it is too large or malformed");
+                         describe_seconds(static_cast<double>(cpu_limit_s)) + " of CPU on " + what +
+                         ": it is too large or malformed");
   const char* abbrev = sigabbrev_np(sig);
   const std::string signal_name =
       "signal " + std::to_string(sig) + (abbrev ? std::string(", SIG") + abbrev : "");
@@ -382,9 +380,10 @@ void reap_worker(Child& child, const ReplyReader& reply, Clock::time_point start
 
 // The triangles of a worker that answered and exited cleanly; otherwise the one error
 // that says how it ended.
-std::vector<Eigen::Vector3d> corners_or_error(ReplyReader& reply, const Child& child, bool timed_out,
-                                              const ImportLimits& limits, size_t cpu_limit_s,
-                                              const std::string& what, const std::string& worker_path) {
+std::vector<Eigen::Vector3d> corners_or_error(ReplyReader& reply, const Child& child,
+                                              bool timed_out, const ImportLimits& limits,
+                                              size_t cpu_limit_s, const std::string& what,
+                                              const std::string& worker_path) {
   const int status = child.status();
   // A broken reply first: the worker was killed for it, so its signal says nothing.
   if (!reply.broken().empty())

@@ -138,7 +138,9 @@ ManifoldAdjacency manifold_adjacency(const std::vector<Face>& faces, size_t n_ve
   struct HalfEdge {
     int32_t other;  // the larger vertex
     uint32_t slot;  // 3 * face + corner; the edge runs from corner to corner + 1
-    bool operator<(const HalfEdge& h) const { return other != h.other ? other < h.other : slot < h.slot; }
+    bool operator<(const HalfEdge& h) const {
+      return other != h.other ? other < h.other : slot < h.slot;
+    }
   };
   std::vector<HalfEdge> half(3 * n);
   {
@@ -149,7 +151,8 @@ ManifoldAdjacency manifold_adjacency(const std::vector<Face>& faces, size_t n_ve
         half[fill[std::min(v, w)]++] = {std::max(v, w), static_cast<uint32_t>(3 * f + k)};
       }
   }
-  ManifoldAdjacency adjacency{std::vector<int32_t>(3 * n, ManifoldAdjacency::kNone), std::vector<char>(n, 0)};
+  ManifoldAdjacency adjacency{std::vector<int32_t>(3 * n, ManifoldAdjacency::kNone),
+                              std::vector<char>(n, 0)};
   for (size_t v = 0; v < n_vertices; ++v) {
     const auto first = half.begin() + start[v], last = half.begin() + start[v + 1];
     std::sort(first, last);
@@ -186,7 +189,8 @@ double twice_area(const Face& f, const std::vector<Eigen::Vector3d>& vertices) {
 // seed. Returns whether the component can have an inside: closed (no open face) and
 // orientable (no contradiction found).
 bool wind_like_seed(size_t seed, const std::vector<Face>& faces, const ManifoldAdjacency& adjacency,
-                    std::vector<int32_t>& component, std::vector<char>& seen, std::vector<char>& flip) {
+                    std::vector<int32_t>& component, std::vector<char>& seen,
+                    std::vector<char>& flip) {
   component.clear();
   component.push_back(static_cast<int32_t>(seed));
   seen[seed] = 1;
@@ -219,7 +223,8 @@ struct SignedVolume6 {
   double volume6 = 0, magnitude6 = 0;
 };
 SignedVolume6 signed_volume6(const std::vector<int32_t>& component, const std::vector<Face>& faces,
-                             const std::vector<Eigen::Vector3d>& vertices, const std::vector<char>& flip) {
+                             const std::vector<Eigen::Vector3d>& vertices,
+                             const std::vector<char>& flip) {
   const Eigen::Vector3d& r = vertices[faces[component.front()][0]];
   SignedVolume6 out;
   for (int32_t f : component) {
@@ -249,11 +254,12 @@ SignedVolume6 signed_volume6(const std::vector<int32_t>& component, const std::v
 //
 // Cost: linear (half-edges bucketed by vertex, then a walk): measured on a 100k-face
 // bottle, 6-7 ms of CPU here (the rest of the canonical form: 18-23 ms).
-size_t orient_faces_outward(std::vector<Face>& faces, const std::vector<Eigen::Vector3d>& vertices) {
+size_t orient_faces_outward(std::vector<Face>& faces,
+                            const std::vector<Eigen::Vector3d>& vertices) {
   const size_t n = faces.size();
   const ManifoldAdjacency adjacency = manifold_adjacency(faces, vertices.size());
   std::vector<char> flip(n, 0), seen(n, 0);
-  std::vector<int32_t> component, loose;  // loose: faces of components without an inside
+  std::vector<int32_t> component, loose;    // loose: faces of components without an inside
   double turned_area2 = 0, kept_area2 = 0;  // of the closed components' faces
   const auto keep_as_loose = [&] {
     for (int32_t f : component) flip[f] = 0;
@@ -390,8 +396,9 @@ PositionOrder sort_positions(const std::vector<Eigen::Vector3d>& positions) {
 // The faces on ranks, each rotated to start at its smallest index (a rotation keeps
 // the orientation); those with a repeated corner or zero area dropped and counted in
 // *dropped. Throws when none is left.
-std::vector<Face> drop_degenerate_faces(const std::vector<Face>& faces, const WeldedVertices& welded,
-                                        const PositionOrder& sorted, size_t* dropped) {
+std::vector<Face> drop_degenerate_faces(const std::vector<Face>& faces,
+                                        const WeldedVertices& welded, const PositionOrder& sorted,
+                                        size_t* dropped) {
   const std::vector<int32_t>& rank = sorted.rank;
   const std::vector<int32_t>& order = sorted.order;
   const std::vector<Eigen::Vector3d>& unique = welded.positions;
@@ -420,7 +427,8 @@ std::vector<Face> drop_degenerate_faces(const std::vector<Face>& faces, const We
 // when more distinct vertices remain than the limit allows.
 std::vector<Eigen::Vector3d> compact_vertices(std::vector<Face>& kept,
                                               const std::vector<Eigen::Vector3d>& unique,
-                                              const PositionOrder& sorted, const ImportLimits& limits) {
+                                              const PositionOrder& sorted,
+                                              const ImportLimits& limits) {
   std::vector<int32_t> new_index(unique.size(), -1);
   for (const Face& f : kept)
     for (int32_t i : f) new_index[i] = 0;
@@ -458,9 +466,11 @@ ImportedMesh canonical_mesh(const std::vector<Eigen::Vector3d>& vertices_in_unit
   ImportedMesh out;
   out.info.unit = std::string(to_string(unit));
   {
-    const WeldedVertices welded = weld_used_vertices(vertices_in_unit, faces, metres_per_unit(unit));
+    const WeldedVertices welded =
+        weld_used_vertices(vertices_in_unit, faces, metres_per_unit(unit));
     const PositionOrder sorted = sort_positions(welded.positions);
-    out.mesh.faces = drop_degenerate_faces(faces, welded, sorted, &out.info.degenerate_faces_dropped);
+    out.mesh.faces =
+        drop_degenerate_faces(faces, welded, sorted, &out.info.degenerate_faces_dropped);
     out.mesh.vertices = compact_vertices(out.mesh.faces, welded.positions, sorted, limits);
   }
   // Before the sort and the hash: a mesh and its mirror-wound copy are one geometry.

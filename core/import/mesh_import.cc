@@ -8,11 +8,11 @@
 #include <chrono>
 #include <string>
 
-#include "core/import/assimp_number_fix.h"
 #include "core/common/errors.h"
-#include "core/import/prechecks/import_prechecks.h"
+#include "core/import/assimp_number_fix.h"
 #include "core/import/import_worker_client.h"
 #include "core/import/mesh_canonical.h"
+#include "core/import/prechecks/import_prechecks.h"
 
 namespace quadgrasp {
 namespace {

@@ -153,10 +153,10 @@ FirstTouch refine_first_touch(const Cast& cast, double w, double l, double y, do
 // The coarse lattice over the whole pad, nodes on its edges and corners too: node (i, j)
 // at (−w/2 + i·hy, −l/2 + j·hz), its entry distance at t[j·(cy + 1) + i].
 struct CoarseLattice {
-  int cy = 0, cz = 0;      // spans along y and z
-  double hy = 0, hz = 0;   // node spacing, m
-  double t_min_m = kInf;   // the nearest entry over the nodes, at node k_min
-  int k_min = -1;          // −1: no ray hits
+  int cy = 0, cz = 0;     // spans along y and z
+  double hy = 0, hz = 0;  // node spacing, m
+  double t_min_m = kInf;  // the nearest entry over the nodes, at node k_min
+  int k_min = -1;         // −1: no ray hits
 };
 template <class Cast>
 CoarseLattice cast_coarse_lattice(const Cast& cast, double w, double l, const PadSampling& sampling,
@@ -182,8 +182,8 @@ struct PadRectangle {
 // The box of the nodes nearer than t_cut, grown by a span: the region reaches at most a
 // span past its outermost pressed node (it is inside {t < t_coarse + δ} since
 // t_min ≤ t_coarse).
-PadRectangle pressed_nodes_box(const CoarseLattice& c, const std::vector<double>& t, double w, double l,
-                               double t_cut) {
+PadRectangle pressed_nodes_box(const CoarseLattice& c, const std::vector<double>& t, double w,
+                               double l, double t_cut) {
   int i0 = c.cy, i1 = 0, j0 = c.cz, j1 = 0;
   for (int j = 0; j <= c.cz; ++j)
     for (int i = 0; i <= c.cy; ++i)
@@ -253,9 +253,9 @@ void indent(PressureGrid& grid, const std::vector<double>& t, double depth, doub
 // see the surface closer than the first touch did: *t_min follows it.
 template <class Cast>
 PressureStats resample_small_region(const Cast& cast, double w, double l, double depth,
-                                    const PadSampling& sampling, double t_far, const FirstTouch& touch,
-                                    PressureGrid& grid, std::vector<double>& t, double* t_min,
-                                    PressureStats stats) {
+                                    const PadSampling& sampling, double t_far,
+                                    const FirstTouch& touch, PressureGrid& grid,
+                                    std::vector<double>& t, double* t_min, PressureStats stats) {
   constexpr int kMaxResamplings = 3;
   const int min_pressed_cells = std::max(16, sampling.fine_cells / 8);
   for (int pass = 0; pass < kMaxResamplings && stats.pressed_cells < min_pressed_cells; ++pass) {
@@ -305,12 +305,12 @@ PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, doub
           ? refine_first_touch(cast, w, l, grid.y_at(k_fine % grid.ny), grid.z_at(k_fine / grid.ny),
                                t[k_fine], grid.dy_m, grid.dz_m)
           : refine_first_touch(cast, w, l, -w / 2 + (coarse.k_min % (coarse.cy + 1)) * coarse.hy,
-                               -l / 2 + (coarse.k_min / (coarse.cy + 1)) * coarse.hz, coarse.t_min_m,
-                               coarse.hy, coarse.hz);
+                               -l / 2 + (coarse.k_min / (coarse.cy + 1)) * coarse.hz,
+                               coarse.t_min_m, coarse.hy, coarse.hz);
   double t_min = touch.t_m;
   indent(grid, t, depth, t_min);
-  const PressureStats stats = resample_small_region(cast, w, l, depth, sampling, t_far, touch, grid, t,
-                                                    &t_min, integrate_pressure(grid));
+  const PressureStats stats = resample_small_region(cast, w, l, depth, sampling, t_far, touch, grid,
+                                                    t, &t_min, integrate_pressure(grid));
 
   out.touched = true;
   out.first_touch_m = t_min;

@@ -11,7 +11,9 @@ extern "C" {
 
 namespace quadgrasp {
 
-double stability_index(double friction, double e_n1_m, double e_n2_m) { return friction * (e_n1_m + e_n2_m); }
+double stability_index(double friction, double e_n1_m, double e_n2_m) {
+  return friction * (e_n1_m + e_n2_m);
+}
 
 namespace {
 
@@ -40,14 +42,16 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
   std::vector<double> points;
   points.reserve(contacts.size() * edges * 6);
   for (const SoftContact& c : contacts) {
-    const Eigen::Vector3d n = c.push_direction_O.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    const Eigen::Vector3d n = c.push_direction_O.normalized(), t1 = n.unitOrthogonal(),
+                          t2 = n.cross(t1);
     const Eigen::Vector3d r = c.p_OC - p_OOcm;
     for (const Eigen::Vector3d& d : directions) {
       const Eigen::Vector3d f = n + friction * (d.x() * t1 + d.y() * t2);
       const Eigen::Vector3d tau = r.cross(f) + friction * c.e_n_m * d.z() * n;
       const Eigen::Vector3d tau_scaled = tau / torque_scale_m;
       if (!f.allFinite() || !tau_scaled.allFinite()) return 0;  // no hull of non-numbers
-      points.insert(points.end(), {f.x(), f.y(), f.z(), tau_scaled.x(), tau_scaled.y(), tau_scaled.z()});
+      points.insert(points.end(),
+                    {f.x(), f.y(), f.z(), tau_scaled.x(), tau_scaled.y(), tau_scaled.z()});
     }
   }
   qhT qh_storage;
@@ -57,13 +61,15 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
   // Without pre-merging (Q0) qhull is 4× faster here (0.18 against 0.72 ms); should it
   // hit a precision problem, it is run again with its default, robust merging.
   char fast[] = "qhull Qt Q0", robust[] = "qhull Qt";
-  int status = qh_new_qhull(qh, 6, int(points.size() / 6), points.data(), False, fast, nullptr, null_stream());
+  int status = qh_new_qhull(qh, 6, int(points.size() / 6), points.data(), False, fast, nullptr,
+                            null_stream());
   if (status != 0) {
     qh_freeqhull(qh, !qh_ALL);
     int curlong, totlong;
     qh_memfreeshort(qh, &curlong, &totlong);
     qh_zero(qh, null_stream());
-    status = qh_new_qhull(qh, 6, int(points.size() / 6), points.data(), False, robust, nullptr, null_stream());
+    status = qh_new_qhull(qh, 6, int(points.size() / 6), points.data(), False, robust, nullptr,
+                          null_stream());
   }
   double epsilon = 0;
   if (status == 0) {

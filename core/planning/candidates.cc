@@ -8,11 +8,16 @@ namespace quadgrasp {
 
 std::string_view to_string(GraspSourceType type) {
   switch (type) {
-    case GraspSourceType::ellipsoid: return "ellipsoid";
-    case GraspSourceType::elliptic_cylinder: return "elliptic_cylinder";
-    case GraspSourceType::one_sheet_hyperboloid: return "one_sheet_hyperboloid";
-    case GraspSourceType::constriction: return "constriction";
-    case GraspSourceType::plane_pair: return "plane_pair";
+    case GraspSourceType::ellipsoid:
+      return "ellipsoid";
+    case GraspSourceType::elliptic_cylinder:
+      return "elliptic_cylinder";
+    case GraspSourceType::one_sheet_hyperboloid:
+      return "one_sheet_hyperboloid";
+    case GraspSourceType::constriction:
+      return "constriction";
+    case GraspSourceType::plane_pair:
+      return "plane_pair";
   }
   return "ellipsoid";
 }
@@ -31,7 +36,9 @@ Eigen::Isometry3d grasp_pose(const Eigen::Vector3d& p_OT, const Eigen::Vector3d&
 
 namespace {
 
-Eigen::Vector3d axis(const CanonicalForm& form, int i) { return form.R_CO.row(i).transpose(); }
+Eigen::Vector3d axis(const CanonicalForm& form, int i) {
+  return form.R_CO.row(i).transpose();
+}
 
 // Centre of the bounded cluster: the middle of its canonical extent.
 Eigen::Vector3d extent_center(const CanonicalForm& form) {
@@ -39,15 +46,17 @@ Eigen::Vector3d extent_center(const CanonicalForm& form) {
 }
 
 // Approach ±a or ±b, closing ± the other: 8 poses at p.
-void add_perpendicular_pairs(std::vector<GraspCandidate>& out, const GraspSource& source, const Eigen::Vector3d& p,
-                             const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+void add_perpendicular_pairs(std::vector<GraspCandidate>& out, const GraspSource& source,
+                             const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                             const Eigen::Vector3d& b) {
   for (const auto& [approach, closing] : {std::pair{a, b}, std::pair{b, a}})
     for (double sa : {1.0, -1.0})
-      for (double sc : {1.0, -1.0}) out.push_back({source, grasp_pose(p, sa * approach, sc * closing)});
+      for (double sc : {1.0, -1.0})
+        out.push_back({source, grasp_pose(p, sa * approach, sc * closing)});
 }
 
-
-void ellipsoid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
+void ellipsoid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source,
+                          const Cluster& c) {
   const Eigen::Vector3d p = extent_center(c.form);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
@@ -58,15 +67,19 @@ void ellipsoid_candidates(std::vector<GraspCandidate>& out, const GraspSource& s
     }
 }
 
-void cylinder_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
+void cylinder_candidates(std::vector<GraspCandidate>& out, const GraspSource& source,
+                         const Cluster& c) {
   const double l = c.form.extent_max[2] - c.form.extent_min[2];
   const Eigen::Vector3d middle = extent_center(c.form);
   for (double t : {0.0, 0.25, -0.25})
-    add_perpendicular_pairs(out, source, middle + t * l * axis(c.form, 2), axis(c.form, 0), axis(c.form, 1));
+    add_perpendicular_pairs(out, source, middle + t * l * axis(c.form, 2), axis(c.form, 0),
+                            axis(c.form, 1));
 }
 
-void hyperboloid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source, const Cluster& c) {
-  if (!(c.form.extent_min[2] < 0 && c.form.extent_max[2] > 0)) return;  // waist outside: no constriction
+void hyperboloid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source,
+                            const Cluster& c) {
+  if (!(c.form.extent_min[2] < 0 && c.form.extent_max[2] > 0))
+    return;  // waist outside: no constriction
   add_perpendicular_pairs(out, source, c.form.center, axis(c.form, 0), axis(c.form, 1));
 }
 
@@ -75,8 +88,9 @@ bool is_quadric(QuadricType t) {
          t == QuadricType::one_sheet_hyperboloid;
 }
 
-void constriction_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, const SegmentationLevel& level,
-                             int level_index, const ClusterBoundary& boundary, const GripperParams& g) {
+void constriction_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
+                             const SegmentationLevel& level, int level_index,
+                             const ClusterBoundary& boundary, const GripperParams& g) {
   const Cluster& a = level.clusters[boundary.a];
   const Cluster& b = level.clusters[boundary.b];
   if (!is_quadric(a.form.type) || !is_quadric(b.form.type)) return;
@@ -90,21 +104,27 @@ void constriction_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
   for (int32_t v : a.vertices) mean_a += mesh.vertices[v];
   mean_a /= double(a.vertices.size());
   const int a_side = (mean_a - ccp->point).dot(ccp->normal) >= 0 ? 1 : -1;
-  const ConstrictionCheck check = check_constriction(a.coefficients, b.coefficients, *ccp, a_side, g.pad_width / 2);
+  const ConstrictionCheck check =
+      check_constriction(a.coefficients, b.coefficients, *ccp, a_side, g.pad_width / 2);
   if (!check.constriction) return;
-  GraspSource source{GraspSourceType::constriction, level_index, {a.id, b.id}, Plane{ccp->point, a_side * ccp->normal}};
+  GraspSource source{GraspSourceType::constriction,
+                     level_index,
+                     {a.id, b.id},
+                     Plane{ccp->point, a_side * ccp->normal}};
   for (const PlaneSection* s : {&check.section_a, &check.section_b})
     add_perpendicular_pairs(out, source, s->center, s->axis_major, s->axis_minor);
 }
 
-void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, const SegmentationLevel& level,
-                           int level_index, const GripperParams& g) {
+void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
+                           const SegmentationLevel& level, int level_index,
+                           const GripperParams& g) {
   const double cos_facing = std::cos(10.0 * std::numbers::pi / 180.0);
   for (const Cluster& p : level.clusters) {
     if (p.form.type != QuadricType::plane || !cluster_can_hold_a_pad(p, g)) continue;
     const Eigen::Vector3d n_p = axis(p.form, 2), u = axis(p.form, 0), v = axis(p.form, 1);
     for (const Cluster& q : level.clusters) {
-      if (q.id <= p.id || q.form.type != QuadricType::plane || !cluster_can_hold_a_pad(q, g)) continue;
+      if (q.id <= p.id || q.form.type != QuadricType::plane || !cluster_can_hold_a_pad(q, g))
+        continue;
       const Eigen::Vector3d n_q = axis(q.form, 2);
       if (n_p.dot(n_q) > -cos_facing) continue;
       // The object lies between them: each outward normal points away from the other.
@@ -117,17 +137,21 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh, c
         for (int32_t vi : c->vertices) {
           const Eigen::Vector3d d = mesh.vertices[vi] - p.form.center;
           const double s[2] = {d.dot(u), d.dot(v)};
-          for (int k = 0; k < 2; ++k) clo[k] = std::min(clo[k], s[k]), chi[k] = std::max(chi[k], s[k]);
+          for (int k = 0; k < 2; ++k)
+            clo[k] = std::min(clo[k], s[k]), chi[k] = std::max(chi[k], s[k]);
         }
-        for (int k = 0; k < 2; ++k) lo[k] = std::max(lo[k], clo[k]), hi[k] = std::min(hi[k], chi[k]);
+        for (int k = 0; k < 2; ++k)
+          lo[k] = std::max(lo[k], clo[k]), hi[k] = std::min(hi[k], chi[k]);
       }
       if (hi[0] - lo[0] < g.pad_width / 2 || hi[1] - lo[1] < g.pad_width / 2) continue;
       const Eigen::Vector3d tcp =
           p.form.center - 0.5 * gap * n_p + 0.5 * (lo[0] + hi[0]) * u + 0.5 * (lo[1] + hi[1]) * v;
-      const GraspSource source{GraspSourceType::plane_pair, level_index, {p.id, q.id}, std::nullopt};
+      const GraspSource source{
+          GraspSourceType::plane_pair, level_index, {p.id, q.id}, std::nullopt};
       for (const Eigen::Vector3d& approach : {u, v})
         for (double sa : {1.0, -1.0})
-          for (double sc : {1.0, -1.0}) out.push_back({source, grasp_pose(tcp, sa * approach, sc * n_p)});
+          for (double sc : {1.0, -1.0})
+            out.push_back({source, grasp_pose(tcp, sa * approach, sc * n_p)});
     }
   }
 }
@@ -142,11 +166,13 @@ bool cluster_can_hold_a_pad(const Cluster& c, const GripperParams& g) {
 
 bool same_grasp_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   const double cos5 = std::cos(5.0 * std::numbers::pi / 180.0);
-  return (a.translation() - b.translation()).norm() <= 1e-3 && a.linear().col(2).dot(b.linear().col(2)) > cos5 &&
+  return (a.translation() - b.translation()).norm() <= 1e-3 &&
+         a.linear().col(2).dot(b.linear().col(2)) > cos5 &&
          std::abs(a.linear().col(0).dot(b.linear().col(0))) > cos5;
 }
 
-CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation, const GripperParams& gripper) {
+CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation,
+                                 const GripperParams& gripper) {
   std::vector<GraspCandidate> all;
   for (size_t li = 0; li < segmentation.levels.size(); ++li) {
     const SegmentationLevel& level = segmentation.levels[li];
@@ -154,14 +180,19 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
       if (!cluster_can_hold_a_pad(c, gripper)) continue;
       const GraspSource source{GraspSourceType::ellipsoid, int(li), {c.id}, std::nullopt};
       switch (c.form.type) {
-        case QuadricType::ellipsoid: ellipsoid_candidates(all, source, c); break;
+        case QuadricType::ellipsoid:
+          ellipsoid_candidates(all, source, c);
+          break;
         case QuadricType::elliptic_cylinder:
-          cylinder_candidates(all, {GraspSourceType::elliptic_cylinder, int(li), {c.id}, std::nullopt}, c);
+          cylinder_candidates(
+              all, {GraspSourceType::elliptic_cylinder, int(li), {c.id}, std::nullopt}, c);
           break;
         case QuadricType::one_sheet_hyperboloid:
-          hyperboloid_candidates(all, {GraspSourceType::one_sheet_hyperboloid, int(li), {c.id}, std::nullopt}, c);
+          hyperboloid_candidates(
+              all, {GraspSourceType::one_sheet_hyperboloid, int(li), {c.id}, std::nullopt}, c);
           break;
-        default: break;
+        default:
+          break;
       }
     }
     for (const ClusterBoundary& b : level.boundaries) {
@@ -177,8 +208,9 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
   CandidateSet set;
   std::vector<size_t> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](size_t a, size_t b) { return all[a].X_OG.translation().x() < all[b].X_OG.translation().x(); });
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return all[a].X_OG.translation().x() < all[b].X_OG.translation().x();
+  });
   std::vector<char> repeat(all.size(), 0);
   for (size_t i = 0; i < order.size(); ++i)
     for (size_t j = i + 1; j < order.size(); ++j) {
@@ -188,8 +220,10 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
       repeat[std::max(order[i], order[j])] = 1;  // the later one: coarser level
     }
   for (size_t i = 0; i < all.size(); ++i) {
-    if (repeat[i]) ++set.duplicates;
-    else set.candidates.push_back(std::move(all[i]));
+    if (repeat[i])
+      ++set.duplicates;
+    else
+      set.candidates.push_back(std::move(all[i]));
   }
   return set;
 }

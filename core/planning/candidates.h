@@ -24,14 +24,20 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/mesh.h"
 #include "core/planning/constriction.h"
 #include "core/planning/gripper.h"
-#include "core/common/mesh.h"
 #include "core/segmentation/segmentation.h"
 
 namespace quadgrasp {
 
-enum class GraspSourceType { ellipsoid, elliptic_cylinder, one_sheet_hyperboloid, constriction, plane_pair };
+enum class GraspSourceType {
+  ellipsoid,
+  elliptic_cylinder,
+  one_sheet_hyperboloid,
+  constriction,
+  plane_pair
+};
 std::string_view to_string(GraspSourceType type);
 
 struct GraspSource {
@@ -61,7 +67,8 @@ struct CandidateSet {
 // enough faces to be fitted at all: segmentation.h calls smaller clusters planes).
 bool cluster_can_hold_a_pad(const Cluster& cluster, const GripperParams& gripper);
 
-CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation, const GripperParams& gripper);
+CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation,
+                                 const GripperParams& gripper);
 
 // The same grasp: TCP within 1 mm, approach within 5°, closing axis within 5° either
 // way (the gripper is symmetric under a half turn about its approach: the fingers swap).

@@ -41,8 +41,8 @@ std::shared_ptr<ObjectBvh> mesh_bvh(const Mesh& mesh) {
   return model;
 }
 
-bool collide(const fcl::CollisionGeometryd* a, const fcl::Transform3d& X_a, const fcl::CollisionGeometryd* b,
-             const fcl::Transform3d& X_b) {
+bool collide(const fcl::CollisionGeometryd* a, const fcl::Transform3d& X_a,
+             const fcl::CollisionGeometryd* b, const fcl::Transform3d& X_b) {
   fcl::CollisionRequestd request;  // one contact is enough: we only ask whether
   fcl::CollisionResultd result;
   fcl::collide(a, X_a, b, X_b, request, result);
@@ -51,7 +51,8 @@ bool collide(const fcl::CollisionGeometryd* a, const fcl::Transform3d& X_a, cons
 
 }  // namespace
 
-std::array<GripperBox, 3> gripper_boxes(const GripperParams& g, double opening, double inset, double sweep) {
+std::array<GripperBox, 3> gripper_boxes(const GripperParams& g, double opening, double inset,
+                                        double sweep) {
   std::array<GripperBox, 3> boxes;
   const double z_tip = g.pad_length / 2, z_root = g.pad_length / 2 - g.finger_length;
   for (int i = 0; i < 2; ++i) {
@@ -103,7 +104,9 @@ CollisionPart first_collision(const ObjectCollisionModel& object, const Triangle
   const double open = std::min(width + 2 * g.clearance, g.max_opening);
   const auto approach = gripper_boxes(g, open, 0, g.pregrasp_distance);
 
-  auto box_geometry = [](const GripperBox& b) { return fcl::Boxd(b.size.x(), b.size.y(), b.size.z()); };
+  auto box_geometry = [](const GripperBox& b) {
+    return fcl::Boxd(b.size.x(), b.size.y(), b.size.z());
+  };
   if (scene) {
     const Eigen::Isometry3d X_WG = X_WO * X_OG;
     for (const auto* set : {&at_grasp, &approach})
@@ -135,9 +138,12 @@ RejectReason check_collisions(const ObjectCollisionModel& object, const Triangle
                               const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
                               const Eigen::Isometry3d& X_OG, double width, const GripperParams& g) {
   switch (first_collision(object, object_bvh, scene, X_WO, X_OG, width, g)) {
-    case CollisionPart::none: return RejectReason::none;
-    case CollisionPart::obstacle: return RejectReason::obstacle;
-    default: return RejectReason::collision;
+    case CollisionPart::none:
+      return RejectReason::none;
+    case CollisionPart::obstacle:
+      return RejectReason::obstacle;
+    default:
+      return RejectReason::collision;
   }
 }
 

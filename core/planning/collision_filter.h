@@ -19,11 +19,11 @@
 #include <array>
 #include <memory>
 
+#include "core/common/mesh.h"
+#include "core/geometry/triangle_bvh.h"
 #include "core/planning/grasp_evaluation.h"
 #include "core/planning/gripper.h"
-#include "core/common/mesh.h"
 #include "core/planning/scene.h"
-#include "core/geometry/triangle_bvh.h"
 
 namespace quadgrasp {
 
@@ -34,8 +34,8 @@ struct GripperBox {
 // Fingers (k = +1, −1) for an opening between the pads' faces, each finger's inner
 // face moved `inset_m` outwards; the palm; each box extended by `sweep_m` along −z_G
 // (the volume it passes through coming in from pregrasp).
-std::array<GripperBox, 3> gripper_boxes(const GripperParams& gripper, double opening_m, double inset_m = 0,
-                                        double sweep_m = 0);
+std::array<GripperBox, 3> gripper_boxes(const GripperParams& gripper, double opening_m,
+                                        double inset_m = 0, double sweep_m = 0);
 
 class ObjectCollisionModel;
 class SceneCollisionModel;
@@ -46,12 +46,14 @@ std::shared_ptr<const SceneCollisionModel> make_scene_collision_model(const Scen
 // collision (with the object) or obstacle, or none.
 RejectReason check_collisions(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
                               const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
-                              const Eigen::Isometry3d& X_OG, double width_m, const GripperParams& gripper);
+                              const Eigen::Isometry3d& X_OG, double width_m,
+                              const GripperParams& gripper);
 
 // Which part failed, for tests and diagnostics.
 enum class CollisionPart { none, finger_at_grasp, palm_at_grasp, contained, approach, obstacle };
 CollisionPart first_collision(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
                               const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
-                              const Eigen::Isometry3d& X_OG, double width_m, const GripperParams& gripper);
+                              const Eigen::Isometry3d& X_OG, double width_m,
+                              const GripperParams& gripper);
 
 }  // namespace quadgrasp

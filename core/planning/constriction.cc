@@ -44,9 +44,11 @@ PlaneSection plane_section(const QuadricCoefficients& f, const Plane& plane) {
   out.center = plane.point + E * s0;
   const Eigen::Vector3d a0 = E * es.eigenvectors().col(0), a1 = E * es.eigenvectors().col(1);
   if (r0 >= r1) {
-    out.axis_major = a0.normalized(), out.axis_minor = a1.normalized(), out.radius_major = r0, out.radius_minor = r1;
+    out.axis_major = a0.normalized(), out.axis_minor = a1.normalized(), out.radius_major = r0,
+    out.radius_minor = r1;
   } else {
-    out.axis_major = a1.normalized(), out.axis_minor = a0.normalized(), out.radius_major = r1, out.radius_minor = r0;
+    out.axis_major = a1.normalized(), out.axis_minor = a0.normalized(), out.radius_major = r1,
+    out.radius_minor = r0;
   }
   out.area = std::numbers::pi * r0 * r1;
   return out;
@@ -66,7 +68,8 @@ ConstrictionCheck check_constriction(const QuadricCoefficients& f_a, const Quadr
   // of the time (tests/constriction_test.cc, CylinderMeetingAConeIsNotAConstriction...).
   constexpr double kRoundOff = 1e-9;  // relative
   auto grows = [](double s, double s_shifted) { return s_shifted > s * (1 + kRoundOff); };
-  out.constriction = a2.ellipse && b2.ellipse && grows(out.section_a.area, a2.area) && grows(out.section_b.area, b2.area);
+  out.constriction = a2.ellipse && b2.ellipse && grows(out.section_a.area, a2.area) &&
+                     grows(out.section_b.area, b2.area);
   return out;
 }
 

@@ -18,7 +18,7 @@
 namespace quadgrasp {
 
 struct Plane {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   // a point of the plane, in O, metres
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    // a point of the plane, in O, metres
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, in O
 };
 
@@ -27,11 +27,12 @@ std::optional<Plane> fit_common_cutting_plane(const std::vector<Eigen::Vector3d>
 
 // The section of the quadric f = 0 by a plane.
 struct PlaneSection {
-  bool ellipse = false;  // a real, non-degenerate ellipse
+  bool ellipse = false;                              // a real, non-degenerate ellipse
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // the ellipse's, in O, metres
-  Eigen::Vector3d axis_major = Eigen::Vector3d::UnitX(), axis_minor = Eigen::Vector3d::UnitY();  // unit, in the plane
-  double radius_major = 0, radius_minor = 0;  // metres
-  double area = 0;                            // m², π r₁ r₂
+  Eigen::Vector3d axis_major = Eigen::Vector3d::UnitX(),
+                  axis_minor = Eigen::Vector3d::UnitY();  // unit, in the plane
+  double radius_major = 0, radius_minor = 0;              // metres
+  double area = 0;                                        // m², π r₁ r₂
 };
 PlaneSection plane_section(const QuadricCoefficients& f_O, const Plane& plane);
 

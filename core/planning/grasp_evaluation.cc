@@ -8,18 +8,28 @@
 
 namespace quadgrasp {
 
-std::string_view to_string(ContactModelKind kind) { return kind == ContactModelKind::mesh ? "mesh" : "quadric"; }
+std::string_view to_string(ContactModelKind kind) {
+  return kind == ContactModelKind::mesh ? "mesh" : "quadric";
+}
 
 std::string_view to_string(RejectReason reason) {
   switch (reason) {
-    case RejectReason::none: return "none";
-    case RejectReason::width: return "width";
-    case RejectReason::no_contact: return "no_contact";
-    case RejectReason::off_target: return "off_target";
-    case RejectReason::collision: return "collision";
-    case RejectReason::obstacle: return "obstacle";
-    case RejectReason::degenerate_contact: return "degenerate_contact";
-    case RejectReason::not_force_closure: return "not_force_closure";
+    case RejectReason::none:
+      return "none";
+    case RejectReason::width:
+      return "width";
+    case RejectReason::no_contact:
+      return "no_contact";
+    case RejectReason::off_target:
+      return "off_target";
+    case RejectReason::collision:
+      return "collision";
+    case RejectReason::obstacle:
+      return "obstacle";
+    case RejectReason::degenerate_contact:
+      return "degenerate_contact";
+    case RejectReason::not_force_closure:
+      return "not_force_closure";
   }
   return "none";
 }
@@ -43,19 +53,22 @@ struct MeshTouch {
   double any = kNoHit, target = kNoHit;
 };
 
-MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, double width, double length) {
+MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, double width,
+                     double length) {
   constexpr int ny = 3, nz = 5;
   MeshTouch touch;
   const Eigen::Vector3d d = X_OP.linear().col(0);
   for (int iy = 0; iy < ny; ++iy)
     for (int iz = 0; iz < nz; ++iz) {
-      const double y = width * (double(iy) / (ny - 1) - 0.5), z = length * (double(iz) / (nz - 1) - 0.5);
+      const double y = width * (double(iy) / (ny - 1) - 0.5),
+                   z = length * (double(iz) / (nz - 1) - 0.5);
       const Eigen::Vector3d p = X_OP * Eigen::Vector3d(0, y, z);
       const RayHit hit = first_front_hit(s.mesh_surface->bvh, p, d);
       if (hit.face < 0) continue;
       touch.any = std::min(touch.any, hit.t);
       if (s.target_clusters.empty() ||
-          std::binary_search(s.target_clusters.begin(), s.target_clusters.end(), (*s.cluster_of_face)[hit.face]))
+          std::binary_search(s.target_clusters.begin(), s.target_clusters.end(),
+                             (*s.cluster_of_face)[hit.face]))
         touch.target = std::min(touch.target, hit.t);
     }
   return touch;
@@ -66,17 +79,19 @@ MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, doub
 // in the pad's reach.
 // Empty when the faces are too few, or when some group fits no quadric well (rms
 // error over a tenth of the closing depth): the pad is then pressed on the mesh.
-QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, double t0,
-                                    const GripperParams& g) {
+QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP,
+                                    double t0, const GripperParams& g) {
   constexpr double kBefore = 0.003, kAfter = 0.003, kSide = 0.001;
   OrientedBox reach;  // in the pad frame (B = P, S = O)
   reach.R_BS = X_OP.linear().transpose();
   reach.p_SB = X_OP.translation();
   reach.lo = Eigen::Vector3d(t0 - kBefore, -g.pad_width / 2 - kSide, -g.pad_length / 2 - kSide);
-  reach.hi = Eigen::Vector3d(t0 + g.closing_depth + kAfter, g.pad_width / 2 + kSide, g.pad_length / 2 + kSide);
+  reach.hi = Eigen::Vector3d(t0 + g.closing_depth + kAfter, g.pad_width / 2 + kSide,
+                             g.pad_length / 2 + kSide);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d u((corner & 1) ? reach.hi.x() : reach.lo.x(), (corner & 2) ? reach.hi.y() : reach.lo.y(),
+    const Eigen::Vector3d u((corner & 1) ? reach.hi.x() : reach.lo.x(),
+                            (corner & 2) ? reach.hi.y() : reach.lo.y(),
                             (corner & 4) ? reach.hi.z() : reach.lo.z());
     const Eigen::Vector3d p = X_OP * u;
     lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -91,7 +106,9 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   struct Kept {
     int32_t group, face;
     double y, z;
-    bool operator<(const Kept& o) const { return group != o.group ? group < o.group : face < o.face; }
+    bool operator<(const Kept& o) const {
+      return group != o.group ? group < o.group : face < o.face;
+    }
   };
   thread_local std::vector<Kept> kept;
   kept.clear();
@@ -103,7 +120,8 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
     int32_t group = 0;
     if (s.cluster_of_face && !s.target_clusters.empty()) {
       const int32_t cluster = (*s.cluster_of_face)[f];
-      if (!std::binary_search(s.target_clusters.begin(), s.target_clusters.end(), cluster)) continue;
+      if (!std::binary_search(s.target_clusters.begin(), s.target_clusters.end(), cluster))
+        continue;
       if (s.ccp) group = cluster;
     }
     kept.push_back({group, f, u.y(), u.z()});
@@ -150,8 +168,8 @@ bool figures_finite(const PadContact& pad) {
 
 }  // namespace
 
-GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s, const GripperParams& g,
-                               const PadSampling& sampling) {
+GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
+                               const GripperParams& g, const PadSampling& sampling) {
   GraspEvaluation out;
   out.X_OG = X_OG;
   const double start = g.max_opening / 2;
@@ -174,7 +192,8 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
       // Quadrics fitted to the target's faces within reach of that first touch.
       const QuadricRaySurface local = local_pad_surface(s, X_OP, touch.target, g);
       pad = local.pieces.empty()
-                ? press_pad(*s.mesh_surface, X_OP, g.pad_width, g.pad_length, g.closing_depth, sampling)
+                ? press_pad(*s.mesh_surface, X_OP, g.pad_width, g.pad_length, g.closing_depth,
+                            sampling)
                 : press_pad(local, X_OP, g.pad_width, g.pad_length, g.closing_depth, sampling);
     } else {
       pad = press_pad(*s.mesh_surface, X_OP, g.pad_width, g.pad_length, g.closing_depth, sampling);

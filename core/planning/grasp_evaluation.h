@@ -10,7 +10,8 @@
 // where it touches, and whether that is the target (the candidate's clusters; without
 // a source, anything). The `quadric` model then fits quadrics to the target's faces
 // within reach of that touch (local_surface.h) and presses the pad on them (on the
-// triangles where no quadric fits them); the `mesh` model presses it on the triangles. Rejections, in the order checked:
+// triangles where no quadric fits them); the `mesh` model presses it on the triangles. Rejections,
+// in the order checked:
 //   no_contact  a pad touches nothing
 //   off_target  another surface is touched at least closing_depth before the target
 //               (or the target not at all)
@@ -27,11 +28,11 @@
 #include <string_view>
 #include <vector>
 
-#include "core/planning/candidates.h"
+#include "core/geometry/ray_surfaces.h"
 #include "core/mechanics/contact_model.h"
+#include "core/planning/candidates.h"
 #include "core/planning/gripper.h"
 #include "core/planning/local_surface.h"
-#include "core/geometry/ray_surfaces.h"
 #include "core/segmentation/segmentation.h"
 
 namespace quadgrasp {
@@ -42,7 +43,16 @@ std::string_view to_string(ContactModelKind kind);
 // degenerate_contact: a pad's figures cannot be computed (a sliver or speck of contact
 // whose e_n or area is not finite); not_force_closure: epsilon is 0 (the pads' wrenches
 // do not enclose the origin), returned only on request.
-enum class RejectReason { none, width, no_contact, off_target, collision, obstacle, degenerate_contact, not_force_closure };
+enum class RejectReason {
+  none,
+  width,
+  no_contact,
+  off_target,
+  collision,
+  obstacle,
+  degenerate_contact,
+  not_force_closure
+};
 std::string_view to_string(RejectReason reason);
 
 // What a pose is evaluated against: the mesh (always), the face moments the quadric
@@ -52,8 +62,8 @@ struct GraspSurfaces {
   const MeshRaySurface* mesh_surface = nullptr;
   const FaceMoments* face_moments = nullptr;
   const std::vector<int32_t>* cluster_of_face = nullptr;  // at the target's level
-  std::vector<int32_t> target_clusters;                    // sorted; empty: no target
-  std::optional<Plane> ccp;        // a constriction's cutting plane; normal towards ccp_cluster
+  std::vector<int32_t> target_clusters;                   // sorted; empty: no target
+  std::optional<Plane> ccp;  // a constriction's cutting plane; normal towards ccp_cluster
   int32_t ccp_cluster = -1;
   ContactModelKind model = ContactModelKind::quadric;
 };
@@ -63,7 +73,7 @@ struct GraspEvaluation {
   Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();  // re-centred
   double width_m = 0;
   std::array<PadContact, 2> contacts;  // [0]: finger k = +1 (at +x_G), [1]: k = −1
-  double stability_index = 0;      // μ (e_n,1 + e_n,2), metres
+  double stability_index = 0;          // μ (e_n,1 + e_n,2), metres
 };
 
 GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& surfaces,

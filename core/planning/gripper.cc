@@ -11,14 +11,18 @@ namespace quadgrasp {
 namespace {
 
 void require(bool ok, const char* field, const char* what) {
-  if (!ok) throw InputError(InputErrorKind::invalid_argument, std::string("gripper.") + field + ": " + what);
+  if (!ok)
+    throw InputError(InputErrorKind::invalid_argument,
+                     std::string("gripper.") + field + ": " + what);
 }
 // "gripper.closing_depth, gripper.pad_width: closing_depth (0.002 m) must be less than
 // pad_width (1e-06 m)".
-void require_pair(bool ok, const char* a, double a_value, const char* rule, const char* b, double b_value) {
+void require_pair(bool ok, const char* a, double a_value, const char* rule, const char* b,
+                  double b_value) {
   if (ok) return;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "gripper.%s, gripper.%s: %s (%g m) %s %s (%g m)", a, b, a, a_value, rule, b, b_value);
+  std::snprintf(buf, sizeof buf, "gripper.%s, gripper.%s: %s (%g m) %s %s (%g m)", a, b, a, a_value,
+                rule, b, b_value);
   throw InputError(InputErrorKind::invalid_argument, buf);
 }
 constexpr double kUnbounded = std::numeric_limits<double>::infinity();
@@ -29,8 +33,10 @@ constexpr GripperField kFields[] = {
      "widest the fingers open, pad to pad"},
     {"min_opening", &GripperParams::min_opening, nullptr, "m", "a length", 0, kUnbounded, true,
      "narrowest the fingers close, pad to pad"},
-    {"pad_width", &GripperParams::pad_width, nullptr, "m", "a length", 0, 2, false, "pad size along y_G"},
-    {"pad_length", &GripperParams::pad_length, nullptr, "m", "a length", 0, 2, false, "pad size along z_G"},
+    {"pad_width", &GripperParams::pad_width, nullptr, "m", "a length", 0, 2, false,
+     "pad size along y_G"},
+    {"pad_length", &GripperParams::pad_length, nullptr, "m", "a length", 0, 2, false,
+     "pad size along z_G"},
     {"finger_thickness", &GripperParams::finger_thickness, nullptr, "m", "a length", 0, 2, false,
      "finger size along x_G, behind its pad"},
     {"finger_length", &GripperParams::finger_length, nullptr, "m", "a length", 0, 2, false,
@@ -49,7 +55,8 @@ constexpr GripperField kFields[] = {
 // Every member of GripperParams has its row: their sizes add up to the struct's.
 constexpr size_t table_bytes() {
   size_t bytes = 0;
-  for (const GripperField& f : kFields) bytes += f.scalar ? sizeof(double) : sizeof(Eigen::Vector3d);
+  for (const GripperField& f : kFields)
+    bytes += f.scalar ? sizeof(double) : sizeof(Eigen::Vector3d);
   return bytes;
 }
 static_assert(table_bytes() == sizeof(GripperParams),
@@ -70,13 +77,18 @@ bool GripperField::in_range(double v) const {
 std::string GripperField::range_text() const {
   std::string text = "must be ";
   if (*noun) text += std::string(noun) + " ";
-  if (std::isinf(hi)) text += (lo_closed ? "≥ " : "> ") + format_number(lo);
-  else text += std::string("in ") + (lo_closed ? "[" : "(") + format_number(lo) + ", " + format_number(hi) + "]";
+  if (std::isinf(hi))
+    text += (lo_closed ? "≥ " : "> ") + format_number(lo);
+  else
+    text += std::string("in ") + (lo_closed ? "[" : "(") + format_number(lo) + ", " +
+            format_number(hi) + "]";
   if (*unit) text += std::string(" ") + unit;
   return text;
 }
 
-std::span<const GripperField> gripper_fields() { return kFields; }
+std::span<const GripperField> gripper_fields() {
+  return kFields;
+}
 
 const GripperField* find_gripper_field(std::string_view name) {
   for (const GripperField& f : kFields)
@@ -99,12 +111,12 @@ void validate(const GripperParams& g) {
     for (int i = 0; i < f.count(); ++i)
       if (!f.in_range(v[i])) require(false, f.name, f.range_text().c_str());
   }
-  require_pair(g.min_opening < g.max_opening, "min_opening", g.min_opening, "must be below", "max_opening",
-               g.max_opening);
-  require_pair(g.pad_length <= g.finger_length, "pad_length", g.pad_length, "must not exceed", "finger_length",
-               g.finger_length);
-  require_pair(g.closing_depth < g.pad_width, "closing_depth", g.closing_depth, "must be less than", "pad_width",
-               g.pad_width);
+  require_pair(g.min_opening < g.max_opening, "min_opening", g.min_opening, "must be below",
+               "max_opening", g.max_opening);
+  require_pair(g.pad_length <= g.finger_length, "pad_length", g.pad_length, "must not exceed",
+               "finger_length", g.finger_length);
+  require_pair(g.closing_depth < g.pad_width, "closing_depth", g.closing_depth, "must be less than",
+               "pad_width", g.pad_width);
 }
 
 }  // namespace quadgrasp

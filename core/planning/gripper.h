@@ -41,8 +41,8 @@ struct GripperParams {
 // A new field: a member above, a row in the table, and its documentation (README's
 // gripper section, api/openapi.json's Gripper and GripperInput).
 struct GripperField {
-  const char* name;  // the C++ member's and the JSON field's
-  double GripperParams::*scalar = nullptr;          // one of these two is set
+  const char* name;                         // the C++ member's and the JSON field's
+  double GripperParams::*scalar = nullptr;  // one of these two is set
   Eigen::Vector3d GripperParams::*vector = nullptr;
   const char* unit;  // "m", or "" for a pure number
   const char* noun;  // how a range message names the value: "a length", ""
@@ -52,7 +52,9 @@ struct GripperField {
 
   int count() const { return scalar ? 1 : 3; }
   double* values(GripperParams& g) const { return scalar ? &(g.*scalar) : (g.*vector).data(); }
-  const double* values(const GripperParams& g) const { return scalar ? &(g.*scalar) : (g.*vector).data(); }
+  const double* values(const GripperParams& g) const {
+    return scalar ? &(g.*scalar) : (g.*vector).data();
+  }
   bool in_range(double v) const;
   // "must be a length in (0, 2] m": what validate() says of a value out of range.
   std::string range_text() const;

@@ -15,9 +15,10 @@ FaceMoments face_moments(const Mesh& mesh) {
   std::vector<double> edges;
   edges.reserve(mesh.faces.size());
   for (const Face& f : mesh.faces) {
-    const Eigen::Vector3d &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
-    out.faces.push_back(
-        triangle_moments(out.frame.to_normalized(a), out.frame.to_normalized(b), out.frame.to_normalized(c)));
+    const Eigen::Vector3d &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]],
+                          &c = mesh.vertices[f[2]];
+    out.faces.push_back(triangle_moments(out.frame.to_normalized(a), out.frame.to_normalized(b),
+                                         out.frame.to_normalized(c)));
     out.centroids.push_back((a + b + c) / 3);
     out.normals.push_back((b - a).cross(c - a).normalized());
     edges.push_back(std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}));
@@ -71,7 +72,8 @@ std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<
   const QuadricFit quadric = faces.size() < 12 ? QuadricFit{} : fit_quadric(m);
   const double scale_sq = moments.frame.scale * moments.frame.scale;
   double mean_sq;
-  if (faces.size() < 12 || plane.mean_sq_distance <= std::max(4 * quadric.mean_sq_distance, 1e-12 / scale_sq)) {
+  if (faces.size() < 12 ||
+      plane.mean_sq_distance <= std::max(4 * quadric.mean_sq_distance, 1e-12 / scale_sq)) {
     f_N.setZero();
     f_N.segment<3>(6) = plane.R_NF.col(2);
     f_N[9] = -plane.R_NF.col(2).dot(plane.centroid);
@@ -85,7 +87,8 @@ std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<
   double agreement = 0;
   const size_t stride = std::max<size_t>(1, faces.size() / 16);
   for (size_t k = 0; k < faces.size(); k += stride)
-    agreement += gradient(f_O, moments.centroids[faces[k]]).normalized().dot(moments.normals[faces[k]]);
+    agreement +=
+        gradient(f_O, moments.centroids[faces[k]]).normalized().dot(moments.normals[faces[k]]);
   if (agreement < 0) f_O = -f_O;
   return LocalFit{f_O, std::sqrt(mean_sq) * moments.frame.scale};
 }

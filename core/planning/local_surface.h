@@ -26,7 +26,7 @@ namespace quadgrasp {
 // What the refit needs per face, computed once per mesh.
 struct FaceMoments {
   NormalizedFrame frame;
-  std::vector<QuadricMoments> faces;     // per mesh face, in `frame`
+  std::vector<QuadricMoments> faces;       // per mesh face, in `frame`
   std::vector<Eigen::Vector3d> centroids;  // per face, in O, metres
   std::vector<Eigen::Vector3d> normals;    // unit, outward (counter-clockwise), in O
   double half_face_size_m = 0;             // half the median longest edge

@@ -12,7 +12,7 @@ struct PlanMemo {
   static constexpr size_t kEntries = 32;
   std::mutex mutex;
   std::deque<std::pair<std::string, PlanResult>> entries;  // oldest first
-  size_t bytes = sizeof(PlanMemo);                          // of all the entries, see entry_bytes()
+  size_t bytes = sizeof(PlanMemo);                         // of all the entries, see entry_bytes()
 };
 
 namespace {
@@ -21,9 +21,10 @@ namespace {
 // lists) and its stats' maps, counted by capacity, plus the deque's share of a slot.
 size_t entry_bytes(const std::string& key, const PlanResult& r) {
   constexpr size_t kMapNode = 4 * sizeof(void*);  // a std::map node's links and colour
-  size_t bytes = sizeof(std::pair<std::string, PlanResult>) + key.capacity() +
-                 r.grasps.capacity() * sizeof(Grasp) +
-                 r.stats.rejected.size() * (kMapNode + sizeof(std::pair<const RejectReason, size_t>));
+  size_t bytes =
+      sizeof(std::pair<std::string, PlanResult>) + key.capacity() +
+      r.grasps.capacity() * sizeof(Grasp) +
+      r.stats.rejected.size() * (kMapNode + sizeof(std::pair<const RejectReason, size_t>));
   for (const Grasp& g : r.grasps)
     if (g.source) bytes += g.source->clusters.capacity() * sizeof(g.source->clusters[0]);
   return bytes;
@@ -51,7 +52,8 @@ PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segm
 
 namespace {
 
-GraspSurfaces surfaces_for(const PlanningContext& c, const GraspSource& source, ContactModelKind model) {
+GraspSurfaces surfaces_for(const PlanningContext& c, const GraspSource& source,
+                           ContactModelKind model) {
   GraspSurfaces s;
   s.mesh = c.mesh;
   s.mesh_surface = &c.mesh_surface;
@@ -75,7 +77,8 @@ struct Checker {
   GraspEvaluation evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s) const {
     GraspEvaluation e = evaluate_grasp(X_OG, s, gripper);
     if (e.reject == RejectReason::none)
-      e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG, e.width_m, gripper);
+      e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG,
+                                  e.width_m, gripper);
     return e;
   }
 
@@ -103,8 +106,10 @@ struct Checker {
       for (int i = 0; i < 2; ++i) {
         const double mid = (blocked + free) / 2;
         GraspEvaluation m = backed(mid);
-        if (m.reject == RejectReason::none) free = mid, next = m;
-        else blocked = mid;
+        if (m.reject == RejectReason::none)
+          free = mid, next = m;
+        else
+          blocked = mid;
       }
       return next;
     }
@@ -122,7 +127,8 @@ struct Checker {
       X.translation() += dy * from.linear().col(1);
       GraspEvaluation e = evaluate_grasp(X, s, gripper);
       if (e.reject != RejectReason::none || !(e.stability_index > best.stability_index)) return;
-      e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG, e.width_m, gripper);
+      e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG,
+                                  e.width_m, gripper);
       if (e.reject == RejectReason::none) best = e;
     };
     const Eigen::Isometry3d origin = seed.X_OG;
@@ -146,7 +152,8 @@ Grasp to_grasp(const GraspEvaluation& e, std::optional<GraspSource> source) {
 
 double epsilon_of(const PlanningContext& c, const Grasp& g, const GripperParams& gripper) {
   std::vector<SoftContact> contacts;
-  for (const PadContact& pad : g.contacts) contacts.push_back({pad.p_OC, -pad.n_O, pad.e_n});  // the push: inward
+  for (const PadContact& pad : g.contacts)
+    contacts.push_back({pad.p_OC, -pad.n_O, pad.e_n});  // the push: inward
   return ferrari_canny_epsilon(contacts, gripper.friction, c.mass.p_OOcm, c.mass.max_radius_m);
 }
 
@@ -159,8 +166,8 @@ double epsilon_of(const PlanningContext& c, const Grasp& g, const GripperParams&
 // with under 2 % of the indentation of the source's clusters (a speck, as the contact
 // model counts them) is not pressed. Other sources, and a constriction whose pads
 // press both of its clusters, keep their label.
-std::optional<GraspSource> held_source(const PlanningContext& c, const GraspEvaluation& e, const GraspSource& source,
-                                       const GripperParams& g) {
+std::optional<GraspSource> held_source(const PlanningContext& c, const GraspEvaluation& e,
+                                       const GraspSource& source, const GripperParams& g) {
   if (source.type != GraspSourceType::constriction || source.clusters.size() != 2) return source;
   constexpr int ny = 11, nz = 7;
   const std::vector<int32_t>& cluster_of_face = c.cluster_of_face[source.level];
@@ -172,7 +179,8 @@ std::optional<GraspSource> held_source(const PlanningContext& c, const GraspEval
     double t_min = kNoHit;
     for (int iy = 0; iy < ny; ++iy)
       for (int iz = 0; iz < nz; ++iz) {
-        const double y = g.pad_width * (double(iy) / (ny - 1) - 0.5), z = g.pad_length * (double(iz) / (nz - 1) - 0.5);
+        const double y = g.pad_width * (double(iy) / (ny - 1) - 0.5),
+                     z = g.pad_length * (double(iz) / (nz - 1) - 0.5);
         RayHit& hit = hits[iy * nz + iz];
         hit = first_front_hit(c.mesh_surface.bvh, X_OP * Eigen::Vector3d(0, y, z), d_O);
         if (hit.face >= 0) t_min = std::min(t_min, hit.t);
@@ -191,9 +199,14 @@ std::optional<GraspSource> held_source(const PlanningContext& c, const GraspEval
     const Cluster& held = c.segmentation->levels[source.level].clusters[source.clusters[i]];
     GraspSource single{GraspSourceType::ellipsoid, source.level, {held.id}, std::nullopt};
     switch (held.form.type) {
-      case QuadricType::elliptic_cylinder: single.type = GraspSourceType::elliptic_cylinder; break;
-      case QuadricType::one_sheet_hyperboloid: single.type = GraspSourceType::one_sheet_hyperboloid; break;
-      default: break;  // a constriction joins quadrics only: ellipsoid
+      case QuadricType::elliptic_cylinder:
+        single.type = GraspSourceType::elliptic_cylinder;
+        break;
+      case QuadricType::one_sheet_hyperboloid:
+        single.type = GraspSourceType::one_sheet_hyperboloid;
+        break;
+      default:
+        break;  // a constriction joins quadrics only: ellipsoid
     }
     return single;
   }
@@ -219,8 +232,10 @@ Seeds seed_candidates(const PlanningContext& c, const CandidateSet& set, const P
     seeds.evaluations[i] = checker.seed(set.candidates[i].X_OG, seeds.surfaces[i]);
   });
   for (size_t i = 0; i < n; ++i) {
-    if (seeds.evaluations[i].reject == RejectReason::none) seeds.alive.push_back(i);
-    else ++stats.rejected[seeds.evaluations[i].reject];
+    if (seeds.evaluations[i].reject == RejectReason::none)
+      seeds.alive.push_back(i);
+    else
+      ++stats.rejected[seeds.evaluations[i].reject];
   }
   return seeds;
 }
@@ -229,29 +244,36 @@ Seeds seed_candidates(const PlanningContext& c, const CandidateSet& set, const P
 // order), so equal scores keep their order across runs and worker counts. Repeats
 // (refinement can bring two seeds to one pose) are dropped over the whole ranking: a
 // pose is a repeat of a better one, whatever max_grasps is. Indices into refined.
-std::vector<size_t> distinct_ranking(const std::vector<GraspEvaluation>& refined, PlanStats& stats) {
+std::vector<size_t> distinct_ranking(const std::vector<GraspEvaluation>& refined,
+                                     PlanStats& stats) {
   std::vector<size_t> order(refined.size());
   for (size_t j = 0; j < order.size(); ++j) order[j] = j;
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return refined[a].stability_index > refined[b].stability_index; });
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return refined[a].stability_index > refined[b].stability_index;
+  });
   std::vector<size_t> distinct;
   for (size_t j : order) {
-    const bool repeat = std::any_of(distinct.begin(), distinct.end(),
-                                    [&](size_t kept) { return same_grasp_pose(refined[kept].X_OG, refined[j].X_OG); });
-    if (repeat) ++stats.duplicates;
-    else distinct.push_back(j);
+    const bool repeat = std::any_of(distinct.begin(), distinct.end(), [&](size_t kept) {
+      return same_grasp_pose(refined[kept].X_OG, refined[j].X_OG);
+    });
+    if (repeat)
+      ++stats.duplicates;
+    else
+      distinct.push_back(j);
   }
   return distinct;
 }
 
 // Down the ranking until max_grasps are kept: epsilon (and the label of what the pads
 // hold) for a batch of as many as are still missing, in parallel, then kept in order.
-void keep_down_ranking(const PlanningContext& c, const CandidateSet& set, const PlanOptions& options,
-                       const std::vector<size_t>& alive, const std::vector<GraspEvaluation>& refined,
+void keep_down_ranking(const PlanningContext& c, const CandidateSet& set,
+                       const PlanOptions& options, const std::vector<size_t>& alive,
+                       const std::vector<GraspEvaluation>& refined,
                        const std::vector<size_t>& distinct, ThreadPool* pool, PlanResult& result) {
   const GripperParams& g = options.gripper;
   for (size_t next = 0; next < distinct.size() && result.grasps.size() < options.max_grasps;) {
-    const size_t batch = std::min(distinct.size() - next, options.max_grasps - result.grasps.size());
+    const size_t batch =
+        std::min(distinct.size() - next, options.max_grasps - result.grasps.size());
     std::vector<Grasp> grasps(batch);
     parallel_for(pool, batch, [&](size_t b) {
       const size_t j = distinct[next + b];
@@ -284,7 +306,9 @@ std::optional<std::string> memo_key(const PlanOptions& o) {
     const double* v = f.values(o.gripper);
     for (int i = 0; i < f.count(); ++i) put(v[i]);
   }
-  for (double v : {double(o.max_grasps), double(o.contact_model), double(o.allow_non_force_closure)}) put(v);
+  for (double v :
+       {double(o.max_grasps), double(o.contact_model), double(o.allow_non_force_closure)})
+    put(v);
   const Eigen::Matrix4d X_WO = o.scene.object_pose().matrix();
   for (int i = 0; i < 16; ++i) put(X_WO(i));
   for (const Obstacle& obstacle : o.scene.obstacles) {
@@ -339,8 +363,8 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
   result.stats.candidates = set.candidates.size() + set.duplicates;
   result.stats.duplicates = set.duplicates;
   for (RejectReason r : {RejectReason::width, RejectReason::no_contact, RejectReason::off_target,
-                         RejectReason::collision, RejectReason::obstacle, RejectReason::degenerate_contact,
-                         RejectReason::not_force_closure})
+                         RejectReason::collision, RejectReason::obstacle,
+                         RejectReason::degenerate_contact, RejectReason::not_force_closure})
     result.stats.rejected[r] = 0;
   options.deadline.check();
 
@@ -362,13 +386,15 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
   options.deadline.check();
 
   keep_down_ranking(c, set, options, alive, refined, distinct, pool, result);
-  for (size_t k = 0; k < result.grasps.size(); ++k) result.grasps[k].id = result.grasps[k].rank = int(k);
+  for (size_t k = 0; k < result.grasps.size(); ++k)
+    result.grasps[k].id = result.grasps[k].rank = int(k);
   result.stats.returned = result.grasps.size();
   return result;
 }
 
-ScoreResult score(const PlanningContext& c, const Eigen::Isometry3d& X_OG, const std::optional<GraspSource>& source,
-                  const GripperParams& gripper, ContactModelKind model, const Scene& scene) {
+ScoreResult score(const PlanningContext& c, const Eigen::Isometry3d& X_OG,
+                  const std::optional<GraspSource>& source, const GripperParams& gripper,
+                  ContactModelKind model, const Scene& scene) {
   validate(gripper);
   ScoreResult out;
   GraspSurfaces s;
@@ -382,7 +408,8 @@ ScoreResult score(const PlanningContext& c, const Eigen::Isometry3d& X_OG, const
     s.model = model;
   }
   const auto obstacles = make_scene_collision_model(scene);
-  const GraspEvaluation e = Checker{c, obstacles.get(), scene.object_pose(), gripper}.evaluate(X_OG, s);
+  const GraspEvaluation e =
+      Checker{c, obstacles.get(), scene.object_pose(), gripper}.evaluate(X_OG, s);
   out.reject = e.reject;
   out.grasp = to_grasp(e, source);
   if (e.reject == RejectReason::none) out.grasp.epsilon = epsilon_of(c, out.grasp, gripper);

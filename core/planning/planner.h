@@ -34,17 +34,17 @@
 #include <optional>
 #include <vector>
 
+#include "core/common/deadline.h"
+#include "core/common/mesh.h"
+#include "core/common/thread_pool.h"
+#include "core/geometry/ray_surfaces.h"
+#include "core/mechanics/stability.h"
 #include "core/planning/candidates.h"
 #include "core/planning/collision_filter.h"
-#include "core/common/deadline.h"
 #include "core/planning/grasp_evaluation.h"
 #include "core/planning/gripper.h"
-#include "core/common/mesh.h"
-#include "core/geometry/ray_surfaces.h"
 #include "core/planning/scene.h"
 #include "core/segmentation/segmentation.h"
-#include "core/mechanics/stability.h"
-#include "core/common/thread_pool.h"
 
 namespace quadgrasp {
 
@@ -54,9 +54,9 @@ struct PlanningContext {
   const Mesh* mesh = nullptr;
   const Segmentation* segmentation = nullptr;
   MeshRaySurface mesh_surface;
-  FaceMoments face_moments;                            // for the quadric model's refit
+  FaceMoments face_moments;                               // for the quadric model's refit
   std::shared_ptr<const ObjectCollisionModel> collision;  // FCL's BVH of the object
-  std::vector<std::vector<int32_t>> cluster_of_face;  // per level
+  std::vector<std::vector<int32_t>> cluster_of_face;      // per level
   MassProperties mass;
   // plan() is a pure function of the context and its options: the last 32 results
   // are kept, so a fleet asking the same question again gets it answered at once.
@@ -97,9 +97,11 @@ struct PlanResult {
   PlanStats stats;
 };
 
-PlanResult plan(const PlanningContext& context, const PlanOptions& options, ThreadPool* pool = nullptr);
+PlanResult plan(const PlanningContext& context, const PlanOptions& options,
+                ThreadPool* pool = nullptr);
 // The same without looking in or filling the context's memo (benchmarks, tests).
-PlanResult plan_uncached(const PlanningContext& context, const PlanOptions& options, ThreadPool* pool = nullptr);
+PlanResult plan_uncached(const PlanningContext& context, const PlanOptions& options,
+                         ThreadPool* pool = nullptr);
 // What the context's memo holds now, in bytes (its results by capacity; 0 without a
 // memo). It grows with each plan memoised, up to 32 results; the server's cache
 // charges it to the entry that holds the context. Thread-safe.

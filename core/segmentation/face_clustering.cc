@@ -2,9 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <numbers>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <queue>
 
 #include "core/geometry/quadric_fit.h"
@@ -55,13 +55,14 @@ double merge_error_m(const QuadricMoments& a, int32_t faces_a, const QuadricMome
   QuadricMoments m = a;
   m += b;
   const PlaneFit plane = fit_plane(m);
-  double worst_sq = std::max({plane.mean_sq_distance, residual_sq(plane, a), residual_sq(plane, b)});
+  double worst_sq =
+      std::max({plane.mean_sq_distance, residual_sq(plane, a), residual_sq(plane, b)});
   // A flat union needs no quadric (below ~0.1 µm it cannot do better), nor a small one.
   if (faces_a + faces_b >= options.min_quadric_faces && std::sqrt(worst_sq) * frame_scale > 1e-7) {
     const QuadricFit quadric = fit_quadric(m);
     if (quadric.mean_sq_distance < plane.mean_sq_distance)
       worst_sq = std::min(worst_sq, std::max({quadric.mean_sq_distance, residual_sq(quadric, a),
-                                               residual_sq(quadric, b)}));
+                                              residual_sq(quadric, b)}));
   }
   return std::sqrt(worst_sq) * frame_scale;
 }
@@ -102,8 +103,8 @@ using MergeQueue = std::priority_queue<Candidate, std::vector<Candidate>, std::g
 struct GreedyMerging {
   const ClusteringOptions& options;
   MergeTree& tree;
-  int32_t n;       // faces: the first n slots and tree nodes
-  double scale;    // of the tree's normalized frame
+  int32_t n;     // faces: the first n slots and tree nodes
+  double scale;  // of the tree's normalized frame
   std::vector<QuadricMoments> moments;
   std::vector<int32_t> node_of;  // slot -> tree node
   std::vector<uint32_t> version;
@@ -112,8 +113,15 @@ struct GreedyMerging {
   size_t next_cut = 0;
 
   GreedyMerging(const ClusteringOptions& o, MergeTree& t)
-      : options(o), tree(t), n(t.face_count), scale(t.frame.scale), moments(n), node_of(n),
-        version(n, 0), alive(n, 1), nbrs(n) {
+      : options(o),
+        tree(t),
+        n(t.face_count),
+        scale(t.frame.scale),
+        moments(n),
+        node_of(n),
+        version(n, 0),
+        alive(n, 1),
+        nbrs(n) {
     for (int32_t f = 0; f < n; ++f) node_of[f] = f;
   }
 
@@ -135,8 +143,8 @@ struct GreedyMerging {
 
   double merged_error(int32_t x, int32_t y) {
     ++tree.fits;
-    return merge_error_m(moments[x], tree.node_faces[node_of[x]], moments[y], tree.node_faces[node_of[y]],
-                         options, scale);
+    return merge_error_m(moments[x], tree.node_faces[node_of[x]], moments[y],
+                         tree.node_faces[node_of[y]], options, scale);
   }
 
   // Faces joined by an edge that is no crease are neighbours; every such pair, fitted,
@@ -153,14 +161,16 @@ struct GreedyMerging {
     initial.reserve(tree.edges.size());
     for (int32_t f = 0; f < n; ++f) {
       auto& v = nbrs[f];
-      std::sort(v.begin(), v.end(), [](const Neighbour& x, const Neighbour& y) { return x.slot < y.slot; });
+      std::sort(v.begin(), v.end(),
+                [](const Neighbour& x, const Neighbour& y) { return x.slot < y.slot; });
       v.erase(std::unique(v.begin(), v.end(),
                           [](const Neighbour& x, const Neighbour& y) { return x.slot == y.slot; }),
               v.end());
       for (auto& g : v)
         if (g.slot > f) initial.push_back({merged_error(f, g.slot), f, g.slot, 0, 0, true});
     }
-    for (const auto& c : initial) find(nbrs[c.a], c.b)->error_m = find(nbrs[c.b], c.a)->error_m = c.error_m;
+    for (const auto& c : initial)
+      find(nbrs[c.a], c.b)->error_m = find(nbrs[c.b], c.a)->error_m = c.error_m;
     return initial;
   }
 
@@ -168,7 +178,8 @@ struct GreedyMerging {
   // be merged now: an estimate or a stale entry is fitted first, and goes back with
   // its true key when that is no longer the smallest (or is dropped past max_error_m).
   bool exact_and_smallest(Candidate& top, MergeQueue& queue) {
-    if (top.exact && top.version_a == version[top.a] && top.version_b == version[top.b]) return true;
+    if (top.exact && top.version_a == version[top.a] && top.version_b == version[top.b])
+      return true;
     top = {merged_error(top.a, top.b), top.a, top.b, version[top.a], version[top.b], true};
     find(nbrs[top.a], top.b)->error_m = find(nbrs[top.b], top.a)->error_m = top.error_m;
     if (!queue.empty() && top.error_m > queue.top().error_m) {
@@ -180,7 +191,8 @@ struct GreedyMerging {
 
   // Keep the live clusters' moments for every level whose threshold `error_m` passes.
   void cut_levels_below(double error_m) {
-    for (; next_cut < options.level_errors_m.size() && error_m > options.level_errors_m[next_cut]; ++next_cut) {
+    for (; next_cut < options.level_errors_m.size() && error_m > options.level_errors_m[next_cut];
+         ++next_cut) {
       LevelCut cut{options.level_errors_m[next_cut], tree.merges.size(), {}};
       for (int32_t slot = 0; slot < n; ++slot)
         if (alive[slot]) cut.moments.emplace(node_of[slot], moments[slot]);
@@ -238,7 +250,8 @@ struct GreedyMerging {
 // of the merged cluster's own error and the known errors of its parts with that
 // neighbour (a merged patch rarely fits better than its parts). The order stays
 // independent of any threshold, so the levels are prefixes of one merge sequence.
-MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, const Deadline& deadline) {
+MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options,
+                           const Deadline& deadline) {
   MergeTree tree;
   tree.face_count = int32_t(mesh.faces.size());
   tree.frame = normalized_frame(mesh);
@@ -250,7 +263,8 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options, c
   while (!queue.empty()) {
     Candidate top = queue.top();
     queue.pop();
-    if (!merging.alive[top.a] || !merging.alive[top.b]) continue;  // one side was merged into another slot
+    if (!merging.alive[top.a] || !merging.alive[top.b])
+      continue;  // one side was merged into another slot
     if (top.error_m > options.max_error_m) break;
     if (!merging.exact_and_smallest(top, queue)) continue;
     if ((tree.merges.size() & 1023) == 0) deadline.check();

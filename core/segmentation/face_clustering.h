@@ -38,7 +38,7 @@ struct ClusteringOptions {
   // Thresholds whose levels will be cut (ascending, each ≤ max_error_m): the tree keeps
   // the moments of the clusters alive at each cut, and only those.
   std::vector<double> level_errors_m;
-  int min_quadric_faces = 12;   // smaller clusters are judged by their plane fit
+  int min_quadric_faces = 12;    // smaller clusters are judged by their plane fit
   double crease_angle_deg = 60;  // no merge across a sharper dihedral
 };
 
@@ -50,14 +50,14 @@ struct MeshEdge {
 std::vector<MeshEdge> mesh_edges(const Mesh& mesh);
 
 struct Merge {
-  int32_t a, b;     // the merged nodes; the new node's id is face_count + merge index
-  double error_m;   // rms error of the merged fit, metres
+  int32_t a, b;    // the merged nodes; the new node's id is face_count + merge index
+  double error_m;  // rms error of the merged fit, metres
 };
 
 // The clusters alive just before the first merge whose error exceeds a threshold.
 struct LevelCut {
   double max_error_m = 0;
-  size_t merges = 0;                                   // the prefix of the merge order
+  size_t merges = 0;                                    // the prefix of the merge order
   std::unordered_map<int32_t, QuadricMoments> moments;  // by node id of each live cluster
 };
 

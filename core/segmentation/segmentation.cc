@@ -13,11 +13,13 @@ namespace quadgrasp {
 namespace {
 
 // Area-weighted outward normal agreement of f's gradient over a cluster's faces.
-double outward_agreement(const Mesh& mesh, const std::vector<int32_t>& faces, const QuadricCoefficients& f) {
+double outward_agreement(const Mesh& mesh, const std::vector<int32_t>& faces,
+                         const QuadricCoefficients& f) {
   double sum = 0;
   for (int32_t i : faces) {
     const auto& F = mesh.faces[i];
-    const Eigen::Vector3d &a = mesh.vertices[F[0]], &b = mesh.vertices[F[1]], &c = mesh.vertices[F[2]];
+    const Eigen::Vector3d &a = mesh.vertices[F[0]], &b = mesh.vertices[F[1]],
+                          &c = mesh.vertices[F[2]];
     const Eigen::Vector3d area_normal = 0.5 * (b - a).cross(c - a);
     const Eigen::Vector3d g = gradient(f, (a + b + c) / 3);
     sum += g.normalized().dot(area_normal);
@@ -61,7 +63,8 @@ void describe_cluster(const Mesh& mesh, const MergeTree& tree, const QuadricMome
     return;
   }
   cluster.coefficients = to_object_frame(quadric.coefficients, tree.frame);
-  if (outward_agreement(mesh, cluster.faces, cluster.coefficients) < 0) cluster.coefficients = -cluster.coefficients;
+  if (outward_agreement(mesh, cluster.faces, cluster.coefficients) < 0)
+    cluster.coefficients = -cluster.coefficients;
   cluster.rms_error_m = quadric_rms;
   cluster.form = canonical_form(cluster.coefficients, points, quadric_rms);
 }
@@ -71,15 +74,18 @@ void describe_cluster(const Mesh& mesh, const MergeTree& tree, const QuadricMome
 SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_error_m,
                             const ClusteringOptions& options) {
   const int32_t n = tree.face_count;
-  const auto level_cut = std::find_if(tree.cuts.begin(), tree.cuts.end(),
-                                      [&](const LevelCut& c) { return c.max_error_m == max_error_m; });
+  const auto level_cut = std::find_if(tree.cuts.begin(), tree.cuts.end(), [&](const LevelCut& c) {
+    return c.max_error_m == max_error_m;
+  });
   if (level_cut == tree.cuts.end())
-    throw std::logic_error("cut_level: the merge tree was not built with this level in level_errors_m");
+    throw std::logic_error(
+        "cut_level: the merge tree was not built with this level in level_errors_m");
   const size_t cut = level_cut->merges;
 
   // Root of every face after the first `cut` merges.
   std::vector<int32_t> parent(size_t(n) + cut, -1);
-  for (size_t i = 0; i < cut; ++i) parent[tree.merges[i].a] = parent[tree.merges[i].b] = n + int32_t(i);
+  for (size_t i = 0; i < cut; ++i)
+    parent[tree.merges[i].a] = parent[tree.merges[i].b] = n + int32_t(i);
   std::vector<int32_t> root_of(parent.size(), -1);
   auto root = [&](int32_t x) {
     int32_t r = x;
@@ -138,7 +144,8 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
   for (auto& [key, vertices] : shared) {
     std::sort(vertices.begin(), vertices.end());
     vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-    level.boundaries.push_back({int32_t(key >> 32), int32_t(key & 0xffffffffu), std::move(vertices)});
+    level.boundaries.push_back(
+        {int32_t(key >> 32), int32_t(key & 0xffffffffu), std::move(vertices)});
   }
   std::sort(level.boundaries.begin(), level.boundaries.end(),
             [](const ClusterBoundary& x, const ClusterBoundary& y) {
@@ -147,9 +154,11 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
   return level;
 }
 
-Segmentation segment(const Mesh& mesh, const SegmentationOptions& options, const Deadline& deadline) {
+Segmentation segment(const Mesh& mesh, const SegmentationOptions& options,
+                     const Deadline& deadline) {
   if (options.levels_m.empty())
-    throw InputError(InputErrorKind::invalid_argument, "levels: at least one error threshold is needed");
+    throw InputError(InputErrorKind::invalid_argument,
+                     "levels: at least one error threshold is needed");
   for (double t : options.levels_m)
     if (!(t > 0) || !std::isfinite(t) || t > 1.0)
       throw InputError(InputErrorKind::invalid_argument,

@@ -13,15 +13,16 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/geometry/canonical_form.h"
 #include "core/common/deadline.h"
-#include "core/segmentation/face_clustering.h"
 #include "core/common/mesh.h"
+#include "core/geometry/canonical_form.h"
+#include "core/segmentation/face_clustering.h"
 
 namespace quadgrasp {
 
 struct SegmentationOptions {
-  std::vector<double> levels_m{kDefaultLevels_m.begin(), kDefaultLevels_m.end()};  // rms error thresholds
+  std::vector<double> levels_m{kDefaultLevels_m.begin(),
+                               kDefaultLevels_m.end()};  // rms error thresholds
   ClusteringOptions clustering;  // max_error_m is raised to the largest level
 };
 
@@ -39,7 +40,7 @@ struct Cluster {
 
 // Two clusters that share mesh edges (across creases too), and the shared vertices.
 struct ClusterBoundary {
-  int32_t a = 0, b = 0;  // cluster ids, a < b
+  int32_t a = 0, b = 0;           // cluster ids, a < b
   std::vector<int32_t> vertices;  // sorted mesh vertex indices on the shared edges
 };
 

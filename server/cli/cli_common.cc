@@ -21,7 +21,8 @@ void add_mesh_args(CLI::App& app, MeshArgs& args) {
       ->capture_default_str();
   app.add_option("--format", args.format,
                  "stl, obj, ply, off or glb (default: from the file name's ending)");
-  app.add_option("--max-faces", args.max_faces, "Refuse meshes with more faces")->capture_default_str();
+  app.add_option("--max-faces", args.max_faces, "Refuse meshes with more faces")
+      ->capture_default_str();
   app.add_option("--max-vertices", args.max_vertices, "Refuse meshes with more vertices")
       ->capture_default_str();
   app.add_flag("--pretty", args.pretty, "Indent the JSON answer");
@@ -29,7 +30,9 @@ void add_mesh_args(CLI::App& app, MeshArgs& args) {
 
 std::string read_mesh_bytes(const MeshArgs& args, ImportOptions& options) {
   const auto unit = parse_length_unit(args.unit);
-  if (!unit) throw InputError(InputErrorKind::invalid_argument, "--unit: '" + args.unit + "' is not one of m, cm, mm, in");
+  if (!unit)
+    throw InputError(InputErrorKind::invalid_argument,
+                     "--unit: '" + args.unit + "' is not one of m, cm, mm, in");
   options.unit = *unit;
   options.limits.max_faces = args.max_faces;
   options.limits.max_vertices = args.max_vertices;
@@ -45,8 +48,10 @@ std::string read_mesh_bytes(const MeshArgs& args, ImportOptions& options) {
   } else {
     const auto format = mesh_format_from_filename(args.path);
     if (!format)
-      throw InputError(InputErrorKind::unsupported_format,
-                       args.path + ": unknown mesh format (expected .stl, .obj, .ply, .off or .glb; or pass --format)");
+      throw InputError(
+          InputErrorKind::unsupported_format,
+          args.path +
+              ": unknown mesh format (expected .stl, .obj, .ply, .off or .glb; or pass --format)");
     options.format = *format;
   }
 
@@ -58,17 +63,20 @@ std::string read_mesh_bytes(const MeshArgs& args, ImportOptions& options) {
     while (std::cin.read(buffer, sizeof buffer) || std::cin.gcount() > 0) {
       bytes.append(buffer, size_t(std::cin.gcount()));
       if (bytes.size() > limit)
-        throw InputError(InputErrorKind::too_large, "standard input is larger than " + std::to_string(limit) + " bytes");
+        throw InputError(InputErrorKind::too_large,
+                         "standard input is larger than " + std::to_string(limit) + " bytes");
     }
     return bytes;
   }
-  struct stat st{};
+  struct stat st {};
   if (::stat(args.path.c_str(), &st) != 0)
     throw InputError(InputErrorKind::invalid_argument, args.path + ": " + std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) throw InputError(InputErrorKind::invalid_argument, args.path + ": not a regular file");
+  if (!S_ISREG(st.st_mode))
+    throw InputError(InputErrorKind::invalid_argument, args.path + ": not a regular file");
   if (size_t(st.st_size) > limit)
-    throw InputError(InputErrorKind::too_large,
-                     args.path + " is " + std::to_string(st.st_size) + " bytes, over the limit of " + std::to_string(limit));
+    throw InputError(InputErrorKind::too_large, args.path + " is " + std::to_string(st.st_size) +
+                                                    " bytes, over the limit of " +
+                                                    std::to_string(limit));
   std::ifstream in(args.path, std::ios::binary);
   if (!in) throw InputError(InputErrorKind::invalid_argument, args.path + ": cannot be read");
   bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
@@ -76,12 +84,14 @@ std::string read_mesh_bytes(const MeshArgs& args, ImportOptions& options) {
 }
 
 void print_json(const api::Json& answer, bool pretty) {
-  std::cout << answer.dump(pretty ? 2 : -1, ' ', false, api::Json::error_handler_t::replace) << '\n';
+  std::cout << answer.dump(pretty ? 2 : -1, ' ', false, api::Json::error_handler_t::replace)
+            << '\n';
   std::cout.flush();
 }
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
 }
 
 PreparedRun prepare(const MeshArgs& mesh, const std::vector<double>& levels,
@@ -96,27 +106,35 @@ PreparedRun prepare(const MeshArgs& mesh, const std::vector<double>& levels,
   auto imported = server::import_step(api::MeshFile{options.format, std::move(bytes)}, options.unit,
                                       options, here, &run.timing.import_ms);
   run.timing.import_ms += read_ms;
-  run.prepared = server::segment_step(std::move(imported), levels, Deadline(), here, &run.timing.segment_ms);
+  run.prepared =
+      server::segment_step(std::move(imported), levels, Deadline(), here, &run.timing.segment_ms);
   return run;
 }
 
 void add_planning_args(CLI::App& app, MeshArgs& mesh, std::string& levels, std::string& gripper,
                        std::string& object_pose, std::string& obstacles, std::string& model) {
   add_mesh_args(app, mesh);
-  app.add_option("--levels", levels, "Segmentation error thresholds in metres, comma separated")->capture_default_str();
+  app.add_option("--levels", levels, "Segmentation error thresholds in metres, comma separated")
+      ->capture_default_str();
   app.add_option("--gripper", gripper, "Gripper JSON (metres; missing fields take the defaults)");
-  app.add_option("--object-pose", object_pose, "Object pose X_WO as JSON {position, orientation}: adds pose_world");
+  app.add_option("--object-pose", object_pose,
+                 "Object pose X_WO as JSON {position, orientation}: adds pose_world");
   app.add_option("--obstacles", obstacles,
-                 "Obstacles JSON, a list in the world frame: {type: plane, point, normal}, {type: box, pose, size}, "
+                 "Obstacles JSON, a list in the world frame: {type: plane, point, normal}, {type: "
+                 "box, pose, size}, "
                  "{type: mesh, mesh: {vertices, faces} or {format, data (base64)}} (metres)");
-  app.add_option("--contact-model", model, "quadric (fitted surfaces, fast) or mesh (the triangles)")
+  app.add_option("--contact-model", model,
+                 "quadric (fitted surfaces, fast) or mesh (the triangles)")
       ->check(CLI::IsMember({"quadric", "mesh"}))
       ->capture_default_str();
 }
 
 Scene scene_from(const std::string& obstacles_path, const std::string& object_pose_path) {
-  const api::Json obstacles = obstacles_path.empty() ? api::Json() : api::read_json_file(obstacles_path, "--obstacles");
-  const api::Json pose = object_pose_path.empty() ? api::Json() : api::read_json_file(object_pose_path, "--object-pose");
+  const api::Json obstacles =
+      obstacles_path.empty() ? api::Json() : api::read_json_file(obstacles_path, "--obstacles");
+  const api::Json pose = object_pose_path.empty()
+                             ? api::Json()
+                             : api::read_json_file(object_pose_path, "--object-pose");
   const api::SceneRequest request = api::parse_scene(obstacles, pose);
   api::ObstacleMeshSource source;
   source.find = [](const std::string&, size_t index) -> std::shared_ptr<const ImportedMesh> {
@@ -126,13 +144,15 @@ Scene scene_from(const std::string& obstacles_path, const std::string& object_po
                          "({vertices, faces} or {format, data}, in metres)");
   };
   source.import = [](const api::MeshPayload& mesh) {
-    return std::make_shared<const ImportedMesh>(api::import_mesh_payload(mesh, LengthUnit::m, ImportOptions{}));
+    return std::make_shared<const ImportedMesh>(
+        api::import_mesh_payload(mesh, LengthUnit::m, ImportOptions{}));
   };
   return api::resolve_scene(request, source);
 }
 
 GripperParams gripper_from(const std::string& path) {
-  return path.empty() ? GripperParams{} : api::parse_gripper(api::read_json_file(path, "--gripper"));
+  return path.empty() ? GripperParams{}
+                      : api::parse_gripper(api::read_json_file(path, "--gripper"));
 }
 
 ContactModelKind model_of(const std::string& name) {

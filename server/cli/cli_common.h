@@ -4,8 +4,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include "api/json_geometry.h"
 #include <string>
+#include "api/json_geometry.h"
 
 #include "api/options.h"
 #include "core/import/mesh_import.h"

@@ -12,15 +12,18 @@
 namespace quadgrasp::cli {
 
 void add_plan_command(CLI::App& root, PlanArgs& args) {
-  CLI::App* app = root.add_subcommand("plan", "Plan ranked grasps on a mesh and print the JSON answer");
-  add_planning_args(*app, args.mesh, args.levels, args.gripper_path, args.object_pose_path, args.obstacles_path,
-                    args.contact_model);
+  CLI::App* app =
+      root.add_subcommand("plan", "Plan ranked grasps on a mesh and print the JSON answer");
+  add_planning_args(*app, args.mesh, args.levels, args.gripper_path, args.object_pose_path,
+                    args.obstacles_path, args.contact_model);
   app->add_option("--max-grasps", args.max_grasps, "How many grasps to return")
       ->check(CLI::Range(size_t{1}, api::kMaxGraspsLimit))
       ->capture_default_str();
   app->add_flag("--allow-non-force-closure", args.allow_non_force_closure,
                 "Also return grasps that are not force closure (epsilon 0)");
-  app->add_option("--workers", args.workers, "Compute threads")->check(CLI::Range(1, 256))->capture_default_str();
+  app->add_option("--workers", args.workers, "Compute threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
 }
 
 int run_plan(const PlanArgs& args) {
@@ -35,7 +38,8 @@ int run_plan(const PlanArgs& args) {
   const ImportedMesh& imported = *p.prepared->imported;
   const auto plan_start = std::chrono::steady_clock::now();
   ThreadPool pool(args.workers);
-  const PlanResult result = run_in_pool(pool, [&] { return plan(p.prepared->context, options, &pool); });
+  const PlanResult result =
+      run_in_pool(pool, [&] { return plan(p.prepared->context, options, &pool); });
   const api::Json timing = server::timing_json(p.timing, "plan", elapsed_ms(plan_start));
   const auto warnings = api::answer_warnings({.info = &imported.info,
                                               .mesh = &imported.mesh,
@@ -43,8 +47,8 @@ int run_plan(const PlanArgs& args) {
                                               .gripper = &options.gripper,
                                               .segmentation = &p.prepared->segmentation,
                                               .plan = &result});
-  print_json(api::plan_answer(imported.info.mesh_id, false, options.gripper, result, options.scene.X_WO, timing,
-                              warnings),
+  print_json(api::plan_answer(imported.info.mesh_id, false, options.gripper, result,
+                              options.scene.X_WO, timing, warnings),
              args.mesh.pretty);
   return kExitOk;
 }

@@ -12,9 +12,10 @@
 namespace quadgrasp::cli {
 
 void add_score_command(CLI::App& root, ScoreArgs& args) {
-  CLI::App* app = root.add_subcommand("score", "Score one grasp pose on a mesh and print the JSON answer");
-  add_planning_args(*app, args.mesh, args.levels, args.gripper_path, args.object_pose_path, args.obstacles_path,
-                    args.contact_model);
+  CLI::App* app =
+      root.add_subcommand("score", "Score one grasp pose on a mesh and print the JSON answer");
+  add_planning_args(*app, args.mesh, args.levels, args.gripper_path, args.object_pose_path,
+                    args.obstacles_path, args.contact_model);
   app->add_option("--grasp", args.grasp_path,
                   "Grasp JSON: {\"pose\": {position, orientation}} or a grasp of a plan answer")
       ->required();
@@ -33,12 +34,16 @@ int run_score(const ScoreArgs& args) {
   if (grasp.source) api::check_source(*grasp.source, p.prepared->segmentation);
   const ImportedMesh& imported = *p.prepared->imported;
   const auto score_start = std::chrono::steady_clock::now();
-  const ScoreResult result =
-      score(p.prepared->context, grasp.X_OG, grasp.source, gripper, model_of(args.contact_model), scene);
+  const ScoreResult result = score(p.prepared->context, grasp.X_OG, grasp.source, gripper,
+                                   model_of(args.contact_model), scene);
   const api::Json timing = server::timing_json(p.timing, "score", elapsed_ms(score_start));
-  const auto warnings = api::answer_warnings(
-      {.info = &imported.info, .mesh = &imported.mesh, .scene = &scene, .gripper = &gripper, .score = &result});
-  print_json(api::score_answer(imported.info.mesh_id, false, gripper, result, scene.X_WO, timing, warnings),
+  const auto warnings = api::answer_warnings({.info = &imported.info,
+                                              .mesh = &imported.mesh,
+                                              .scene = &scene,
+                                              .gripper = &gripper,
+                                              .score = &result});
+  print_json(api::score_answer(imported.info.mesh_id, false, gripper, result, scene.X_WO, timing,
+                               warnings),
              args.mesh.pretty);
   return kExitOk;
 }

@@ -7,7 +7,8 @@
 namespace quadgrasp::cli {
 
 void add_segment_command(CLI::App& root, SegmentArgs& args) {
-  CLI::App* app = root.add_subcommand("segment", "Segment a mesh into bounded quadrics and print the JSON answer");
+  CLI::App* app = root.add_subcommand(
+      "segment", "Segment a mesh into bounded quadrics and print the JSON answer");
   add_mesh_args(*app, args.mesh);
   app->add_option("--levels", args.levels, "Error thresholds in metres, comma separated")
       ->capture_default_str();
@@ -17,8 +18,8 @@ void add_segment_command(CLI::App& root, SegmentArgs& args) {
 int run_segment(const SegmentArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const PreparedRun p = prepare(args.mesh, api::parse_levels(args.levels), start);
-  print_json(api::segment_answer(*p.prepared->imported, p.prepared->segmentation, false, {args.face_ids},
-                                 server::timing_json(p.timing)),
+  print_json(api::segment_answer(*p.prepared->imported, p.prepared->segmentation, false,
+                                 {args.face_ids}, server::timing_json(p.timing)),
              args.mesh.pretty);
   return kExitOk;
 }

@@ -13,9 +13,9 @@
 #include "server/http/api_key.h"
 #include "server/http/http_server.h"
 #include "server/http/json_log.h"
+#include "server/http/shutdown_signal.h"
 #include "server/service/metrics.h"
 #include "server/service/service.h"
-#include "server/http/shutdown_signal.h"
 
 namespace quadgrasp::cli {
 

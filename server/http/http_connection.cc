@@ -222,7 +222,8 @@ bool GuardedServer::wait_for_request(socket_t sock, bool first, bool buffered) {
     if (draining_.load() || Clock::now() >= until) return false;
     // An idle connection gives its thread up to one that waits for it (a new one after a
     // second of silence: it may just be slow to send its first request).
-    if (waiting_.load() > 0 && (!first || Clock::now() - start > std::chrono::seconds(1))) return false;
+    if (waiting_.load() > 0 && (!first || Clock::now() - start > std::chrono::seconds(1)))
+      return false;
   }
 }
 

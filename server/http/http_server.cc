@@ -272,7 +272,8 @@ const std::vector<RouteSpec>& HttpServer::routes() {
 }
 
 void HttpServer::install_routes() {
-  server_.set_payload_max_length(config_.max_body_bytes);  // also httplib's own check, for DELETE bodies
+  server_.set_payload_max_length(
+      config_.max_body_bytes);  // also httplib's own check, for DELETE bodies
   install_request_hooks();
   install_prechecks();
   install_error_handlers();
@@ -290,7 +291,8 @@ void HttpServer::install_request_hooks() {
     if (!context.parsed) c.close_after_response();
     // The answer was never written (the client went away): count and log it anyway.
     if (context.parsed && !context.logged) {
-      const double seconds = std::chrono::duration<double>(Clock::now() - c.request_start()).count();
+      const double seconds =
+          std::chrono::duration<double>(Clock::now() - c.request_start()).count();
       metrics_.observe_request(label(context), context.status, seconds);
       log_json({{"event", "request"},
                 {"request_id", context.request_id},
@@ -332,8 +334,8 @@ bool HttpServer::precheck(RequestContext& context, const Request& req, Response&
     return refuse({404, "no route " + req.path + " (the routes are in GET /openapi.json)", {}, {}});
   if (!route_for(path, req.method))
     return refuse({405,
-                   req.method + " is not allowed on " + path.first->pattern + " (allowed: " +
-                       path.allow + ")",
+                   req.method + " is not allowed on " + path.first->pattern +
+                       " (allowed: " + path.allow + ")",
                    {{"Allow", path.allow}},
                    {}});
   if (context.route->needs_key && api_key_ &&
@@ -455,16 +457,11 @@ void HttpServer::install_logger() {
     const double seconds =
         c ? std::chrono::duration<double>(Clock::now() - c->request_start()).count() : 0;
     metrics_.observe_request(label(context), res.status, seconds);
-    api::Json line = {{"event", "request"},
-                      {"request_id", request_id_for(context, req)},
-                      {"method", req.method},
-                      {"path", req.path},
-                      {"route", label(context)},
-                      {"status", res.status},
-                      {"ms", seconds * 1000},
-                      {"bytes_in", context.body_bytes},
-                      {"bytes_out", res.body.size()},
-                      {"remote", req.remote_addr}};
+    api::Json line = {{"event", "request"},           {"request_id", request_id_for(context, req)},
+                      {"method", req.method},         {"path", req.path},
+                      {"route", label(context)},      {"status", res.status},
+                      {"ms", seconds * 1000},         {"bytes_in", context.body_bytes},
+                      {"bytes_out", res.body.size()}, {"remote", req.remote_addr}};
     if (!context.mesh_id.empty()) line["mesh_id"] = context.mesh_id;
     if (context.cache_hit) line["cache_hit"] = *context.cache_hit;
     if (!context.error.empty()) line["error"] = context.error;
@@ -547,7 +544,8 @@ std::string HttpServer::read_body(RequestContext& context, const Request& req,
       throw HttpError(408, "the request did not arrive within " +
                                std::to_string(int(config_.receive_seconds)) +
                                " s (--receive-timeout)");
-    throw HttpError(400, "the body ended before it was complete (connection closed or a bad chunk)");
+    throw HttpError(400,
+                    "the body ended before it was complete (connection closed or a bad chunk)");
   }
   return body;
 }
@@ -584,8 +582,9 @@ void HttpServer::segment(RequestContext& context, const Request& req, Response& 
   post(context, req, res, *body,
        [&](std::optional<api::Json> json, std::string bytes, std::optional<MeshFormat> format,
            const RequestClock& clock, RequestTrace& trace) {
-         const auto request = json ? api::parse_segment_request(*json)
-                                   : api::segment_request_from_query(std::move(bytes), format, req.params);
+         const auto request =
+             json ? api::parse_segment_request(*json)
+                  : api::segment_request_from_query(std::move(bytes), format, req.params);
          json.reset();  // the DOM is not needed past the request struct
          return service_.segment(request, clock, trace);
        });
@@ -596,8 +595,9 @@ void HttpServer::plan(RequestContext& context, const Request& req, Response& res
   post(context, req, res, *body,
        [&](std::optional<api::Json> json, std::string bytes, std::optional<MeshFormat> format,
            const RequestClock& clock, RequestTrace& trace) {
-         const auto request = json ? api::parse_plan_request(*json)
-                                   : api::plan_request_from_query(std::move(bytes), format, req.params);
+         const auto request =
+             json ? api::parse_plan_request(*json)
+                  : api::plan_request_from_query(std::move(bytes), format, req.params);
          json.reset();  // the DOM is not needed past the request struct
          return service_.plan(request, clock, trace);
        });
@@ -642,7 +642,8 @@ void HttpServer::delete_mesh(RequestContext& context, const Request& req, Respon
 
 void HttpServer::version(RequestContext& context, const Request&, Response& res,
                          const httplib::ContentReader*) {
-  send_json(context, res, 200, {{"name", "quadgrasp"}, {"version", QUADGRASP_VERSION}, {"api", "v1"}});
+  send_json(context, res, 200,
+            {{"name", "quadgrasp"}, {"version", QUADGRASP_VERSION}, {"api", "v1"}});
 }
 
 void HttpServer::healthz(RequestContext& context, const Request&, Response& res,

@@ -27,9 +27,9 @@
 #include <vector>
 
 #include "server/http/api_key.h"
-#include "server/service/config.h"
 #include "server/http/http_connection.h"
 #include "server/http/request_context.h"
+#include "server/service/config.h"
 #include "server/service/metrics.h"
 #include "server/service/service.h"
 
@@ -40,8 +40,7 @@ class HttpServer;
 // One row of the route table: everything the server knows about a route.
 struct RouteSpec {
   using Handler = void (HttpServer::*)(RequestContext& context, const httplib::Request& req,
-                                       httplib::Response& res,
-                                       const httplib::ContentReader* body);
+                                       httplib::Response& res, const httplib::ContentReader* body);
   const char* method;   // GET (which answers HEAD too), POST or DELETE
   const char* pattern;  // "/v1/meshes/{id}": what a path must match ({id}: one segment),
                         // and the route's label in logs and metrics

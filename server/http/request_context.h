@@ -16,7 +16,7 @@ struct RequestContext {
   std::string request_id;  // the client's X-Request-Id if sane, else a fresh one
   std::string method, path;
   const RouteSpec* route = nullptr;  // null: no route matched
-  bool parsed = false;  // a request line and headers arrived and were checked
+  bool parsed = false;               // a request line and headers arrived and were checked
   bool logged = false;
   int status = 0;
   std::string mesh_id;

@@ -23,11 +23,11 @@
 #include <string_view>
 #include <vector>
 
-#include "server/import_worker/assimp_reader.h"
 #include "core/common/errors.h"
 #include "core/common/parse_number.h"
 #include "core/import/import_worker_protocol.h"
 #include "core/import/mesh_import.h"
+#include "server/import_worker/assimp_reader.h"
 
 // assimp's internal assertions call this; Debian builds them in and the default handler
 // abort()s (a truncated ASCII PLY does). Defined here it overrides the library's through

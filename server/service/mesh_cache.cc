@@ -129,7 +129,8 @@ void MeshCache::insert_locked(const std::string& key, const Entry& entry,
 
 void MeshCache::charge_memo(const Entry& entry) {
   std::lock_guard lock(mutex_);
-  auto it = std::find_if(slots_.begin(), slots_.end(), [&](const auto& s) { return s.second.entry == entry; });
+  auto it = std::find_if(slots_.begin(), slots_.end(),
+                         [&](const auto& s) { return s.second.entry == entry; });
   if (it == slots_.end()) return;  // evicted meanwhile, or never kept
   const size_t now = plan_memo_bytes(entry->context);
   bytes_ = bytes_ - it->second.memo_bytes + now;

@@ -7,12 +7,13 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 
 std::shared_ptr<const ImportedMesh> import_step(const api::MeshPayload& payload, LengthUnit unit,
-                                                const ImportOptions& options,
-                                                const StepRunner& run, double* ms) {
+                                                const ImportOptions& options, const StepRunner& run,
+                                                double* ms) {
   const auto start = std::chrono::steady_clock::now();
   std::shared_ptr<const ImportedMesh> imported;
   run([&] {
-    imported = std::make_shared<const ImportedMesh>(api::import_mesh_payload(payload, unit, options));
+    imported =
+        std::make_shared<const ImportedMesh>(api::import_mesh_payload(payload, unit, options));
   });
   if (ms) *ms = ms_since(start);
   return imported;

@@ -30,8 +30,8 @@ struct PathTiming {
 };
 
 std::shared_ptr<const ImportedMesh> import_step(const api::MeshPayload& payload, LengthUnit unit,
-                                                const ImportOptions& options,
-                                                const StepRunner& run, double* ms);
+                                                const ImportOptions& options, const StepRunner& run,
+                                                double* ms);
 
 std::shared_ptr<PreparedMesh> segment_step(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,

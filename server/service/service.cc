@@ -212,8 +212,8 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
                                               .scene = &scene_W,
                                               .gripper = &request.gripper,
                                               .score = &result});
-  return api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result,
-                           scene_W.X_WO, timing, warnings);
+  return api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result, scene_W.X_WO,
+                           timing, warnings);
 }
 
 api::Json Service::mesh_status(const std::string& mesh_id) {

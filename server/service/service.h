@@ -67,7 +67,9 @@ class Service {
     MeshCache::Entry entry;
     bool cached = false;
     double import_ms = 0, segment_ms = 0;
-    PathTiming timing(const RequestClock& clock) const { return {clock.start, import_ms, segment_ms}; }
+    PathTiming timing(const RequestClock& clock) const {
+      return {clock.start, import_ms, segment_ms};
+    }
   };
   Resolved resolve(const api::MeshRef& ref, const std::vector<double>& levels,
                    const RequestClock& clock, RequestTrace& trace);

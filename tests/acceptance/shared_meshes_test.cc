@@ -24,7 +24,8 @@ ImportedMesh load(const std::string& path, LengthUnit unit = LengthUnit::m) {
 }
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / std::numbers::pi;
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 /
+         std::numbers::pi;
 }
 
 // A hyperboloid at some level with its waist at z (within dz) and radius r (within dr).
@@ -32,10 +33,12 @@ bool has_waist(const Segmentation& s, double z, double r, double dz, double dr) 
   for (const auto& level : s.levels)
     for (const auto& c : level.clusters) {
       const auto& f = c.form;
-      if (f.type != QuadricType::one_sheet_hyperboloid || !(f.extent_min[2] < 0 && f.extent_max[2] > 0)) continue;
+      if (f.type != QuadricType::one_sheet_hyperboloid ||
+          !(f.extent_min[2] < 0 && f.extent_max[2] > 0))
+        continue;
       if (std::abs(f.center.z() - z) < dz && std::hypot(f.center.x(), f.center.y()) < 1e-3 &&
-          angle_deg(f.R_CO.row(2).transpose(), Eigen::Vector3d::UnitZ()) < 3 && std::abs(f.radii[0] - r) < dr * r &&
-          std::abs(f.radii[1] - r) < dr * r)
+          angle_deg(f.R_CO.row(2).transpose(), Eigen::Vector3d::UnitZ()) < 3 &&
+          std::abs(f.radii[0] - r) < dr * r && std::abs(f.radii[1] - r) < dr * r)
         return true;
     }
   return false;
@@ -47,18 +50,24 @@ TEST(SharedMeshes, AnalyticMeshesSegmentAsTheirTruthSays) {
   const std::string dir = *shared + "/meshes/analytic/";
   const auto truth = nlohmann::json::parse(testing::read_file(dir + "truth.json"));
   for (const char* ext : {".stl", ".obj", ".ply"}) {
-    const auto seg = [&](const char* name) { return segment(load(dir + name + ext).mesh, SegmentationOptions{}); };
+    const auto seg = [&](const char* name) {
+      return segment(load(dir + name + ext).mesh, SegmentationOptions{});
+    };
     {
       const auto s = seg("hourglass");
       EXPECT_TRUE(has_waist(s, 0.0, truth["hourglass"]["waist_radius"], 0.001, 0.03)) << ext;
     }
     {
       const auto s = seg("pet_bottle");
-      EXPECT_TRUE(has_waist(s, truth["pet_bottle"]["waist_z"], truth["pet_bottle"]["waist_radius"], 0.005, 0.10)) << ext;
+      EXPECT_TRUE(has_waist(s, truth["pet_bottle"]["waist_z"], truth["pet_bottle"]["waist_radius"],
+                            0.005, 0.10))
+          << ext;
     }
     {
       const auto s = seg("tokkuri");
-      EXPECT_TRUE(has_waist(s, truth["tokkuri"]["neck_z"], truth["tokkuri"]["neck_radius"], 0.010, 0.10)) << ext;
+      EXPECT_TRUE(
+          has_waist(s, truth["tokkuri"]["neck_z"], truth["tokkuri"]["neck_radius"], 0.010, 0.10))
+          << ext;
     }
     {
       const auto s = seg("box");
@@ -71,7 +80,8 @@ TEST(SharedMeshes, AnalyticMeshesSegmentAsTheirTruthSays) {
       const auto s = seg("cylinder");
       bool found = false;
       for (const auto& c : s.levels[0].clusters)
-        if (c.form.type == QuadricType::elliptic_cylinder && std::abs(c.form.radii[0] - 0.03) < 0.0006 &&
+        if (c.form.type == QuadricType::elliptic_cylinder &&
+            std::abs(c.form.radii[0] - 0.03) < 0.0006 &&
             angle_deg(c.form.R_CO.row(2).transpose(), Eigen::Vector3d::UnitZ()) < 3)
           found = true;
       EXPECT_TRUE(found) << ext;
@@ -79,12 +89,14 @@ TEST(SharedMeshes, AnalyticMeshesSegmentAsTheirTruthSays) {
     // The dumbbell's and the snowman's spheres at the finest level.
     for (const auto& [name, spheres] :
          std::vector<std::pair<const char*, std::vector<std::pair<double, double>>>>{
-             {"dumbbell", {{0.03, 0.045}, {0.03, -0.045}}}, {"snowman", {{0.035, 0.0}, {0.026, 0.05}}}}) {
+             {"dumbbell", {{0.03, 0.045}, {0.03, -0.045}}},
+             {"snowman", {{0.035, 0.0}, {0.026, 0.05}}}}) {
       const auto s = seg(name);
       for (const auto& [r, z] : spheres) {
         bool found = false;
         for (const auto& c : s.levels[0].clusters)
-          if (c.form.type == QuadricType::ellipsoid && (c.form.center - Eigen::Vector3d(0, 0, z)).norm() < 0.03 * r &&
+          if (c.form.type == QuadricType::ellipsoid &&
+              (c.form.center - Eigen::Vector3d(0, 0, z)).norm() < 0.03 * r &&
               (c.form.radii.array() - r).abs().maxCoeff() < 0.03 * r)
             found = true;
         EXPECT_TRUE(found) << name << ext << " sphere r = " << r;
@@ -92,10 +104,12 @@ TEST(SharedMeshes, AnalyticMeshesSegmentAsTheirTruthSays) {
     }
     for (const char* name : {"sphere", "ellipsoid"}) {
       const auto s = seg(name);
-      const Eigen::Vector3d radii = std::string(name) == "sphere" ? Eigen::Vector3d::Constant(0.04)
-                                                                   : Eigen::Vector3d(0.05, 0.03, 0.02);
+      const Eigen::Vector3d radii = std::string(name) == "sphere"
+                                        ? Eigen::Vector3d::Constant(0.04)
+                                        : Eigen::Vector3d(0.05, 0.03, 0.02);
       ASSERT_EQ(s.levels[0].clusters[0].form.type, QuadricType::ellipsoid) << name << ext;
-      for (int i = 0; i < 3; ++i) EXPECT_NEAR(s.levels[0].clusters[0].form.radii[i], radii[i], 0.02 * radii[i]) << name;
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(s.levels[0].clusters[0].form.radii[i], radii[i], 0.02 * radii[i]) << name;
     }
   }
 }
@@ -108,7 +122,8 @@ TEST(SharedMeshes, MillimetreFileReadWithUnitMmGivesTheSameAnswer) {
   std::string obj;
   char line[128];
   for (const auto& v : m.mesh.vertices) {
-    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", 1000 * v.x(), 1000 * v.y(), 1000 * v.z());
+    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", 1000 * v.x(), 1000 * v.y(),
+                  1000 * v.z());
     obj += line;
   }
   for (const auto& f : m.mesh.faces) {
@@ -133,7 +148,8 @@ TEST(SharedMeshes, EveryRealMeshSegmentsAndPlans) {
     const auto start = std::chrono::steady_clock::now();
     const ImportedMesh m = load(path);
     const Segmentation s = segment(m.mesh, SegmentationOptions{});
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf("%s: import and segment %.2f s\n", path.c_str(), seconds);  // timing: tests/bench
     EXPECT_FALSE(s.levels.empty()) << path;
     const PlanningContext context = make_planning_context(m.mesh, s);

@@ -135,8 +135,10 @@ TEST(ServiceRequest, ValidatesEveryFieldAndRefusesUnknownOnes) {
   EXPECT_EQ(r.contact_model, ContactModelKind::mesh);
   EXPECT_EQ(levels_key(r.levels), "0.001,0.0040000000000000001");
   EXPECT_FALSE(r.allow_non_force_closure);
-  EXPECT_TRUE(parse_plan_request({{"mesh_id", id}, {"allow_non_force_closure", true}}).allow_non_force_closure);
-  EXPECT_NE(plan_error({{"mesh_id", id}, {"allow_non_force_closure", "yes"}}).find("allow_non_force_closure"),
+  EXPECT_TRUE(parse_plan_request({{"mesh_id", id}, {"allow_non_force_closure", true}})
+                  .allow_non_force_closure);
+  EXPECT_NE(plan_error({{"mesh_id", id}, {"allow_non_force_closure", "yes"}})
+                .find("allow_non_force_closure"),
             std::string::npos);
   EXPECT_NE(plan_error({{"mesh_id", id}, {"max_grasps", 1001}}).find("max_grasps"),
             std::string::npos);
@@ -164,8 +166,9 @@ TEST(ServiceRequest, ValidatesEveryFieldAndRefusesUnknownOnes) {
   EXPECT_FALSE(raw.allow_non_force_closure);
   EXPECT_TRUE(plan_request_from_query("b", MeshFormat::stl, {{"allow_non_force_closure", "true"}})
                   .allow_non_force_closure);
-  EXPECT_THROW(plan_request_from_query("b", MeshFormat::stl, {{"allow_non_force_closure", "maybe"}}),
-               InputError);
+  EXPECT_THROW(
+      plan_request_from_query("b", MeshFormat::stl, {{"allow_non_force_closure", "maybe"}}),
+      InputError);
   EXPECT_THROW(plan_request_from_query("b", MeshFormat::stl, {{"max_grasps", "4x"}}), InputError);
   EXPECT_THROW(plan_request_from_query("b", MeshFormat::stl, {{"unit", "mm"}, {"unit", "m"}}),
                InputError);

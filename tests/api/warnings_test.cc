@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core/shapes/mesh_generators.h"
 #include "core/planning/planner.h"
 #include "core/segmentation/segmentation.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp::api {
 namespace {
@@ -46,12 +46,15 @@ TEST(Warnings, EveryCandidateRejectedNamesTheReasonsByDecreasingCount) {
   PlanResult result;
   result.stats.candidates = 100;
   result.stats.duplicates = 4;
-  result.stats.rejected = {{RejectReason::width, 60},    {RejectReason::no_contact, 0},
-                           {RejectReason::off_target, 30}, {RejectReason::collision, 0},
+  result.stats.rejected = {{RejectReason::width, 60},
+                           {RejectReason::no_contact, 0},
+                           {RejectReason::off_target, 30},
+                           {RejectReason::collision, 0},
                            {RejectReason::obstacle, 6}};
   const auto w = answer_warnings({.info = &info, .gripper = &gripper, .plan = &result});
   ASSERT_EQ(w.size(), 1u) << all(w);
-  EXPECT_EQ(w[0].rfind("no grasp: 96 candidates rejected (width 60, off_target 30, obstacle 6); the object is 60 × 40 × "
+  EXPECT_EQ(w[0].rfind("no grasp: 96 candidates rejected (width 60, off_target 30, obstacle 6); "
+                       "the object is 60 × 40 × "
                        "100 mm (bounding box), the stroke [0 mm, 85 mm]",
                        0),
             0u)
@@ -68,7 +71,8 @@ TEST(Warnings, NoCandidateSaysTheObjectIsWiderThanTheStroke) {
   const auto w = answer_warnings({.info = &info, .gripper = &gripper, .plan = &empty});
   ASSERT_EQ(w.size(), 1u) << all(w);
   EXPECT_EQ(w[0],
-            "no grasp: no candidate: the object is 200 × 150 × 300 mm (bounding box), wider than max_opening 85 mm "
+            "no grasp: no candidate: the object is 200 × 150 × 300 mm (bounding box), wider than "
+            "max_opening 85 mm "
             "along every side");
 }
 
@@ -82,11 +86,12 @@ TEST(Warnings, NoCandidateSaysNoClusterIsLargeEnough) {
   segmentation.levels[0].clusters = {small, small};
   const GripperParams gripper;
   const PlanResult empty;
-  const auto w =
-      answer_warnings({.info = &info, .gripper = &gripper, .segmentation = &segmentation, .plan = &empty});
+  const auto w = answer_warnings(
+      {.info = &info, .gripper = &gripper, .segmentation = &segmentation, .plan = &empty});
   ASSERT_EQ(w.size(), 1u) << all(w);
   EXPECT_EQ(w[0],
-            "no grasp: no candidate: no cluster is large enough to carry a pad (the largest has 2 faces and 16 cm²; "
+            "no grasp: no candidate: no cluster is large enough to carry a pad (the largest has 2 "
+            "faces and 16 cm²; "
             "the pad is 22 mm × 38 mm)");
 }
 
@@ -97,7 +102,9 @@ TEST(Warnings, ARejectedScorePoseSaysWhy) {
   score.reject = RejectReason::width;
   const auto w = answer_warnings({.info = &info, .gripper = &gripper, .score = &score});
   ASSERT_EQ(w.size(), 1u) << all(w);
-  EXPECT_EQ(w[0], "no grasp: this pose is rejected (width: what lies between the pads is outside the stroke [0 mm, 85 mm])");
+  EXPECT_EQ(w[0],
+            "no grasp: this pose is rejected (width: what lies between the pads is outside the "
+            "stroke [0 mm, 85 mm])");
   score.reject = RejectReason::none;
   EXPECT_TRUE(answer_warnings({.info = &info, .gripper = &gripper, .score = &score}).empty());
 }
@@ -107,7 +114,8 @@ TEST(Warnings, AnElevenMetreObjectReadInMetresAsksAboutTheUnit) {
   const auto w = answer_warnings({.info = &info});
   ASSERT_EQ(w.size(), 1u) << all(w);
   EXPECT_EQ(w[0],
-            "the object is 11 m across (the largest side of its bounding box), over 2 m: is the unit right? it was "
+            "the object is 11 m across (the largest side of its bounding box), over 2 m: is the "
+            "unit right? it was "
             "read in m; with unit cm it would be 110 mm");
 }
 
@@ -115,7 +123,8 @@ TEST(Warnings, AThreeMillimetreObjectAsksAboutTheUnitItWasReadIn) {
   const MeshInfo info = info_of(make_sphere(0.0015, 0.3), "mm");  // 3 mm across, read in mm
   const auto w = answer_warnings({.info = &info});
   ASSERT_EQ(w.size(), 1u) << all(w);
-  EXPECT_NE(w[0].find("the object is 3 mm across (the largest side of its bounding box), under 5 mm: is the unit "
+  EXPECT_NE(w[0].find("the object is 3 mm across (the largest side of its bounding box), under 5 "
+                      "mm: is the unit "
                       "right? it was read in mm; with unit in it would be 76.2 mm"),
             std::string::npos)
       << w[0];
@@ -134,7 +143,8 @@ TEST(Warnings, AnObjectPushedThroughTheTableSaysHowDeep) {
   scene.obstacles.push_back(ObstaclePlane{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()});
   const auto w = answer_warnings({.info = &info, .mesh = &box, .scene = &scene});
   ASSERT_EQ(w.size(), 1u) << all(w);
-  EXPECT_EQ(w[0].rfind("the object lies up to 30 mm below obstacles[1] (a plane): ", 0), 0u) << w[0];
+  EXPECT_EQ(w[0].rfind("the object lies up to 30 mm below obstacles[1] (a plane): ", 0), 0u)
+      << w[0];
   EXPECT_NE(w[0].find("is object_pose right?"), std::string::npos) << w[0];
   // Resting on the table (to round-off) is no warning; neither is a table under it.
   scene.X_WO = Eigen::Isometry3d(Eigen::Translation3d(0.3, 0, 0.05 - 1e-12));
@@ -143,15 +153,18 @@ TEST(Warnings, AnObjectPushedThroughTheTableSaysHowDeep) {
   scene.X_WO.reset();
   const auto through = answer_warnings({.info = &info, .mesh = &box, .scene = &scene});
   ASSERT_EQ(through.size(), 1u);
-  EXPECT_EQ(through[0].rfind("the object lies up to 50 mm below obstacles[1] (a plane)", 0), 0u) << through[0];
+  EXPECT_EQ(through[0].rfind("the object lies up to 50 mm below obstacles[1] (a plane)", 0), 0u)
+      << through[0];
 }
 
 TEST(Warnings, ReorientedFacesAreCounted) {
   MeshInfo info = info_of(make_box({0.06, 0.04, 0.1}, 0.3));
   info.faces_reoriented = 12;
-  EXPECT_EQ(answer_warnings({.info = &info}), std::vector<std::string>{"12 faces were reoriented to face outward"});
+  EXPECT_EQ(answer_warnings({.info = &info}),
+            std::vector<std::string>{"12 faces were reoriented to face outward"});
   info.faces_reoriented = 1;
-  EXPECT_EQ(answer_warnings({.info = &info}), std::vector<std::string>{"1 face was reoriented to face outward"});
+  EXPECT_EQ(answer_warnings({.info = &info}),
+            std::vector<std::string>{"1 face was reoriented to face outward"});
 }
 
 // The real pipeline: a 2.3 m bottle (the shipped one scaled) has no grasp for an 85 mm
@@ -177,7 +190,8 @@ TEST(Warnings, ARealEmptyPlanOnATwoPointThreeMetreBottleNamesItsCause) {
   ASSERT_TRUE(result.grasps.empty()) << all(w);
   ASSERT_GE(w.size(), 2u) << all(w);
   EXPECT_EQ(w[0].rfind("no grasp: ", 0), 0u) << all(w);
-  EXPECT_TRUE(has(w, "the object is 2.3 m across (the largest side of its bounding box), over 2 m")) << all(w);
+  EXPECT_TRUE(has(w, "the object is 2.3 m across (the largest side of its bounding box), over 2 m"))
+      << all(w);
 }
 
 TEST(Warnings, LengthsAreWrittenForPeople) {

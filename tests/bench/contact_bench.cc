@@ -7,10 +7,10 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "core/mechanics/contact_model.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/geometry/ray_surfaces.h"
 #include "core/geometry/triangle_bvh.h"
+#include "core/mechanics/contact_model.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {

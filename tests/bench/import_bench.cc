@@ -9,7 +9,9 @@
 namespace quadgrasp {
 namespace {
 
-Mesh bottle(int faces) { return make_pet_bottle(faces / 19008.0); }  // as segmentation_bench
+Mesh bottle(int faces) {
+  return make_pet_bottle(faces / 19008.0);
+}  // as segmentation_bench
 
 struct Input {
   std::vector<Eigen::Vector3d> vertices;
@@ -20,7 +22,8 @@ Input soup(const Mesh& m, bool inside_out) {
   Input in;
   for (const Face& f : m.faces) {
     const auto i = static_cast<int32_t>(in.vertices.size());
-    for (int k : {0, inside_out ? 2 : 1, inside_out ? 1 : 2}) in.vertices.push_back(m.vertices[f[k]]);
+    for (int k : {0, inside_out ? 2 : 1, inside_out ? 1 : 2})
+      in.vertices.push_back(m.vertices[f[k]]);
     in.faces.push_back({i, i + 1, i + 2});
   }
   return in;

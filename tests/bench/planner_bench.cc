@@ -7,10 +7,10 @@
 
 #include <ctime>
 
-#include "core/planning/collision_filter.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/import/mesh_import.h"
+#include "core/planning/collision_filter.h"
 #include "core/planning/planner.h"
+#include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"
 
 namespace quadgrasp {
@@ -38,7 +38,8 @@ const Eigen::Isometry3d kWaistGrasp = grasp_pose({0, 0, 0.085}, {-1, 0, 0}, {0, 
 void BM_ScoreOneGrasp(benchmark::State& state) {
   const auto model = state.range(0) == 0 ? ContactModelKind::quadric : ContactModelKind::mesh;
   for (auto _ : state)
-    benchmark::DoNotOptimize(score(bottle().context, kWaistGrasp, std::nullopt, GripperParams{}, model));
+    benchmark::DoNotOptimize(
+        score(bottle().context, kWaistGrasp, std::nullopt, GripperParams{}, model));
   state.SetLabel(std::string(to_string(model)));
 }
 BENCHMARK(BM_ScoreOneGrasp)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
@@ -62,8 +63,9 @@ void BM_CollisionFilterPerCandidate(benchmark::State& state) {
   const auto obstacles = make_scene_collision_model(scene);
   const Eigen::Isometry3d X_OG = grasp_pose({0, 0, 0.085}, {-1, 0, 0}, {0, 1, 0});
   for (auto _ : state)
-    benchmark::DoNotOptimize(check_collisions(*b.context.collision, b.context.mesh_surface.bvh, obstacles.get(),
-                                              scene.object_pose(), X_OG, 0.0608, GripperParams{}));
+    benchmark::DoNotOptimize(check_collisions(*b.context.collision, b.context.mesh_surface.bvh,
+                                              obstacles.get(), scene.object_pose(), X_OG, 0.0608,
+                                              GripperParams{}));
   state.SetLabel(state.range(0) ? "with table" : "no obstacle");
 }
 BENCHMARK(BM_CollisionFilterPerCandidate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
@@ -76,13 +78,15 @@ void BM_PlanSegmentedBottle(benchmark::State& state) {
   size_t candidates = 0, refined = 0;
   const std::clock_t cpu_start = std::clock();  // all threads: the plan's cost whatever the load
   for (auto _ : state) {
-    const PlanResult r = run_in_pool(pool, [&] { return plan_uncached(b.context, options, &pool); });
+    const PlanResult r =
+        run_in_pool(pool, [&] { return plan_uncached(b.context, options, &pool); });
     candidates = r.stats.candidates, refined = r.stats.refined;
     benchmark::DoNotOptimize(r.grasps.data());
   }
   state.counters["candidates"] = double(candidates);
   state.counters["refined"] = double(refined);
-  state.counters["cpu_ms"] = 1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
+  state.counters["cpu_ms"] =
+      1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
   state.SetLabel(std::to_string(state.range(0)) + " workers" + (state.range(1) ? ", table" : ""));
 }
 BENCHMARK(BM_PlanSegmentedBottle)
@@ -127,13 +131,15 @@ void BM_PlanSegmentedScan(benchmark::State& state) {
   size_t candidates = 0, refined = 0;
   const std::clock_t cpu_start = std::clock();  // all threads: the plan's cost whatever the load
   for (auto _ : state) {
-    const PlanResult r = run_in_pool(pool, [&] { return plan_uncached(s->context, options, &pool); });
+    const PlanResult r =
+        run_in_pool(pool, [&] { return plan_uncached(s->context, options, &pool); });
     candidates = r.stats.candidates, refined = r.stats.refined;
     benchmark::DoNotOptimize(r.grasps.data());
   }
   state.counters["candidates"] = double(candidates);
   state.counters["refined"] = double(refined);
-  state.counters["cpu_ms"] = 1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
+  state.counters["cpu_ms"] =
+      1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
   state.SetLabel("ycb_windex_spray_bottle, " + std::to_string(state.range(0)) + " workers");
 }
 BENCHMARK(BM_PlanSegmentedScan)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -5,23 +5,26 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
-#include "core/segmentation/face_clustering.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/geometry/quadric_fit.h"
+#include "core/segmentation/face_clustering.h"
 #include "core/segmentation/segmentation.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {
 
 // Resolution of make_pet_bottle for about n faces (19k at resolution 1).
-Mesh bottle_with_faces(int n) { return make_pet_bottle(n / 19008.0); }
+Mesh bottle_with_faces(int n) {
+  return make_pet_bottle(n / 19008.0);
+}
 
 QuadricMoments sphere_patch_moments() {
   const Mesh sphere = make_sphere(0.04, 0.1);
   const NormalizedFrame frame = normalized_frame(sphere);
   QuadricMoments m;
   for (const auto& f : sphere.faces)
-    m += triangle_moments(frame.to_normalized(sphere.vertices[f[0]]), frame.to_normalized(sphere.vertices[f[1]]),
+    m += triangle_moments(frame.to_normalized(sphere.vertices[f[0]]),
+                          frame.to_normalized(sphere.vertices[f[1]]),
                           frame.to_normalized(sphere.vertices[f[2]]));
   return m;
 }
@@ -56,14 +59,20 @@ void BM_Segment(benchmark::State& state) {
   const double faces = double(mesh.faces.size());
   state.counters["faces"] = faces;
   state.counters["fits_per_face"] = double(fits) / faces;
-  state.counters["us_per_face"] = benchmark::Counter(faces * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
-                                                                       benchmark::Counter::kInvert);
+  state.counters["us_per_face"] = benchmark::Counter(
+      faces * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   // Peak resident size of the whole process (mesh, benchmark harness and all) per face.
   state.counters["peak_rss_bytes_per_face"] = double(usage.ru_maxrss) * 1024.0 / faces;
 }
-BENCHMARK(BM_Segment)->Arg(10000)->Arg(19000)->Arg(30000)->Arg(67000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Segment)
+    ->Arg(10000)
+    ->Arg(19000)
+    ->Arg(30000)
+    ->Arg(67000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace quadgrasp

@@ -9,8 +9,8 @@
 #include <fstream>
 
 #include "clients/cpp/quadgrasp_client.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/import/mesh_import.h"
+#include "core/shapes/mesh_generators.h"
 #include "tests/support/server_process.h"
 
 namespace quadgrasp {

@@ -8,10 +8,12 @@
 namespace quadgrasp::testing {
 namespace {
 
-RefereePad press(const Mesh& mesh, const Eigen::Isometry3d& X_OG, int k, const GripperParams& g, double cell) {
+RefereePad press(const Mesh& mesh, const Eigen::Isometry3d& X_OG, int k, const GripperParams& g,
+                 double cell) {
   // Pad coordinates: depth d along the closing direction from the open pad face,
   // (y, z) across it; the pad's closing direction is -k x_G.
-  const Eigen::Vector3d x_G = X_OG.linear().col(0), y_G = X_OG.linear().col(1), z_G = X_OG.linear().col(2);
+  const Eigen::Vector3d x_G = X_OG.linear().col(0), y_G = X_OG.linear().col(1),
+                        z_G = X_OG.linear().col(2);
   const Eigen::Vector3d origin = X_OG * Eigen::Vector3d(k * g.max_opening / 2, 0, 0);
   const Eigen::Vector3d close = -k * x_G;
   const int ny = int(std::ceil(g.pad_width / cell)), nz = int(std::ceil(g.pad_length / cell));
@@ -28,19 +30,25 @@ RefereePad press(const Mesh& mesh, const Eigen::Isometry3d& X_OG, int k, const G
     // taken in O, since (close, y, z) is left-handed for one of the pads).
     const Eigen::Vector3d& a = mesh.vertices[f[0]];
     if (!((mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a).dot(close) < 0)) continue;
-    const double ylo = std::min({p[0].y(), p[1].y(), p[2].y()}), yhi = std::max({p[0].y(), p[1].y(), p[2].y()});
-    const double zlo = std::min({p[0].z(), p[1].z(), p[2].z()}), zhi = std::max({p[0].z(), p[1].z(), p[2].z()});
+    const double ylo = std::min({p[0].y(), p[1].y(), p[2].y()}),
+                 yhi = std::max({p[0].y(), p[1].y(), p[2].y()});
+    const double zlo = std::min({p[0].z(), p[1].z(), p[2].z()}),
+                 zhi = std::max({p[0].z(), p[1].z(), p[2].z()});
     const int iy0 = std::max(0, int(std::floor((ylo + g.pad_width / 2) / dy - 0.5)));
     const int iy1 = std::min(ny - 1, int(std::ceil((yhi + g.pad_width / 2) / dy - 0.5)));
     const int iz0 = std::max(0, int(std::floor((zlo + g.pad_length / 2) / dz - 0.5)));
     const int iz1 = std::min(nz - 1, int(std::ceil((zhi + g.pad_length / 2) / dz - 0.5)));
-    const double det = (p[1].y() - p[0].y()) * (p[2].z() - p[0].z()) - (p[2].y() - p[0].y()) * (p[1].z() - p[0].z());
+    const double det = (p[1].y() - p[0].y()) * (p[2].z() - p[0].z()) -
+                       (p[2].y() - p[0].y()) * (p[1].z() - p[0].z());
     if (std::abs(det) < 1e-30) continue;
     for (int iz = iz0; iz <= iz1; ++iz)
       for (int iy = iy0; iy <= iy1; ++iy) {
-        const double y = -g.pad_width / 2 + (iy + 0.5) * dy, z = -g.pad_length / 2 + (iz + 0.5) * dz;
-        const double b1 = ((y - p[0].y()) * (p[2].z() - p[0].z()) - (p[2].y() - p[0].y()) * (z - p[0].z())) / det;
-        const double b2 = ((p[1].y() - p[0].y()) * (z - p[0].z()) - (y - p[0].y()) * (p[1].z() - p[0].z())) / det;
+        const double y = -g.pad_width / 2 + (iy + 0.5) * dy,
+                     z = -g.pad_length / 2 + (iz + 0.5) * dz;
+        const double b1 =
+            ((y - p[0].y()) * (p[2].z() - p[0].z()) - (p[2].y() - p[0].y()) * (z - p[0].z())) / det;
+        const double b2 =
+            ((p[1].y() - p[0].y()) * (z - p[0].z()) - (y - p[0].y()) * (p[1].z() - p[0].z())) / det;
         if (b1 < -1e-12 || b2 < -1e-12 || b1 + b2 > 1 + 1e-12) continue;
         const double d = p[0].x() + b1 * (p[1].x() - p[0].x()) + b2 * (p[2].x() - p[0].x());
         if (d >= 0) depth[size_t(iz) * ny + iy] = std::min(depth[size_t(iz) * ny + iy], d);
@@ -100,8 +108,8 @@ RefereePad press(const Mesh& mesh, const Eigen::Isometry3d& X_OG, int k, const G
 
 }  // namespace
 
-RefereeGrasp referee_score(const Mesh& mesh, const Eigen::Isometry3d& X_OG, const GripperParams& gripper,
-                           double cell_m) {
+RefereeGrasp referee_score(const Mesh& mesh, const Eigen::Isometry3d& X_OG,
+                           const GripperParams& gripper, double cell_m) {
   RefereeGrasp r;
   r.contacts[0] = press(mesh, X_OG, 1, gripper, cell_m);
   r.contacts[1] = press(mesh, X_OG, -1, gripper, cell_m);

@@ -8,8 +8,8 @@
 #include <Eigen/Geometry>
 #include <array>
 
-#include "core/planning/gripper.h"
 #include "core/common/mesh.h"
+#include "core/planning/gripper.h"
 
 namespace quadgrasp::testing {
 
@@ -28,7 +28,7 @@ struct RefereeGrasp {
 };
 
 // cell_m: grid spacing on the pad (0.2 mm gives e_n to ~0.5 %).
-RefereeGrasp referee_score(const Mesh& mesh, const Eigen::Isometry3d& X_OG, const GripperParams& gripper,
-                           double cell_m = 0.0002);
+RefereeGrasp referee_score(const Mesh& mesh, const Eigen::Isometry3d& X_OG,
+                           const GripperParams& gripper, double cell_m = 0.0002);
 
 }  // namespace quadgrasp::testing

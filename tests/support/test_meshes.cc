@@ -16,8 +16,12 @@ std::optional<std::string> shared_dir() {
   return std::nullopt;
 }
 
-std::string bin_dir() { return QUADGRASP_BIN_DIR; }
-std::string source_dir() { return QUADGRASP_SOURCE_DIR; }
+std::string bin_dir() {
+  return QUADGRASP_BIN_DIR;
+}
+std::string source_dir() {
+  return QUADGRASP_SOURCE_DIR;
+}
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -28,8 +32,8 @@ std::string read_file(const std::string& path) {
 }
 
 std::string write_temp_file(const std::string& name, const std::string& bytes) {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("quadgrasp-test-" + std::to_string(::getpid()));
+  auto dir =
+      std::filesystem::temp_directory_path() / ("quadgrasp-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   auto path = dir / name;
   std::ofstream out(path, std::ios::binary);

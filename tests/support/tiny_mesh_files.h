@@ -40,7 +40,8 @@ inline TinyMesh tiny_sphere(int rings, int segments, float radius = 0.04f) {
   m.vertices.push_back({0, 0, -radius});
   for (int r = 1; r < rings; ++r)
     for (int s = 0; s < segments; ++s) {
-      const double theta = std::numbers::pi * r / rings - std::numbers::pi / 2, phi = 2 * std::numbers::pi * s / segments;
+      const double theta = std::numbers::pi * r / rings - std::numbers::pi / 2,
+                   phi = 2 * std::numbers::pi * s / segments;
       m.vertices.push_back({static_cast<float>(radius * std::cos(theta) * std::cos(phi)),
                             static_cast<float>(radius * std::cos(theta) * std::sin(phi)),
                             static_cast<float>(radius * std::sin(theta))});

@@ -108,7 +108,8 @@ OffHeader read_off_header(OffReader& in) {
     h.dimensions = count_token(count0, "dimension");
     count0 = in.token();
     if (h.dimensions < 1 || h.dimensions > 3)
-      malformed("OFF vertices of " + std::to_string(h.dimensions) + " dimensions are not supported");
+      malformed("OFF vertices of " + std::to_string(h.dimensions) +
+                " dimensions are not supported");
   }
   h.vertices = count_token(count0, "vertex");
   h.faces = count_token(in.token(), "face");
@@ -155,7 +156,8 @@ void check_off_vertices(OffReader& in, const OffHeader& h, AssimpNumberFix* fix)
     Tokens t(line);
     const std::string_view first_token = t.next();
     if (!first_token.empty() && first_token[0] == '#')
-      malformed(off_line(in) + "a comment between the vertices (the OFF reader would take it for one)");
+      malformed(off_line(in) +
+                "a comment between the vertices (the OFF reader would take it for one)");
     std::string_view xyz[4];
     for (uint64_t k = 0; k < numbers; ++k) {
       const std::string_view x = xyz[k] = k == 0 ? first_token : t.next();

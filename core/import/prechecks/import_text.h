@@ -23,8 +23,12 @@ inline bool is_space(char c) {
   return is_blank(c) || c == '\r' || c == '\n';
 }
 
-inline std::optional<double> parse_real(std::string_view t) { return parse_double(t); }
-inline std::optional<int64_t> parse_integer(std::string_view t) { return quadgrasp::parse_integer<int64_t>(t); }
+inline std::optional<double> parse_real(std::string_view t) {
+  return parse_double(t);
+}
+inline std::optional<int64_t> parse_integer(std::string_view t) {
+  return quadgrasp::parse_integer<int64_t>(t);
+}
 
 // A token for an error message: at most 24 characters, unprintable bytes as '?'.
 inline std::string quoted(std::string_view t) {

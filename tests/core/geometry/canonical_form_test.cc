@@ -10,7 +10,8 @@ namespace quadgrasp {
 namespace {
 
 // f(x) = Σ qᵢ uᵢ² - 1 with u = Rᵀ(x - c): coefficients in the object frame.
-QuadricCoefficients quadric(const Eigen::Vector3d& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& c) {
+QuadricCoefficients quadric(const Eigen::Vector3d& q, const Eigen::Matrix3d& R,
+                            const Eigen::Vector3d& c) {
   const Eigen::Matrix3d A = R * q.asDiagonal() * R.transpose();
   const Eigen::Vector3d b = -2 * A * c;
   const double k = c.dot(A * c) - 1;
@@ -20,15 +21,16 @@ QuadricCoefficients quadric(const Eigen::Vector3d& q, const Eigen::Matrix3d& R, 
 }
 
 // Points u ∈ [-1, 1]³ mapped onto the surface along the first two axes' directions.
-std::vector<Eigen::Vector3d> samples(const Eigen::Vector3d& q, const Eigen::Matrix3d& R, const Eigen::Vector3d& c,
-                                     double axial_half_length) {
+std::vector<Eigen::Vector3d> samples(const Eigen::Vector3d& q, const Eigen::Matrix3d& R,
+                                     const Eigen::Vector3d& c, double axial_half_length) {
   std::vector<Eigen::Vector3d> points;
   for (int i = 0; i <= 12; ++i)
     for (int j = 0; j < 24; ++j) {
       const double u3 = axial_half_length * (2.0 * i / 12 - 1), phi = 2 * M_PI * j / 24;
       const double s = 1 - q[2] * u3 * u3;  // q₁u₁² + q₂u₂² = s
       if (s <= 0) continue;
-      const Eigen::Vector3d u(std::sqrt(s / q[0]) * std::cos(phi), std::sqrt(s / q[1]) * std::sin(phi), u3);
+      const Eigen::Vector3d u(std::sqrt(s / q[0]) * std::cos(phi),
+                              std::sqrt(s / q[1]) * std::sin(phi), u3);
       points.push_back(c + R * u);
     }
   return points;

@@ -12,16 +12,18 @@ namespace quadgrasp {
 namespace {
 
 // Reference integral of x^a y^b z^c over a triangle: midpoint rule on a 4^k subdivision.
-double subdivided_integral(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r,
-                           int a, int b, int c, int depth) {
+double subdivided_integral(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                           const Eigen::Vector3d& r, int a, int b, int c, int depth) {
   if (depth == 0) {
     const Eigen::Vector3d m = (p + q + r) / 3;
     const double area = 0.5 * (q - p).cross(r - p).norm();
     return area * std::pow(m.x(), a) * std::pow(m.y(), b) * std::pow(m.z(), c);
   }
   const Eigen::Vector3d pq = (p + q) / 2, qr = (q + r) / 2, rp = (r + p) / 2;
-  return subdivided_integral(p, pq, rp, a, b, c, depth - 1) + subdivided_integral(pq, q, qr, a, b, c, depth - 1) +
-         subdivided_integral(rp, qr, r, a, b, c, depth - 1) + subdivided_integral(pq, qr, rp, a, b, c, depth - 1);
+  return subdivided_integral(p, pq, rp, a, b, c, depth - 1) +
+         subdivided_integral(pq, q, qr, a, b, c, depth - 1) +
+         subdivided_integral(rp, qr, r, a, b, c, depth - 1) +
+         subdivided_integral(pq, qr, rp, a, b, c, depth - 1);
 }
 
 TEST(QuadricMoments, TriangleMomentsMatchSubdividedIntegration) {
@@ -37,13 +39,14 @@ TEST(QuadricMoments, TriangleMomentsMatchSubdividedIntegration) {
 }
 
 // A triangulated latitude-longitude patch of an ellipsoid, rotated and moved.
-QuadricMoments ellipsoid_patch(const Eigen::Vector3d& radii, const Eigen::Isometry3d& X, double theta_max,
-                               std::vector<Eigen::Vector3d>* points = nullptr) {
+QuadricMoments ellipsoid_patch(const Eigen::Vector3d& radii, const Eigen::Isometry3d& X,
+                               double theta_max, std::vector<Eigen::Vector3d>* points = nullptr) {
   const int nu = 40, nv = 80;
   auto point = [&](int i, int j) {
     const double theta = theta_max * i / nu, phi = 2 * M_PI * j / nv;
     return X * Eigen::Vector3d(radii.x() * std::sin(theta) * std::cos(phi),
-                               radii.y() * std::sin(theta) * std::sin(phi), radii.z() * std::cos(theta));
+                               radii.y() * std::sin(theta) * std::sin(phi),
+                               radii.z() * std::cos(theta));
   };
   QuadricMoments m;
   for (int i = 0; i < nu; ++i)
@@ -118,7 +121,8 @@ TEST(QuadricFit, ObjectFrameCoefficientsDescribeTheSameSurface) {
   QuadricCoefficients f_N;
   f_N << 1, 1, 1, 0, 0, 0, 0, 0, 0, -0.25;
   const QuadricCoefficients f_O = to_object_frame(f_N, frame);
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0.6, 0.8), Eigen::Vector3d(-0.36, 0.48, 0.8)}) {
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0.6, 0.8),
+                                   Eigen::Vector3d(-0.36, 0.48, 0.8)}) {
     const Eigen::Vector3d on = frame.center + 0.5 * frame.scale * d;
     EXPECT_NEAR(evaluate(f_O, on) / gradient(f_O, on).norm(), 0.0, 1e-12);
     const Eigen::Vector3d off = frame.center + 0.6 * frame.scale * d;

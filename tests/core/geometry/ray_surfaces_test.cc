@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "core/shapes/mesh_generators.h"
 #include "core/geometry/ray_surfaces.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {

@@ -5,8 +5,8 @@
 #include <random>
 #include <thread>
 
-#include "core/shapes/mesh_generators.h"
 #include "core/geometry/triangle_bvh.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {

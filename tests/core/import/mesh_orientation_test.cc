@@ -8,9 +8,9 @@
 #include <filesystem>
 
 #include "core/import/mesh_canonical.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/import/mesh_import.h"
 #include "core/planning/planner.h"
+#include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"
 
 namespace quadgrasp {
@@ -18,7 +18,8 @@ namespace {
 
 double signed_volume(const Mesh& m) {
   double v = 0;
-  for (const Face& f : m.faces) v += m.vertices[f[0]].dot(m.vertices[f[1]].cross(m.vertices[f[2]])) / 6;
+  for (const Face& f : m.faces)
+    v += m.vertices[f[0]].dot(m.vertices[f[1]].cross(m.vertices[f[2]])) / 6;
   return v;
 }
 
@@ -79,7 +80,8 @@ TEST(MeshOrientation, OpenComponentsKeepTheWindingTheyCameWith) {
   // A box without its top: there is no inside to face away from.
   Mesh open = make_box({0.04, 0.05, 0.06}, 0.2);
   std::erase_if(open.faces, [&](const Face& f) {
-    return open.vertices[f[0]].z() > 0.029 && open.vertices[f[1]].z() > 0.029 && open.vertices[f[2]].z() > 0.029;
+    return open.vertices[f[0]].z() > 0.029 && open.vertices[f[1]].z() > 0.029 &&
+           open.vertices[f[2]].z() > 0.029;
   });
   const ImportedMesh as_is = canonical(open), turned = canonical(reversed(open));
   EXPECT_EQ(as_is.info.faces_reoriented, 0u);
@@ -98,7 +100,8 @@ TEST(MeshOrientation, OpenComponentsKeepTheWindingTheyCameWith) {
 TEST(MeshOrientation, OpenComponentsFollowTheClosedOnesOfAnInsideOutFile) {
   Mesh open = shifted(make_box({0.04, 0.05, 0.06}, 0.2), {0, 0, 0.2});
   std::erase_if(open.faces, [&](const Face& f) {
-    return open.vertices[f[0]].z() > 0.229 && open.vertices[f[1]].z() > 0.229 && open.vertices[f[2]].z() > 0.229;
+    return open.vertices[f[0]].z() > 0.229 && open.vertices[f[1]].z() > 0.229 &&
+           open.vertices[f[2]].z() > 0.229;
   });
   const Mesh sphere = make_sphere(0.04);
   const Mesh mesh = joined(sphere, open);
@@ -144,7 +147,8 @@ void expect_same_grasps(const PlanSummary& a, const PlanSummary& b) {
     // has a grasp with a NaN index; that is the contact model's business, not this test's).
     EXPECT_EQ(std::bit_cast<uint64_t>(a.grasps[i].stability_index),
               std::bit_cast<uint64_t>(b.grasps[i].stability_index))
-        << "grasp " << i << ": " << a.grasps[i].stability_index << " vs " << b.grasps[i].stability_index;
+        << "grasp " << i << ": " << a.grasps[i].stability_index << " vs "
+        << b.grasps[i].stability_index;
   }
 }
 
@@ -166,7 +170,8 @@ TEST(MeshOrientation, TheShippedBottleInsideOutGetsItsIdAndGrasps) {
 // Debian's assimp models: OFF/Wuson.off is STL/Wuson.stl inside out.
 TEST(MeshOrientation, WusonOffAndStlAreOneMeshWithTheSameGrasps) {
   const std::string dir = "/usr/share/assimp/models/";
-  if (!std::filesystem::exists(dir + "OFF/Wuson.off") || !std::filesystem::exists(dir + "STL/Wuson.stl"))
+  if (!std::filesystem::exists(dir + "OFF/Wuson.off") ||
+      !std::filesystem::exists(dir + "STL/Wuson.stl"))
     GTEST_SKIP() << "no Wuson in " << dir;
   ImportOptions o;
   o.format = MeshFormat::off;
@@ -174,8 +179,10 @@ TEST(MeshOrientation, WusonOffAndStlAreOneMeshWithTheSameGrasps) {
   EXPECT_GT(off_mesh.info.faces_reoriented, 0u);
   EXPECT_GT(signed_volume(off_mesh.mesh), 0);
   for (LengthUnit unit : {LengthUnit::cm, LengthUnit::m}) {
-    const PlanSummary off = import_and_plan(testing::read_file(dir + "OFF/Wuson.off"), MeshFormat::off, unit);
-    const PlanSummary stl = import_and_plan(testing::read_file(dir + "STL/Wuson.stl"), MeshFormat::stl, unit);
+    const PlanSummary off =
+        import_and_plan(testing::read_file(dir + "OFF/Wuson.off"), MeshFormat::off, unit);
+    const PlanSummary stl =
+        import_and_plan(testing::read_file(dir + "STL/Wuson.stl"), MeshFormat::stl, unit);
     EXPECT_EQ(off.mesh_id, stl.mesh_id);
     expect_same_grasps(off, stl);
   }

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "core/import/mesh_canonical.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/import/mesh_import.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {
@@ -40,7 +40,8 @@ void expect_one_id(const Mesh& mesh, double units_per_metre, LengthUnit unit) {
     const ImportedMesh m = import_as(file.bytes, file.format, unit);
     ASSERT_EQ(m.mesh.vertices.size(), stl.mesh.vertices.size());
     size_t differ = 0;
-    for (size_t i = 0; i < m.mesh.vertices.size(); ++i) differ += m.mesh.vertices[i] != stl.mesh.vertices[i];
+    for (size_t i = 0; i < m.mesh.vertices.size(); ++i)
+      differ += m.mesh.vertices[i] != stl.mesh.vertices[i];
     EXPECT_EQ(differ, 0u) << "of " << m.mesh.vertices.size() << " vertices";
     EXPECT_EQ(m.info.mesh_id, stl.info.mesh_id);
   }

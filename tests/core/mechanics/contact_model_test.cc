@@ -8,9 +8,9 @@
 #include <numbers>
 
 #include "core/mechanics/contact_model.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/mechanics/pad_pressure.h"
 #include "core/mechanics/stress_closed_forms.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {

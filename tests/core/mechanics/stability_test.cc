@@ -1,8 +1,8 @@
 // Scores: the stability index and the soft-contact Ferrari-Canny epsilon.
 #include <gtest/gtest.h>
 
-#include "core/shapes/mesh_generators.h"
 #include "core/mechanics/stability.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {
@@ -28,21 +28,26 @@ TEST(Stability, SoftPinchThroughTheCentreIsForceClosure) {
 
 TEST(Stability, EpsilonIsDimensionlessScalingTheGraspLeavesItUnchanged) {
   // Twice the size everywhere (contact offsets, e_n, torque scale): the same wrenches.
-  const double small = ferrari_canny_epsilon(antipodal_pinch(0.04, 0.005), 0.5, Eigen::Vector3d::Zero(), 0.04);
-  const double large = ferrari_canny_epsilon(antipodal_pinch(0.08, 0.010), 0.5, Eigen::Vector3d::Zero(), 0.08);
+  const double small =
+      ferrari_canny_epsilon(antipodal_pinch(0.04, 0.005), 0.5, Eigen::Vector3d::Zero(), 0.04);
+  const double large =
+      ferrari_canny_epsilon(antipodal_pinch(0.08, 0.010), 0.5, Eigen::Vector3d::Zero(), 0.08);
   EXPECT_NEAR(large, small, 1e-12);
   // Torques not divided by the scale would make a larger object score differently.
-  EXPECT_LT(ferrari_canny_epsilon(antipodal_pinch(0.04, 0.005), 0.5, Eigen::Vector3d::Zero(), 0.08), small);
+  EXPECT_LT(ferrari_canny_epsilon(antipodal_pinch(0.04, 0.005), 0.5, Eigen::Vector3d::Zero(), 0.08),
+            small);
 }
 
 TEST(Stability, PointContactsCannotResistTwistAboutTheGraspAxis) {
-  EXPECT_EQ(ferrari_canny_epsilon(antipodal_pinch(0.04, 0.0), 0.5, Eigen::Vector3d::Zero(), 0.04), 0.0);
+  EXPECT_EQ(ferrari_canny_epsilon(antipodal_pinch(0.04, 0.0), 0.5, Eigen::Vector3d::Zero(), 0.04),
+            0.0);
 }
 
 TEST(Stability, LargerTorsionalEccentricityNeverLowersEpsilon) {
   double previous = 0;
   for (double e_n : {0.001, 0.003, 0.006, 0.012}) {
-    const double eps = ferrari_canny_epsilon(antipodal_pinch(0.04, e_n), 0.5, Eigen::Vector3d::Zero(), 0.04);
+    const double eps =
+        ferrari_canny_epsilon(antipodal_pinch(0.04, e_n), 0.5, Eigen::Vector3d::Zero(), 0.04);
     EXPECT_GE(eps, previous - 1e-12);
     EXPECT_LE(eps, 0.5 * e_n / 0.04) << "above the twist the pads can resist, e_n " << e_n;
     previous = eps;
@@ -52,7 +57,8 @@ TEST(Stability, LargerTorsionalEccentricityNeverLowersEpsilon) {
 TEST(Stability, OneContactOrTwoPushingTheSameWayIsNotForceClosure) {
   auto contacts = antipodal_pinch(0.04, 0.005);
   EXPECT_EQ(ferrari_canny_epsilon({contacts[0]}, 0.5, Eigen::Vector3d::Zero(), 0.04), 0.0);
-  contacts[1].push_direction_O = contacts[0].push_direction_O;  // both pads push towards -x: nothing holds it back
+  contacts[1].push_direction_O =
+      contacts[0].push_direction_O;  // both pads push towards -x: nothing holds it back
   EXPECT_EQ(ferrari_canny_epsilon(contacts, 0.5, Eigen::Vector3d::Zero(), 0.04), 0.0);
 }
 

@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <map>
 
-#include "core/planning/candidates.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/import/mesh_import.h"
+#include "core/planning/candidates.h"
 #include "core/planning/planner.h"
+#include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"
 
 namespace quadgrasp {
@@ -100,7 +100,8 @@ TEST(CandidatesByArea, TwelveTriangleBoxGetsThePlanePairGraspsOfASubdividedOne) 
   EXPECT_EQ(coarse_by_axis.size(), fine_by_axis.size());
   for (const auto& [axis, n] : fine_by_axis) EXPECT_GT(coarse_by_axis[axis], 0) << "axis " << axis;
   // Flat pads on flat faces: the same uniform pressure, the same index.
-  EXPECT_NEAR(coarse->result.grasps.front().stability_index, fine->result.grasps.front().stability_index,
+  EXPECT_NEAR(coarse->result.grasps.front().stability_index,
+              fine->result.grasps.front().stability_index,
               0.02 * fine->result.grasps.front().stability_index);
 }
 
@@ -117,8 +118,9 @@ TEST(CandidatesByArea, AssimpCubesGetGraspsAcrossTheirSides) {
   const std::string dir = "/usr/share/assimp/models/";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no " << dir;
   int files = 0;
-  for (const char* name : {"OBJ/cube_usemtl.obj", "OFF/Cube.off", "PLY/cube.ply", "PLY/cube_binary.ply",
-                           "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"}) {
+  for (const char* name :
+       {"OBJ/cube_usemtl.obj", "OFF/Cube.off", "PLY/cube.ply", "PLY/cube_binary.ply",
+        "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"}) {
     const std::string path = dir + name;
     if (!std::filesystem::exists(path)) continue;
     SCOPED_TRACE(name);

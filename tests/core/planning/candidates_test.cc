@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "core/planning/candidates.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/segmentation/segmentation.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {

@@ -7,8 +7,8 @@
 #include <cmath>
 
 #include "core/planning/collision_filter.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/planning/planner.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {
@@ -26,11 +26,11 @@ std::unique_ptr<Prepared> prepare(Mesh mesh) {
   return p;
 }
 
-CollisionPart part(const Prepared& p, const Eigen::Isometry3d& X_OG, double width, const GripperParams& g,
-                   const Scene& scene = {}) {
+CollisionPart part(const Prepared& p, const Eigen::Isometry3d& X_OG, double width,
+                   const GripperParams& g, const Scene& scene = {}) {
   const auto obstacles = make_scene_collision_model(scene);
-  return first_collision(*p.context.collision, p.context.mesh_surface.bvh, obstacles.get(), scene.object_pose(), X_OG,
-                         width, g);
+  return first_collision(*p.context.collision, p.context.mesh_surface.bvh, obstacles.get(),
+                         scene.object_pose(), X_OG, width, g);
 }
 
 Scene table_at(double z) {
@@ -55,7 +55,8 @@ Mesh make_stem_and_post() {
   Eigen::Isometry3d up = Eigen::Isometry3d::Identity(), beside = Eigen::Isometry3d::Identity();
   up.translation() = Eigen::Vector3d(0, 0, 0.025);
   beside.translation() = Eigen::Vector3d(0.030, 0, 0.025);
-  return merged(transformed(make_cylinder(0.010, 0.05), up), transformed(make_box({0.016, 0.04, 0.05}), beside));
+  return merged(transformed(make_cylinder(0.010, 0.05), up),
+                transformed(make_box({0.016, 0.04, 0.05}), beside));
 }
 
 TEST(CollisionFilter, FingerThroughANeighbouringSurface) {
@@ -80,9 +81,11 @@ TEST(CollisionFilter, PalmWhollyInsideTheObjectIsACollision) {
   const auto p = prepare(make_box({0.06, 0.2, 0.2}));
   GripperParams g;
   g.palm_size = {0.02, 0.02, 0.02};
-  EXPECT_EQ(part(*p, grasp_pose({0, 0, 0}, {0, 0, -1}, {1, 0, 0}), 0.06, g), CollisionPart::contained);
+  EXPECT_EQ(part(*p, grasp_pose({0, 0, 0}, {0, 0, -1}, {1, 0, 0}), 0.06, g),
+            CollisionPart::contained);
   // From the slab's edge the palm stays outside.
-  EXPECT_EQ(part(*p, grasp_pose({0, 0, 0.095}, {0, 0, -1}, {1, 0, 0}), 0.06, g), CollisionPart::none);
+  EXPECT_EQ(part(*p, grasp_pose({0, 0, 0.095}, {0, 0, -1}, {1, 0, 0}), 0.06, g),
+            CollisionPart::none);
 }
 
 TEST(CollisionFilter, TableInTheApproachPath) {
@@ -103,8 +106,10 @@ TEST(CollisionFilter, NoCollisionFreeGraspIsAnEmptyAnswerWithReasons) {
   const auto p = prepare(make_pet_bottle(0.5));
   PlanOptions options;
   options.scene = table_at(0);
-  options.scene.obstacles.push_back(ObstaclePlane{Eigen::Vector3d(0, 0, 0.02), -Eigen::Vector3d::UnitZ()});
-  options.scene.obstacles.push_back(ObstacleBox{Eigen::Isometry3d::Identity(), Eigen::Vector3d(1, 1, 0.02)});
+  options.scene.obstacles.push_back(
+      ObstaclePlane{Eigen::Vector3d(0, 0, 0.02), -Eigen::Vector3d::UnitZ()});
+  options.scene.obstacles.push_back(
+      ObstacleBox{Eigen::Isometry3d::Identity(), Eigen::Vector3d(1, 1, 0.02)});
   const PlanResult r = plan(p->context, options);
   EXPECT_TRUE(r.grasps.empty());
   EXPECT_GT(r.stats.rejected.at(RejectReason::obstacle), 0u);
@@ -121,7 +126,8 @@ std::vector<RefereeBox> design_boxes(const GripperParams& g, double W, double sw
   const double z_tip = g.pad_length / 2, z_root = g.pad_length / 2 - g.finger_length;
   for (int k : {1, -1}) {
     const double a = k * W / 2, b = k * (W / 2 + g.finger_thickness);
-    boxes.push_back({{std::min(a, b), -g.pad_width / 2, z_root - sweep}, {std::max(a, b), g.pad_width / 2, z_tip}});
+    boxes.push_back({{std::min(a, b), -g.pad_width / 2, z_root - sweep},
+                     {std::max(a, b), g.pad_width / 2, z_tip}});
   }
   boxes.push_back({{-g.palm_size[0] / 2, -g.palm_size[1] / 2, z_root - g.palm_size[2] - sweep},
                    {g.palm_size[0] / 2, g.palm_size[1] / 2, z_root}});
@@ -161,12 +167,14 @@ TEST(CollisionFilter, RefereeChecksEveryGraspWithATable) {
       // No box below the table at the grasp or anywhere on the approach.
       for (const auto& box : design_boxes(g, grasp.width_m + 2 * g.clearance, g.pregrasp_distance))
         for (int corner = 0; corner < 8; ++corner) {
-          const Eigen::Vector3d c((corner & 1) ? box.hi.x() : box.lo.x(), (corner & 2) ? box.hi.y() : box.lo.y(),
+          const Eigen::Vector3d c((corner & 1) ? box.hi.x() : box.lo.x(),
+                                  (corner & 2) ? box.hi.y() : box.lo.y(),
                                   (corner & 4) ? box.hi.z() : box.lo.z());
           EXPECT_GE((grasp.X_OG * c).z(), z_min - 1e-9) << name << " grasp " << grasp.rank;
         }
       const auto at_grasp = design_boxes(g, grasp.width_m, 0);
-      const auto approach = design_boxes(g, std::min(grasp.width_m + 2 * g.clearance, g.max_opening), g.pregrasp_distance);
+      const auto approach = design_boxes(
+          g, std::min(grasp.width_m + 2 * g.clearance, g.max_opening), g.pregrasp_distance);
       int inside_at_grasp = 0, inside_approach = 0;
       for (const auto& s_O : samples) {
         const Eigen::Vector3d s = X_GO * s_O;
@@ -175,13 +183,17 @@ TEST(CollisionFilter, RefereeChecksEveryGraspWithATable) {
           // The pads' soft layer: the first 0.5 mm of each finger from its pad face.
           if (b == 0) box.lo.x() += 0.0005;
           if (b == 1) box.hi.x() -= 0.0005;
-          if ((s.array() > box.lo.array()).all() && (s.array() < box.hi.array()).all()) ++inside_at_grasp;
+          if ((s.array() > box.lo.array()).all() && (s.array() < box.hi.array()).all())
+            ++inside_at_grasp;
         }
         for (const auto& box : approach)
-          if ((s.array() > box.lo.array()).all() && (s.array() < box.hi.array()).all()) ++inside_approach;
+          if ((s.array() > box.lo.array()).all() && (s.array() < box.hi.array()).all())
+            ++inside_approach;
       }
-      EXPECT_EQ(inside_at_grasp, 0) << name << " grasp " << grasp.rank << ": object inside the fingers or palm";
-      EXPECT_EQ(inside_approach, 0) << name << " grasp " << grasp.rank << ": object in the approach path";
+      EXPECT_EQ(inside_at_grasp, 0)
+          << name << " grasp " << grasp.rank << ": object inside the fingers or palm";
+      EXPECT_EQ(inside_approach, 0)
+          << name << " grasp " << grasp.rank << ": object in the approach path";
     }
     if (std::string(name) == "box")
       for (const Grasp& grasp : r.grasps) {
@@ -190,7 +202,8 @@ TEST(CollisionFilter, RefereeChecksEveryGraspWithATable) {
       }
     if (std::string(name) == "pet_bottle") {
       EXPECT_NEAR(r.grasps[0].X_OG.translation().z(), pet_bottle_waist().z_m, 0.008);
-      for (const PadContact& c : r.grasps[0].contacts) EXPECT_EQ(c.condition, ContactCondition::CC2);
+      for (const PadContact& c : r.grasps[0].contacts)
+        EXPECT_EQ(c.condition, ContactCondition::CC2);
     }
   }
 }
@@ -214,12 +227,16 @@ namespace {
 // Held-out waisted bottles (not the analytic suite's): body, grip waist, shoulder and a
 // neck of radius 12.5 mm, standing on a table. The top grasp holds the waist with both
 // pads in two patches.
-Mesh waisted_bottle(double body_r, double waist_r, double waist_z, double half_span, double shoulder_z) {
+Mesh waisted_bottle(double body_r, double waist_r, double waist_z, double half_span,
+                    double shoulder_z) {
   const double neck_r = 0.0125, neck_z = shoulder_z + 0.035, top = neck_z + 0.03;
-  auto blend = [](double a, double b, double t) { return a + (b - a) * 0.5 * (1 - std::cos(std::numbers::pi * t)); };
+  auto blend = [](double a, double b, double t) {
+    return a + (b - a) * 0.5 * (1 - std::cos(std::numbers::pi * t));
+  };
   RevolutionProfile profile;
   profile.radius = [=](double z) {
-    if (std::abs(z - waist_z) < half_span) return blend(waist_r, body_r, std::abs(z - waist_z) / half_span);
+    if (std::abs(z - waist_z) < half_span)
+      return blend(waist_r, body_r, std::abs(z - waist_z) / half_span);
     if (z <= shoulder_z) return body_r;
     if (z <= neck_z) return blend(body_r, neck_r, (z - shoulder_z) / (neck_z - shoulder_z));
     return neck_r;
@@ -234,15 +251,18 @@ TEST(CollisionFilter, OtherWaistedBottlesAreHeldAtTheirWaist) {
   struct Bottle {
     double body_r, waist_r, waist_z, half_span, shoulder_z;
   };
-  for (const Bottle& b : {Bottle{0.032, 0.026, 0.07, 0.025, 0.15}, Bottle{0.036, 0.029, 0.11, 0.03, 0.19},
-                          Bottle{0.030, 0.025, 0.09, 0.022, 0.16}}) {
-    const auto p = prepare(waisted_bottle(b.body_r, b.waist_r, b.waist_z, b.half_span, b.shoulder_z));
+  for (const Bottle& b :
+       {Bottle{0.032, 0.026, 0.07, 0.025, 0.15}, Bottle{0.036, 0.029, 0.11, 0.03, 0.19},
+        Bottle{0.030, 0.025, 0.09, 0.022, 0.16}}) {
+    const auto p =
+        prepare(waisted_bottle(b.body_r, b.waist_r, b.waist_z, b.half_span, b.shoulder_z));
     PlanOptions options;
     options.scene = table_at(0);
     const PlanResult r = plan(p->context, options);
     ASSERT_FALSE(r.grasps.empty());
     EXPECT_NEAR(r.grasps[0].X_OG.translation().z(), b.waist_z, 0.008) << "waist at " << b.waist_z;
-    for (const PadContact& c : r.grasps[0].contacts) EXPECT_EQ(c.condition, ContactCondition::CC2) << b.waist_z;
+    for (const PadContact& c : r.grasps[0].contacts)
+      EXPECT_EQ(c.condition, ContactCondition::CC2) << b.waist_z;
   }
 }
 

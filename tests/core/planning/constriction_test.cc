@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "core/planning/constriction.h"
 #include "core/geometry/quadric_fit.h"
+#include "core/planning/constriction.h"
 
 namespace quadgrasp {
 namespace {

@@ -9,9 +9,9 @@
 #include <map>
 #include <memory>
 
-#include "core/shapes/mesh_generators.h"
 #include "core/import/mesh_import.h"
 #include "core/planning/planner.h"
+#include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"
 
 namespace quadgrasp {
@@ -46,7 +46,8 @@ const Prepared* shared_scan(const std::string& name) {
   return p.get();
 }
 
-PlanResult plan_with(const Prepared& p, size_t max_grasps, int workers, bool allow_non_force_closure = false) {
+PlanResult plan_with(const Prepared& p, size_t max_grasps, int workers,
+                     bool allow_non_force_closure = false) {
   PlanOptions options;
   options.max_grasps = max_grasps;
   options.allow_non_force_closure = allow_non_force_closure;
@@ -55,7 +56,8 @@ PlanResult plan_with(const Prepared& p, size_t max_grasps, int workers, bool all
 }
 
 // small is the first grasps of large, exactly: the same poses, scores and labels.
-void expect_prefix(const PlanResult& small, const PlanResult& large, size_t n, const std::string& what) {
+void expect_prefix(const PlanResult& small, const PlanResult& large, size_t n,
+                   const std::string& what) {
   ASSERT_EQ(small.grasps.size(), std::min(n, large.grasps.size())) << what;
   for (size_t i = 0; i < small.grasps.size(); ++i) {
     const Grasp &a = small.grasps[i], &b = large.grasps[i];
@@ -74,7 +76,6 @@ void expect_top_n_is_a_prefix(const Prepared& p, const std::string& what) {
   const PlanResult fifty = plan_with(p, 50, 2);
   for (size_t n : {1, 2, 5}) expect_prefix(plan_with(p, n, 2), fifty, n, what);
 }
-
 
 TEST(PlannerRanking, TheTopNIsTheStartOfTheTopFiftyOnRealScans) {
   // The two scans where small N answered another best grasp (10.10 against 10.83 mm
@@ -137,7 +138,8 @@ TEST(PlannerRanking, NoGraspWithoutForceClosureUnlessAskedForOnTheTeapot) {
   const PlanResult all = plan(p->context, options);
   EXPECT_GT(all.stats.rejected.at(RejectReason::not_force_closure), 0u);
   EXPECT_GT(all.grasps.size(), strict.grasps.size());
-  EXPECT_TRUE(std::any_of(all.grasps.begin(), all.grasps.end(), [](const Grasp& g) { return g.epsilon == 0; }));
+  EXPECT_TRUE(std::any_of(all.grasps.begin(), all.grasps.end(),
+                          [](const Grasp& g) { return g.epsilon == 0; }));
 }
 
 // A grasp labelled constriction holds the crease: each pad reaches across the
@@ -152,7 +154,8 @@ void expect_constrictions_press_their_crease(const PlanResult& r, const std::str
                          std::abs(g.X_OG.linear().col(2).dot(n_O)) * gripper.pad_length / 2;
     for (int i = 0; i < 2; ++i) {
       const Eigen::Vector3d p_O = g.X_OG * Eigen::Vector3d((i == 0 ? 0.5 : -0.5) * g.width_m, 0, 0);
-      EXPECT_LE(std::abs((p_O - g.source->ccp->point).dot(n_O)), reach + 1e-4) << what << " rank " << g.rank;
+      EXPECT_LE(std::abs((p_O - g.source->ccp->point).dot(n_O)), reach + 1e-4)
+          << what << " rank " << g.rank;
       EXPECT_LE(std::abs((g.contacts[i].p_OC - g.source->ccp->point).dot(n_O)), gripper.pad_length)
           << what << " rank " << g.rank;
     }
@@ -197,11 +200,14 @@ TEST(PlannerRanking, SnowmanConstrictionGraspsPressTheCreaseAndTheOthersNameTheS
       const double sphere_z = held.form.center.z() > crease_z - 0.005 ? D : 0.0;
       EXPECT_NEAR(held.form.center.z(), sphere_z, 0.003) << "rank " << g.rank;
       for (int i = 0; i < 2; ++i) {
-        EXPECT_EQ(cluster_under(*p, g, i), g.source->clusters[0]) << "rank " << g.rank << " pad " << i;
-        EXPECT_EQ(g.contacts[i].p_OC.z() > crease_z, sphere_z > crease_z) << "rank " << g.rank << " pad " << i;
+        EXPECT_EQ(cluster_under(*p, g, i), g.source->clusters[0])
+            << "rank " << g.rank << " pad " << i;
+        EXPECT_EQ(g.contacts[i].p_OC.z() > crease_z, sphere_z > crease_z)
+            << "rank " << g.rank << " pad " << i;
       }
       const bool side = std::abs(g.X_OG.linear().col(2).z()) < 0.1;
-      if (side && sphere_z == D && std::abs(g.X_OG.translation().z() - crease_z) < 0.015) ++slid_onto_the_upper_sphere;
+      if (side && sphere_z == D && std::abs(g.X_OG.translation().z() - crease_z) < 0.015)
+        ++slid_onto_the_upper_sphere;
     }
   }
   EXPECT_GT(slid_onto_the_upper_sphere, 0);

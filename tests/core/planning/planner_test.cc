@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "core/shapes/mesh_generators.h"
 #include "core/planning/planner.h"
+#include "core/shapes/mesh_generators.h"
 #include "tests/support/referee.h"
 
 namespace quadgrasp {
@@ -21,7 +21,8 @@ struct Planned {
   PlanResult result;
 };
 
-std::unique_ptr<Planned> plan_on(Mesh mesh, ContactModelKind model = ContactModelKind::quadric, size_t max_grasps = 10) {
+std::unique_ptr<Planned> plan_on(Mesh mesh, ContactModelKind model = ContactModelKind::quadric,
+                                 size_t max_grasps = 10) {
   auto p = std::make_unique<Planned>();
   p->mesh = std::move(mesh);
   p->segmentation = segment(p->mesh, SegmentationOptions{});
@@ -57,25 +58,30 @@ TEST(Planner, ReportedScoresAgreeWithTheReferee) {
       EXPECT_NEAR(g.width_m, ref.width_m, 0.002) << name << " grasp " << g.rank;
       for (int i = 0; i < 2; ++i) {
         ASSERT_TRUE(ref.contacts[i].touched) << name;
-        const double error = std::abs(g.contacts[i].e_n - ref.contacts[i].e_n_m) / ref.contacts[i].e_n_m;
+        const double error =
+            std::abs(g.contacts[i].e_n - ref.contacts[i].e_n_m) / ref.contacts[i].e_n_m;
         ++pads;
         if (error > 0.20)
-          std::printf("  %s grasp %d pad %d: e_n %.2f mm, referee %.2f mm (%s, %d regions; referee %d)\n", name.c_str(),
-                      g.rank, i, 1e3 * g.contacts[i].e_n, 1e3 * ref.contacts[i].e_n_m,
-                      std::string(to_string(g.source->type)).c_str(), g.contacts[i].regions, ref.contacts[i].regions);
+          std::printf(
+              "  %s grasp %d pad %d: e_n %.2f mm, referee %.2f mm (%s, %d regions; referee %d)\n",
+              name.c_str(), g.rank, i, 1e3 * g.contacts[i].e_n, 1e3 * ref.contacts[i].e_n_m,
+              std::string(to_string(g.source->type)).c_str(), g.contacts[i].regions,
+              ref.contacts[i].regions);
         within_20 += error <= 0.20;
         within_5 += error <= 0.05;
       }
       best_referee = std::max(best_referee, ref.stability_index);
       if (g.rank == 0) top_referee = ref.stability_index;
     }
-    EXPECT_GE(top_referee, 0.9 * best_referee) << name << ": the top-ranked grasp is not within 10 % of the best";
+    EXPECT_GE(top_referee, 0.9 * best_referee)
+        << name << ": the top-ranked grasp is not within 10 % of the best";
   }
   EXPECT_GE(within_20, 0.8 * pads) << within_20 << " of " << pads << " pads within 20 %";
   EXPECT_GE(within_5, 0.9 * pads) << within_5 << " of " << pads << " pads within 5 % (the target)";
   RecordProperty("pads", pads);
   RecordProperty("within_5_percent", within_5);
-  std::printf("e_n against the referee: %d of %d pads within 20 %%, %d within 5 %%\n", within_20, pads, within_5);
+  std::printf("e_n against the referee: %d of %d pads within 20 %%, %d within 5 %%\n", within_20,
+              pads, within_5);
 }
 
 // A side grasp through the axis of a surface of revolution at height z: approach along
@@ -98,20 +104,24 @@ TEST(Planner, ScoreOfASideGraspMatchesTheReferee) {
   std::vector<ScoreCase> cases;
   cases.push_back({"sphere", make_sphere(0.04), 0.0, 0.05, ContactCondition::CC1});
   cases.push_back({"cylinder", make_cylinder(0.03, 0.12), 0.0, 0.05, ContactCondition::CC1});
-  cases.push_back({"hourglass waist", make_hourglass(0.02, 0.03, 0.05), 0.0, 0.05, ContactCondition::CC1});
+  cases.push_back(
+      {"hourglass waist", make_hourglass(0.02, 0.03, 0.05), 0.0, 0.05, ContactCondition::CC1});
   cases.push_back({"bottle waist", make_pet_bottle(), waist.z_m, 0.10, ContactCondition::CC2});
   cases.push_back({"bottle body", make_pet_bottle(), 0.035, 0.10, ContactCondition::CC1});
   for (auto& c : cases) {
     const Segmentation s = segment(c.mesh, SegmentationOptions{});
     const PlanningContext context = make_planning_context(c.mesh, s);
-    const ScoreResult r = score(context, side_grasp(c.z), std::nullopt, gripper, ContactModelKind::quadric);
+    const ScoreResult r =
+        score(context, side_grasp(c.z), std::nullopt, gripper, ContactModelKind::quadric);
     ASSERT_EQ(r.reject, RejectReason::none) << c.name;
     const auto ref = referee_score(c.mesh, side_grasp(c.z), gripper);
-    EXPECT_NEAR(r.grasp.stability_index, ref.stability_index, c.tolerance * ref.stability_index) << c.name;
+    EXPECT_NEAR(r.grasp.stability_index, ref.stability_index, c.tolerance * ref.stability_index)
+        << c.name;
     EXPECT_NEAR(r.grasp.width_m, ref.width_m, 0.002) << c.name;
     for (int i = 0; i < 2; ++i) {
       EXPECT_EQ(r.grasp.contacts[i].condition, c.condition) << c.name << " pad " << i;
-      EXPECT_EQ(ref.contacts[i].regions, c.condition == ContactCondition::CC2 ? 2 : 1) << c.name << " (referee)";
+      EXPECT_EQ(ref.contacts[i].regions, c.condition == ContactCondition::CC2 ? 2 : 1)
+          << c.name << " (referee)";
     }
   }
 }
@@ -124,7 +134,8 @@ TEST(Planner, ScoringThePlansTopGraspReproducesItsIndex) {
     auto p = plan_on(mesh);
     ASSERT_FALSE(p->result.grasps.empty());
     const Grasp& top = p->result.grasps[0];
-    const ScoreResult r = score(p->context, top.X_OG, top.source, GripperParams{}, ContactModelKind::quadric);
+    const ScoreResult r =
+        score(p->context, top.X_OG, top.source, GripperParams{}, ContactModelKind::quadric);
     ASSERT_EQ(r.reject, RejectReason::none) << name;
     EXPECT_NEAR(r.grasp.stability_index, top.stability_index, 0.01 * top.stability_index) << name;
   }
@@ -156,8 +167,10 @@ TEST(Planner, EveryCandidateIsAccountedFor) {
   ASSERT_LT(s.returned, 1000u) << "max_grasps cut the list: the sum below would not close";
   EXPECT_EQ(s.returned + rejected, s.candidates);
   EXPECT_GT(s.returned, 0u);
-  std::printf("snowman: %zu candidates = %zu returned + %zu duplicates", s.candidates, s.returned, s.duplicates);
-  for (const auto& [reason, n] : s.rejected) std::printf(" + %zu %s", n, std::string(to_string(reason)).c_str());
+  std::printf("snowman: %zu candidates = %zu returned + %zu duplicates", s.candidates, s.returned,
+              s.duplicates);
+  for (const auto& [reason, n] : s.rejected)
+    std::printf(" + %zu %s", n, std::string(to_string(reason)).c_str());
   std::printf("\n");
   for (size_t i = 1; i < p->result.grasps.size(); ++i)
     EXPECT_GE(p->result.grasps[i - 1].stability_index, p->result.grasps[i].stability_index);
@@ -182,7 +195,8 @@ TEST(Planner, GraspsTooWideForTheStrokeAreRejected) {
   options.gripper = small;
   const PlanResult r = plan(context, options);
   EXPECT_TRUE(r.grasps.empty());
-  EXPECT_GT(r.stats.rejected.at(RejectReason::width) + r.stats.rejected.at(RejectReason::no_contact), 0u);
+  EXPECT_GT(
+      r.stats.rejected.at(RejectReason::width) + r.stats.rejected.at(RejectReason::no_contact), 0u);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <functional>
 
-#include "core/shapes/mesh_generators.h"
 #include "core/segmentation/segmentation.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {
@@ -16,13 +16,15 @@ namespace {
 // Poses of the object frame O in the frame N the mesh is given in.
 std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
-  moved.linear() = Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.4, -0.7, 0.6).normalized()).toRotationMatrix();
+  moved.linear() =
+      Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.4, -0.7, 0.6).normalized()).toRotationMatrix();
   moved.translation() = Eigen::Vector3d(0.31, -0.12, 0.77);
   return {{"identity", Eigen::Isometry3d::Identity()}, {"moved", moved}};
 }
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / std::numbers::pi;
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 /
+         std::numbers::pi;
 }
 
 // A cluster found, expressed back in the object frame O.
@@ -34,7 +36,8 @@ struct Found {
 };
 
 // All clusters of a type, at every level, mapped back to O.
-std::vector<Found> clusters_of(const Segmentation& s, QuadricType type, const Eigen::Isometry3d& X_NO) {
+std::vector<Found> clusters_of(const Segmentation& s, QuadricType type,
+                               const Eigen::Isometry3d& X_NO) {
   std::vector<Found> out;
   const Eigen::Isometry3d X_ON = X_NO.inverse();
   for (const auto& level : s.levels)
@@ -146,7 +149,8 @@ void expect_waist(const Segmentation& s, const Eigen::Isometry3d& X_NO, WaistTru
         std::abs(form.radii[1] - truth.radius_m) < radius_tolerance * truth.radius_m)
       found = true;
   }
-  EXPECT_TRUE(found) << "no hyperboloid with its waist at z = " << truth.z_m << " m, r = " << truth.radius_m;
+  EXPECT_TRUE(found) << "no hyperboloid with its waist at z = " << truth.z_m
+                     << " m, r = " << truth.radius_m;
 }
 
 TEST_P(PosedSegmentation, PetBottleWaistIsAHyperboloid) {
@@ -180,11 +184,13 @@ void expect_spheres(const Segmentation& s, const Eigen::Isometry3d& X_NO,
 }
 
 TEST_P(PosedSegmentation, DumbbellSpheresWithinThreePercent) {
-  expect_spheres(segment_posed(make_dumbbell(0.03, 0.045, 0.012), X_NO()), X_NO(), {{0.03, 0.045}, {0.03, -0.045}});
+  expect_spheres(segment_posed(make_dumbbell(0.03, 0.045, 0.012), X_NO()), X_NO(),
+                 {{0.03, 0.045}, {0.03, -0.045}});
 }
 
 TEST_P(PosedSegmentation, SnowmanSpheresWithinThreePercent) {
-  expect_spheres(segment_posed(make_snowman(0.035, 0.026, 0.05), X_NO()), X_NO(), {{0.035, 0.0}, {0.026, 0.05}});
+  expect_spheres(segment_posed(make_snowman(0.035, 0.026, 0.05), X_NO()), X_NO(),
+                 {{0.035, 0.0}, {0.026, 0.05}});
 }
 
 INSTANTIATE_TEST_SUITE_P(Poses, PosedSegmentation, ::testing::Values(0, 1),

@@ -41,7 +41,8 @@ CliRun run(const std::string& args, const std::string& stdin_path = "") {
 }
 
 TEST(CommandLine, SegmentPrintsTheAnswerAndExitsZero) {
-  const std::string path = testing::write_temp_file("hourglass.stl", to_binary_stl(make_hourglass(0.02, 0.03, 0.05)));
+  const std::string path =
+      testing::write_temp_file("hourglass.stl", to_binary_stl(make_hourglass(0.02, 0.03, 0.05)));
   const CliRun r = run("segment " + path);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto answer = nlohmann::json::parse(r.out);
@@ -54,7 +55,8 @@ TEST(CommandLine, SegmentPrintsTheAnswerAndExitsZero) {
 }
 
 TEST(CommandLine, PlanAndScoreFromStandardInputInMillimetres) {
-  const std::string path = testing::write_temp_file("bottle_mm.stl", to_binary_stl(make_pet_bottle(0.5), 1000.0));
+  const std::string path =
+      testing::write_temp_file("bottle_mm.stl", to_binary_stl(make_pet_bottle(0.5), 1000.0));
   const CliRun plan = run("plan - --format stl --unit mm --max-grasps 2", path);
   ASSERT_EQ(plan.status, 0) << plan.err;
   const auto answer = nlohmann::json::parse(plan.out);
@@ -64,7 +66,8 @@ TEST(CommandLine, PlanAndScoreFromStandardInputInMillimetres) {
   const CliRun score = run("score - --format stl --unit mm --grasp " + grasp, path);
   ASSERT_EQ(score.status, 0) << score.err;
   const auto scored = nlohmann::json::parse(score.out);
-  EXPECT_NEAR(scored["grasp"]["stability_index"].get<double>(), answer["grasps"][0]["stability_index"].get<double>(),
+  EXPECT_NEAR(scored["grasp"]["stability_index"].get<double>(),
+              answer["grasps"][0]["stability_index"].get<double>(),
               0.01 * answer["grasps"][0]["stability_index"].get<double>());
 }
 
@@ -165,12 +168,14 @@ TEST(CommandLine, RejectedScoreHasNullFiguresAndKeepsItsPose) {
 // {vertices, faces} or as a base64 STL, the grasp is rejected for the obstacle alike;
 // a mesh_id, which the command line cannot resolve, is refused by name.
 TEST(CommandLine, MeshObstacleAsBase64FileRejectsLikeTheSameArrays) {
-  const std::string path = testing::write_temp_file("bottle_slab.stl", to_binary_stl(make_pet_bottle(2.0)));
+  const std::string path =
+      testing::write_temp_file("bottle_slab.stl", to_binary_stl(make_pet_bottle(2.0)));
   const CliRun plan = run("plan " + path + " --max-grasps 1");
   ASSERT_EQ(plan.status, 0) << plan.err;
   const auto top = nlohmann::json::parse(plan.out)["grasps"][0];
   const std::string grasp = testing::write_temp_file("slab_grasp.json", top.dump());
-  ASSERT_TRUE(nlohmann::json::parse(run("score " + path + " --grasp " + grasp).out)["rejected"].is_null());
+  ASSERT_TRUE(
+      nlohmann::json::parse(run("score " + path + " --grasp " + grasp).out)["rejected"].is_null());
 
   Mesh slab = make_box(Eigen::Vector3d(0.5, 0.5, 0.004));
   Eigen::Vector3d approach, p_WT;
@@ -178,7 +183,8 @@ TEST(CommandLine, MeshObstacleAsBase64FileRejectsLikeTheSameArrays) {
     approach[i] = top["approach"][i].get<double>();
     p_WT[i] = top["pose"]["position"][i].get<double>();
   }
-  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), approach).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), approach).toRotationMatrix();
   nlohmann::json vertices = nlohmann::json::array(), faces = nlohmann::json::array();
   for (auto& v : slab.vertices) {
     v = R * v + p_WT;
@@ -200,7 +206,8 @@ TEST(CommandLine, MeshObstacleAsBase64FileRejectsLikeTheSameArrays) {
       "slab_id.json", R"([{"type": "mesh", "mesh_id": ")" + std::string(64, 'a') + R"("}])");
   const CliRun r = run("score " + path + " --grasp " + grasp + " --obstacles " + by_id);
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("obstacles[0].mesh_id: the command line holds no meshes"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("obstacles[0].mesh_id: the command line holds no meshes"), std::string::npos)
+      << r.err;
 }
 
 TEST(CommandLine, BadInputExitsTwoWithOneLine) {
@@ -210,8 +217,10 @@ TEST(CommandLine, BadInputExitsTwoWithOneLine) {
       {"garbage.obj", std::string(4096, '\x7f')},
       {"billion.off", "OFF\n1000000000 1000000000 0\n0 0 0\n"},
       {"nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
-      {"points.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                     "end_header\n0 0 0\n1 0 0\n0 1 0\n"},
+      {"points.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+       "float z\n"
+       "end_header\n0 0 0\n1 0 0\n0 1 0\n"},
       {"unknown.xyz", "0 0 0\n"}};
   for (const auto& [name, bytes] : cases) {
     const CliRun r = run("segment " + testing::write_temp_file(name, bytes));
@@ -230,22 +239,25 @@ TEST(CommandLine, BadInputExitsTwoWithOneLine) {
 
 // issue 9: the command line's answers carry the same warnings as the server's.
 TEST(CommandLine, AnswersCarryWarningsThatNameTheCause) {
-  const std::string bottle = testing::write_temp_file("bottle_warn.stl", to_binary_stl(make_pet_bottle(0.5)));
+  const std::string bottle =
+      testing::write_temp_file("bottle_warn.stl", to_binary_stl(make_pet_bottle(0.5)));
   const CliRun segment = run("segment " + bottle);
   ASSERT_EQ(segment.status, 0) << segment.err;
   EXPECT_EQ(nlohmann::json::parse(segment.out)["warnings"], nlohmann::json::array());
 
   // The bottle (z from 0 to 230 mm) sunk 40 mm into a table, read in centimetres (2.3 mm tall).
-  const std::string table =
-      testing::write_temp_file("table.json", R"([{"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1]}])");
+  const std::string table = testing::write_temp_file(
+      "table.json", R"([{"type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1]}])");
   const std::string sunk = testing::write_temp_file("sunk.json", R"({"position": [0, 0, -0.04]})");
-  const CliRun plan = run("plan " + bottle + " --max-grasps 2 --obstacles " + table + " --object-pose " + sunk);
+  const CliRun plan =
+      run("plan " + bottle + " --max-grasps 2 --obstacles " + table + " --object-pose " + sunk);
   ASSERT_EQ(plan.status, 0) << plan.err;
   const auto answer = nlohmann::json::parse(plan.out);
   ASSERT_TRUE(answer["warnings"].is_array());
   bool below = false;
   for (const auto& w : answer["warnings"])
-    below |= w.get<std::string>().rfind("the object lies up to 40 mm below obstacles[0] (a plane)", 0) == 0;
+    below |= w.get<std::string>().rfind("the object lies up to 40 mm below obstacles[0] (a plane)",
+                                        0) == 0;
   EXPECT_TRUE(below) << answer["warnings"];
   if (answer["grasps"].empty()) {
     EXPECT_EQ(answer["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u);
@@ -256,40 +268,52 @@ TEST(CommandLine, AnswersCarryWarningsThatNameTheCause) {
   const auto small = nlohmann::json::parse(tiny.out);
   EXPECT_TRUE(small["grasps"].empty());
   ASSERT_GE(small["warnings"].size(), 2u) << small["warnings"];
-  EXPECT_EQ(small["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << small["warnings"];
+  EXPECT_EQ(small["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u)
+      << small["warnings"];
   EXPECT_EQ(small["warnings"][1],
-            "the object is 2.3 mm across (the largest side of its bounding box), under 5 mm: is the unit right? it was "
+            "the object is 2.3 mm across (the largest side of its bounding box), under 5 mm: is "
+            "the unit right? it was "
             "read in cm; with unit m it would be 230 mm");
 
-  const std::string far = testing::write_temp_file("far.json", R"({"pose": {"position": [1, 1, 1]}})");
+  const std::string far =
+      testing::write_temp_file("far.json", R"({"pose": {"position": [1, 1, 1]}})");
   const CliRun score = run("score " + bottle + " --grasp " + far);
   ASSERT_EQ(score.status, 0) << score.err;
   const auto scored = nlohmann::json::parse(score.out);
   ASSERT_FALSE(scored["warnings"].empty());
-  EXPECT_EQ(scored["warnings"][0].get<std::string>().rfind("no grasp: this pose is rejected (", 0), 0u);
+  EXPECT_EQ(scored["warnings"][0].get<std::string>().rfind("no grasp: this pose is rejected (", 0),
+            0u);
 }
 
 // issue 9: the JSON files of the command line are checked as the server checks them.
 TEST(CommandLine, PosesAndGripperFilesAreCheckedAndNamed) {
-  const std::string bottle = testing::write_temp_file("bottle_pose.stl", to_binary_stl(make_pet_bottle(0.3)));
+  const std::string bottle =
+      testing::write_temp_file("bottle_pose.stl", to_binary_stl(make_pet_bottle(0.3)));
   const struct {
     std::string flag, json, message;  // message: empty = accepted
   } cases[] = {
-      {"--object-pose", R"({"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], "position": [0, 0, 0]})",
+      {"--object-pose",
+       R"({"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], "position": [0, 0, 0]})",
        "object_pose: both matrix and position/orientation given"},
-      {"--object-pose", R"({"orientation": [0, 0, 0, 0]})", "object_pose.orientation: not a rotation"},
+      {"--object-pose", R"({"orientation": [0, 0, 0, 0]})",
+       "object_pose.orientation: not a rotation"},
       {"--object-pose", R"({"orientation": [0, 0, 0.6, 0.8]})", ""},
-      {"--obstacles", R"([{"type": "box", "pose": {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], "orientation": [0,0,0,1]}, "size": [0.1, 0.1, 0.1]}])",
+      {"--obstacles",
+       R"([{"type": "box", "pose": {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], "orientation": [0,0,0,1]}, "size": [0.1, 0.1, 0.1]}])",
        "obstacles[0].pose: both matrix and position/orientation given"},
       {"--gripper", R"({"pad_width": 1e-6})", "pad_width (1e-06 m)"},
-      {"--grasp", R"({"pose": {"position": [0, 0, 0.1], "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.2, 0,0,0,1]}})",
+      {"--grasp",
+       R"({"pose": {"position": [0, 0, 0.1], "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.2, 0,0,0,1]}})",
        "grasp.pose: matrix and position/orientation disagree"},
-      {"--grasp", R"({"pose": {"position": [0, 0, 0.1], "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.1, 0,0,0,1]}})", ""},
+      {"--grasp",
+       R"({"pose": {"position": [0, 0, 0.1], "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0.1, 0,0,0,1]}})",
+       ""},
   };
   for (const auto& k : cases) {
     const std::string path = testing::write_temp_file("input.json", k.json);
-    const std::string command = k.flag == "--grasp" ? "score " + bottle + " --grasp " + path
-                                                    : "plan " + bottle + " --max-grasps 1 " + k.flag + " " + path;
+    const std::string command = k.flag == "--grasp"
+                                    ? "score " + bottle + " --grasp " + path
+                                    : "plan " + bottle + " --max-grasps 1 " + k.flag + " " + path;
     const CliRun r = run(command);
     if (k.message.empty()) {
       EXPECT_EQ(r.status, 0) << k.json << ": " << r.err;

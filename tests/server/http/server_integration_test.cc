@@ -15,8 +15,8 @@
 #include <gtest/gtest.h>
 
 #include "api/base64.h"
-#include "core/shapes/mesh_generators.h"
 #include "core/import/mesh_import.h"
+#include "core/shapes/mesh_generators.h"
 #include "tests/support/server_process.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"
@@ -580,7 +580,8 @@ TEST(ServerWarnings, EveryAnswerHasWarningsAndEveryEmptyPlanNamesItsCause) {
   EXPECT_EQ(plan["warnings"], Json::array());
 
   // A 2.3 m bottle, read in metres: no grasp, and the unit questioned.
-  const auto big = c->Post("/v1/plan", to_binary_stl(scaled_to(make_pet_bottle(0.5), 2.3)), "model/stl");
+  const auto big =
+      c->Post("/v1/plan", to_binary_stl(scaled_to(make_pet_bottle(0.5), 2.3)), "model/stl");
   ASSERT_EQ(big->status, 200) << big->body;
   const Json b = json_of(big);
   EXPECT_TRUE(b["grasps"].empty());
@@ -593,22 +594,27 @@ TEST(ServerWarnings, EveryAnswerHasWarningsAndEveryEmptyPlanNamesItsCause) {
   const Json tiny = json_of(c->Post("/v1/plan?unit=mm", small_bottle, "model/stl"));
   EXPECT_TRUE(tiny["grasps"].empty());
   EXPECT_EQ(tiny["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << tiny["warnings"];
-  EXPECT_TRUE(has_warning(tiny, "the object is 0.23 mm across (the largest side of its bounding box), under 5 mm: is "
-                                "the unit right? it was read in mm; with unit m it would be"))
+  EXPECT_TRUE(has_warning(
+      tiny,
+      "the object is 0.23 mm across (the largest side of its bounding box), under 5 mm: is "
+      "the unit right? it was read in mm; with unit m it would be"))
       << tiny["warnings"];
 
   // A 200 mm cube: wider than the 85 mm stroke every way.
-  const Json cube = json_of(c->Post("/v1/plan", to_binary_stl(make_box({0.2, 0.2, 0.2}, 0.5)), "model/stl"));
+  const Json cube =
+      json_of(c->Post("/v1/plan", to_binary_stl(make_box({0.2, 0.2, 0.2}, 0.5)), "model/stl"));
   EXPECT_TRUE(cube["grasps"].empty());
   ASSERT_FALSE(cube["warnings"].empty());
   EXPECT_EQ(cube["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << cube["warnings"];
   EXPECT_TRUE(has_warning(cube, "max_opening 85 mm")) << cube["warnings"];
 
   // The 12-triangle box: whatever it gets, an empty answer says why.
-  const Json box12 = json_of(c->Post("/v1/plan", testing::binary_stl(testing::tiny_box()), "model/stl"));
+  const Json box12 =
+      json_of(c->Post("/v1/plan", testing::binary_stl(testing::tiny_box()), "model/stl"));
   if (box12["grasps"].empty()) {
     ASSERT_FALSE(box12["warnings"].empty());
-    EXPECT_EQ(box12["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u) << box12["warnings"];
+    EXPECT_EQ(box12["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u)
+        << box12["warnings"];
   }
 
   // The bottle (z from 0 to 230 mm in O) placed 40 mm into a table at z_W = 0.
@@ -616,21 +622,23 @@ TEST(ServerWarnings, EveryAnswerHasWarningsAndEveryEmptyPlanNamesItsCause) {
   const Json sunk = json_of(post_json(
       *c, "/v1/plan",
       {{"mesh_id", id}, {"obstacles", {table}}, {"object_pose", {{"position", {0.5, 0, -0.04}}}}}));
-  EXPECT_TRUE(has_warning(sunk, "the object lies up to 40 mm below obstacles[0] (a plane)")) << sunk["warnings"];
+  EXPECT_TRUE(has_warning(sunk, "the object lies up to 40 mm below obstacles[0] (a plane)"))
+      << sunk["warnings"];
   EXPECT_TRUE(has_warning(sunk, "is object_pose right?")) << sunk["warnings"];
   if (sunk["grasps"].empty()) {
     EXPECT_EQ(sunk["warnings"][0].get<std::string>().rfind("no grasp: ", 0), 0u);
   }
   // Standing on it: no warning.
-  const Json standing = json_of(post_json(
-      *c, "/v1/plan", {{"mesh_id", id}, {"obstacles", {table}}, {"max_grasps", 1}}));
+  const Json standing = json_of(
+      post_json(*c, "/v1/plan", {{"mesh_id", id}, {"obstacles", {table}}, {"max_grasps", 1}}));
   EXPECT_FALSE(has_warning(standing, "below")) << standing["warnings"];
 
   // Score: a pose that holds nothing says why; one that holds says nothing.
-  const Json held = json_of(post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", plan["grasps"][0]}}));
+  const Json held =
+      json_of(post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", plan["grasps"][0]}}));
   EXPECT_EQ(held["warnings"], Json::array());
-  const Json far =
-      json_of(post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", {{"pose", {{"position", {1, 1, 1}}}}}}}));
+  const Json far = json_of(post_json(
+      *c, "/v1/score", {{"mesh_id", id}, {"grasp", {{"pose", {{"position", {1, 1, 1}}}}}}}));
   ASSERT_FALSE(far["rejected"].is_null());
   ASSERT_FALSE(far["warnings"].empty());
   EXPECT_EQ(far["warnings"][0].get<std::string>().rfind(
@@ -655,38 +663,67 @@ TEST(ServerInput, PosesQuaternionsAndGripperRulesAreCheckedAndNamed) {
     std::string detail;  // a part of the problem's detail
   };
   const std::vector<Case> cases = {
-      {"object_pose matrix and position", {{"object_pose", {{"matrix", identity_matrix}, {"position", {0, 0, 0}}}}},
-       400, "object_pose: both matrix and position/orientation given"},
+      {"object_pose matrix and position",
+       {{"object_pose", {{"matrix", identity_matrix}, {"position", {0, 0, 0}}}}},
+       400,
+       "object_pose: both matrix and position/orientation given"},
       {"object_pose matrix and orientation",
-       {{"object_pose", {{"matrix", identity_matrix}, {"orientation", {0, 0, 0, 1}}}}}, 400,
+       {{"object_pose", {{"matrix", identity_matrix}, {"orientation", {0, 0, 0, 1}}}}},
+       400,
        "object_pose: both matrix and position/orientation given"},
       {"box pose matrix and position",
        {{"obstacles",
          {{{"type", "box"},
            {"pose", {{"matrix", shifted_matrix}, {"position", {0.1, 0, 0}}}},
            {"size", {0.01, 0.01, 0.01}}}}}},
-       400, "obstacles[0].pose: both matrix and position/orientation given"},
-      {"object_pose without position", {{"object_pose", {{"orientation", {0, 0, 0.6, 0.8}}}}}, 200, ""},
+       400,
+       "obstacles[0].pose: both matrix and position/orientation given"},
+      {"object_pose without position",
+       {{"object_pose", {{"orientation", {0, 0, 0.6, 0.8}}}}},
+       200,
+       ""},
       {"object_pose empty", {{"object_pose", Json::object()}}, 200, ""},
-      {"object_pose misspelt", {{"object_pose", {{"positon", {0, 0, 1}}}}}, 400,
+      {"object_pose misspelt",
+       {{"object_pose", {{"positon", {0, 0, 1}}}}},
+       400,
        "object_pose.positon: unknown field of a pose"},
-      {"zero quaternion", {{"object_pose", {{"orientation", {0, 0, 0, 0}}}}}, 400,
+      {"zero quaternion",
+       {{"object_pose", {{"orientation", {0, 0, 0, 0}}}}},
+       400,
        "object_pose.orientation: not a rotation"},
-      {"zero quaternion with position", {{"object_pose", {{"position", {0, 0, 0}}, {"orientation", {0, 0, 0, 0}}}}},
-       400, "object_pose.orientation: not a rotation"},
-      {"quaternion of norm 2", {{"object_pose", {{"orientation", {0, 0, 0, 2}}}}}, 400,
+      {"zero quaternion with position",
+       {{"object_pose", {{"position", {0, 0, 0}}, {"orientation", {0, 0, 0, 0}}}}},
+       400,
+       "object_pose.orientation: not a rotation"},
+      {"quaternion of norm 2",
+       {{"object_pose", {{"orientation", {0, 0, 0, 2}}}}},
+       400,
        "object_pose.orientation: not a unit quaternion (x, y, z, w): its norm is 2.0"},
-      {"quaternion of norm 1.0005 (normalised)", {{"object_pose", {{"orientation", {0, 0, 0, 1.0005}}}}}, 200, ""},
+      {"quaternion of norm 1.0005 (normalised)",
+       {{"object_pose", {{"orientation", {0, 0, 0, 1.0005}}}}},
+       200,
+       ""},
       {"pad_width 1e-6", {{"gripper", {{"pad_width", 1e-6}}}}, 400, "pad_width (1e-06 m)"},
-      {"pad_length over finger_length", {{"gripper", {{"pad_length", 0.1}}}}, 400,
+      {"pad_length over finger_length",
+       {{"gripper", {{"pad_length", 0.1}}}},
+       400,
        "pad_length (0.1 m) must not exceed finger_length (0.06 m)"},
-      {"min_opening over max_opening", {{"gripper", {{"min_opening", 0.1}}}}, 400,
+      {"min_opening over max_opening",
+       {{"gripper", {{"min_opening", 0.1}}}},
+       400,
        "min_opening (0.1 m) must be below max_opening (0.085 m)"},
-      {"closing_depth out of range", {{"gripper", {{"closing_depth", 0.1}}}}, 400, "gripper.closing_depth: must be"},
-      {"box obstacle without pose", {{"obstacles", {{{"type", "box"}, {"size", {0.01, 0.01, 0.01}}}}}}, 400,
+      {"closing_depth out of range",
+       {{"gripper", {{"closing_depth", 0.1}}}},
+       400,
+       "gripper.closing_depth: must be"},
+      {"box obstacle without pose",
+       {{"obstacles", {{{"type", "box"}, {"size", {0.01, 0.01, 0.01}}}}}},
+       400,
        "obstacles[0].pose: required for a box obstacle"},
-      {"plane obstacle misspelt", {{"obstacles", {{{"type", "plane"}, {"point", {0, 0, 0}}, {"normall", {0, 0, 1}}}}}},
-       400, "obstacles[0].normall: unknown field of a plane obstacle"},
+      {"plane obstacle misspelt",
+       {{"obstacles", {{{"type", "plane"}, {"point", {0, 0, 0}}, {"normall", {0, 0, 1}}}}}},
+       400,
+       "obstacles[0].normall: unknown field of a plane obstacle"},
   };
   for (const Case& k : cases) {
     Json body = k.body;
@@ -701,14 +738,16 @@ TEST(ServerInput, PosesQuaternionsAndGripperRulesAreCheckedAndNamed) {
     }
   }
   // A pose without position is the origin; a quaternion alone rotates about it.
-  const auto rotated =
-      json_of(post_json(*c, "/v1/plan",
-                        {{"mesh_id", id}, {"max_grasps", 1}, {"object_pose", {{"orientation", {0, 0, 1, 0}}}}}));
+  const auto rotated = json_of(post_json(
+      *c, "/v1/plan",
+      {{"mesh_id", id}, {"max_grasps", 1}, {"object_pose", {{"orientation", {0, 0, 1, 0}}}}}));
   ASSERT_FALSE(rotated["grasps"].empty());
   const Json& g = rotated["grasps"][0];
   for (int i = 0; i < 2; ++i)  // a half turn about z: x and y change sign, z stays
-    EXPECT_NEAR(g["pose_world"]["position"][i].get<double>(), -g["pose"]["position"][i].get<double>(), 1e-9);
-  EXPECT_NEAR(g["pose_world"]["position"][2].get<double>(), g["pose"]["position"][2].get<double>(), 1e-9);
+    EXPECT_NEAR(g["pose_world"]["position"][i].get<double>(),
+                -g["pose"]["position"][i].get<double>(), 1e-9);
+  EXPECT_NEAR(g["pose_world"]["position"][2].get<double>(), g["pose"]["position"][2].get<double>(),
+              1e-9);
 
   // A grasp of a plan answer (position, orientation and matrix, agreeing) scores as it
   // is; the same with a matrix that disagrees is refused.
@@ -747,10 +786,11 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
   const Mesh cube = make_box({0.02, 0.02, 0.02}, 0.3);
   for (const auto& v : cube.vertices) vertices.push_back({v.x(), v.y(), v.z()});
   for (const auto& f : cube.faces) faces.push_back({f[0], f[1], f[2]});
-  const Json obstacles = {
-      {{"type", "plane"}, {"point", {0, 0, -0.01}}, {"normal", {0, 0, 1}}},
-      {{"type", "box"}, {"pose", {{"position", {0.3, 0, 0}}, {"orientation", {0, 0, 0, 1}}}}, {"size", {0.1, 0.1, 0.1}}},
-      {{"type", "mesh"}, {"mesh", {{"vertices", vertices}, {"faces", faces}}}}};
+  const Json obstacles = {{{"type", "plane"}, {"point", {0, 0, -0.01}}, {"normal", {0, 0, 1}}},
+                          {{"type", "box"},
+                           {"pose", {{"position", {0.3, 0, 0}}, {"orientation", {0, 0, 0, 1}}}},
+                           {"size", {0.1, 0.1, 0.1}}},
+                          {{"type", "mesh"}, {"mesh", {{"vertices", vertices}, {"faces", faces}}}}};
   const Json pose = {{"position", {0, 0, 0.01}}, {"orientation", {0, 0, 0, 1}}};
   const Json gripper = {{"pad_width", 0.02}, {"friction", 0.6}};
   struct Route {
@@ -758,9 +798,14 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
     Json body;
   };
   const std::vector<Route> routes = {
-      {"/v1/segment", "SegmentRequest",
-       {{"mesh", {{"vertices", vertices}, {"faces", faces}}}, {"unit", "m"}, {"levels", {0.002}}, {"face_ids", true}}},
-      {"/v1/plan", "PlanRequest",
+      {"/v1/segment",
+       "SegmentRequest",
+       {{"mesh", {{"vertices", vertices}, {"faces", faces}}},
+        {"unit", "m"},
+        {"levels", {0.002}},
+        {"face_ids", true}}},
+      {"/v1/plan",
+       "PlanRequest",
        {{"mesh", mesh_file("stl", stl)},
         {"unit", "m"},
         {"levels", {0.001, 0.002, 0.004, 0.008}},
@@ -769,7 +814,8 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
         {"object_pose", pose},
         {"max_grasps", 2},
         {"contact_model", "quadric"}}},
-      {"/v1/score", "ScoreRequest",
+      {"/v1/score",
+       "ScoreRequest",
        {{"mesh_id", id},
         {"gripper", gripper},
         {"obstacles", obstacles},
@@ -793,7 +839,8 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
   // Every object in `value` with its schema and JSON pointer.
   using Visit = std::function<void(const Json&, const Json&, const Json::json_pointer&)>;
   std::function<void(const Json&, const Json&, const Json::json_pointer&, const Visit&)> walk =
-      [&](const Json& value, const Json& schema_in, const Json::json_pointer& at, const Visit& visit) {
+      [&](const Json& value, const Json& schema_in, const Json::json_pointer& at,
+          const Visit& visit) {
         const Json& schema = chosen(value, schema_in);
         if (value.is_object() && schema.value("type", "") == "object") {
           visit(value, schema, at);
@@ -812,17 +859,20 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
     Json minimal = route.body;
     std::vector<std::pair<Json::json_pointer, Json>> objects;
     walk(route.body, schema, Json::json_pointer(),
-         [&](const Json&, const Json& s, const Json::json_pointer& at) { objects.push_back({at, s}); });
+         [&](const Json&, const Json& s, const Json::json_pointer& at) {
+           objects.push_back({at, s});
+         });
     for (auto it = objects.rbegin(); it != objects.rend(); ++it) {  // deepest first
       std::set<std::string> keep = always;
-      for (const auto& r : it->second.value("required", Json::array())) keep.insert(r.get<std::string>());
+      for (const auto& r : it->second.value("required", Json::array()))
+        keep.insert(r.get<std::string>());
       Json& object = minimal[it->first];
       for (auto field = object.begin(); field != object.end();)
         field = keep.count(field.key()) ? std::next(field) : object.erase(field);
     }
     auto only_required = post_json(*c, route.path, minimal);
-    EXPECT_EQ(only_required->status, 200) << route.path << " " << minimal.dump().substr(0, 400) << ": "
-                                          << only_required->body;
+    EXPECT_EQ(only_required->status, 200)
+        << route.path << " " << minimal.dump().substr(0, 400) << ": " << only_required->body;
     // Each required field left out.
     size_t refused = 0;
     for (const auto& [at, s] : objects)
@@ -831,10 +881,11 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
         without[at].erase(r.get<std::string>());
         auto answer = post_json(*c, route.path, without);
         ++refused;
-        EXPECT_EQ(answer->status, 400) << route.path << " without " << at.to_string() << "/" << r << ": "
-                                       << answer->body.substr(0, 300);
+        EXPECT_EQ(answer->status, 400) << route.path << " without " << at.to_string() << "/" << r
+                                       << ": " << answer->body.substr(0, 300);
         if (answer->status == 400) {
-          EXPECT_NE(json_of(answer)["detail"].get<std::string>().find(r.get<std::string>()), std::string::npos)
+          EXPECT_NE(json_of(answer)["detail"].get<std::string>().find(r.get<std::string>()),
+                    std::string::npos)
               << route.path << " without " << at.to_string() << "/" << r << ": " << answer->body;
         }
       }

@@ -143,7 +143,8 @@ MeshCache::Entry put_prepared(MeshCache& cache, const std::string& id, Mesh mesh
 }
 
 // Plans with a new friction each time (each one memoised) and charges the memo.
-void plan_and_charge(MeshCache& cache, const MeshCache::Entry& entry, int times, double first_friction) {
+void plan_and_charge(MeshCache& cache, const MeshCache::Entry& entry, int times,
+                     double first_friction) {
   for (int i = 0; i < times; ++i) {
     PlanOptions options;
     options.gripper.friction = first_friction + 0.01 * i;
@@ -197,7 +198,8 @@ TEST(MeshCache, GrowingMemosEvictTheLeastRecentlyUsedToKeepTheBound) {
     plan_and_charge(cache, hourglass, 1, 0.5 + 0.01 * i);
     EXPECT_LE(cache.bytes(), cache.capacity());
   }
-  EXPECT_FALSE(cache.find("sphere", "0.002")) << "the least recently used entry was kept over the bound";
+  EXPECT_FALSE(cache.find("sphere", "0.002"))
+      << "the least recently used entry was kept over the bound";
   EXPECT_TRUE(cache.find("hourglass", "0.002"));
   EXPECT_EQ(cache.evictions(), 1u);
   // An entry whose memo alone outgrows the whole cache goes too.
