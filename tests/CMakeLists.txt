@@ -5,7 +5,8 @@ include(GoogleTest)
 set(QUADGRASP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared folder beside the checkout (meshes with known answers); tests that need it skip when it is absent")
 
-add_library(quadgrasp_test_support STATIC support/test_meshes.cc support/referee.cc)
+add_library(quadgrasp_test_support STATIC support/test_meshes.cc support/referee.cc
+            support/segmented_mesh.cc)
 target_link_libraries(quadgrasp_test_support PUBLIC quadgrasp_core quadgrasp_shapes GTest::gtest)
 target_compile_definitions(quadgrasp_test_support PUBLIC
   QUADGRASP_SHARED_DIR="${QUADGRASP_SHARED_DIR}"

@@ -10,20 +10,14 @@
 #include "core/planning/planner.h"
 #include "core/shapes/mesh_generators.h"
 
+#include "tests/support/segmented_mesh.h"
+
 namespace quadgrasp {
 namespace {
 
-struct Prepared {
-  Mesh mesh;
-  Segmentation segmentation;
-  PlanningContext context;
-};
+using Prepared = SegmentedMesh;
 std::unique_ptr<Prepared> prepare(Mesh mesh) {
-  auto p = std::make_unique<Prepared>();
-  p->mesh = std::move(mesh);
-  p->segmentation = segment(p->mesh, SegmentationOptions{});
-  p->context = make_planning_context(p->mesh, p->segmentation);
-  return p;
+  return segment_for_planning(std::move(mesh));
 }
 
 CollisionPart part(const Prepared& p, const Eigen::Isometry3d& X_OG, double width,

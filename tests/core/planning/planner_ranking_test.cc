@@ -12,23 +12,15 @@
 #include "core/import/mesh_import.h"
 #include "core/planning/planner.h"
 #include "core/shapes/mesh_generators.h"
+#include "tests/support/segmented_mesh.h"
 #include "tests/support/test_meshes.h"
 
 namespace quadgrasp {
 namespace {
 
-struct Prepared {
-  Mesh mesh;
-  Segmentation segmentation;
-  PlanningContext context;
-};
-
+using Prepared = SegmentedMesh;
 std::unique_ptr<Prepared> prepare(Mesh mesh) {
-  auto p = std::make_unique<Prepared>();
-  p->mesh = std::move(mesh);
-  p->segmentation = segment(p->mesh, SegmentationOptions{});
-  p->context = make_planning_context(p->mesh, p->segmentation);
-  return p;
+  return segment_for_planning(std::move(mesh));
 }
 
 // A shared real scan, prepared once for all the tests here; null without ../shared.
