@@ -88,6 +88,26 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
   return epsilon;
 }
 
+namespace {
+
+// Every directed edge used once, and its reverse once: each undirected edge has exactly
+// two faces, traversing it in opposite directions.
+bool is_closed(const Mesh& mesh) {
+  if (mesh.faces.empty()) return false;
+  std::vector<std::pair<int64_t, int64_t>> directed;
+  directed.reserve(3 * mesh.faces.size());
+  for (const Face& f : mesh.faces)
+    for (int i = 0; i < 3; ++i) directed.emplace_back(f[i], f[(i + 1) % 3]);
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
+  for (const auto& [a, b] : directed)
+    if (!std::binary_search(directed.begin(), directed.end(), std::pair<int64_t, int64_t>(b, a)))
+      return false;
+  return true;
+}
+
+}  // namespace
+
 MassProperties mass_properties(const Mesh& mesh) {
   MassProperties out;
   if (mesh.vertices.empty()) return out;
@@ -118,6 +138,8 @@ MassProperties mass_properties(const Mesh& mesh) {
   else if (area > 0)
     p_ROcm = area_moment / area;
   out.p_OOcm = p_OR + p_ROcm;
+  out.volume_m3 = std::abs(volume);
+  out.closed = is_closed(mesh);
   for (const auto& v : mesh.vertices)
     out.max_radius_m = std::max(out.max_radius_m, ((v - p_OR) - p_ROcm).norm());
   return out;

@@ -42,9 +42,15 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
 // Volume centroid Ocm of a closed mesh O (area centroid when it encloses no volume) and
 // the largest distance from it to a vertex. Summed about the mesh's bounding-box centre, so
 // it is as exact 1 km from the origin as at it (and so is the epsilon taken about it).
+// volume_m3 is the enclosed volume (|signed volume|, so an inside-out mesh has the same);
+// closed: every edge is shared by exactly two faces that traverse it in opposite
+// directions (a watertight, consistently oriented surface): only then are volume_m3 and
+// a volume centroid meaningful.
 struct MassProperties {
   Eigen::Vector3d p_OOcm = Eigen::Vector3d::Zero();  // the centre of mass Ocm in O, metres
   double max_radius_m = 0;
+  double volume_m3 = 0;
+  bool closed = false;
 };
 MassProperties mass_properties(const Mesh& mesh);
 

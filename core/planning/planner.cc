@@ -32,6 +32,20 @@ size_t entry_bytes(const std::string& key, const PlanResult& r) {
 
 }  // namespace
 
+std::string_view to_string(RankBy rank_by) {
+  switch (rank_by) {
+    case RankBy::stability_index:
+      return "stability_index";
+    case RankBy::robust_index:
+      return "robust_index";
+    case RankBy::required_grip_force:
+      return "required_grip_force";
+    case RankBy::epsilon:
+      return "epsilon";
+  }
+  return "?";
+}
+
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation) {
   PlanningContext c;
   c.mesh = &mesh;
@@ -394,7 +408,8 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
 
 ScoreResult score(const PlanningContext& c, const Eigen::Isometry3d& X_OG,
                   const std::optional<GraspSource>& source, const GripperParams& gripper,
-                  ContactModelKind model, const Scene& scene) {
+                  ContactModelKind model, const Scene& scene, const FigureOptions& figures) {
+  (void)figures;  // issue 11: the load and robust figures (not computed yet)
   validate(gripper);
   ScoreResult out;
   GraspSurfaces s;

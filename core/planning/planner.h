@@ -32,6 +32,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "core/common/deadline.h"
@@ -66,6 +67,39 @@ struct PlanningContext {
 // Keeps pointers to mesh and segmentation: they must outlive the context.
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation);
 
+// The object's weight as a load on the grasp (issue 11): mass and centre of mass in the
+// object frame O, gravity in the world frame W (rotated into O through the scene's
+// object pose). Resolved by the caller (mass from density × volume, the centre of mass
+// from the mesh's volume centroid when none is given).
+struct ObjectLoad {
+  double mass_kg = 0;
+  Eigen::Vector3d p_OOcm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_W = Eigen::Vector3d(0, 0, -9.81);  // m/s²
+};
+
+// The pose error a robot may make: the robust figures are the worst over a fixed set of
+// perturbed poses within it (planner.cc documents the set).
+struct PoseTolerance {
+  double position_m = 0.002;
+  double angle_rad = 0.05;
+};
+
+// Two returned grasps are never closer than this (compared through the gripper's
+// symmetry: the half turn about the approach is the same grasp).
+struct MinSeparation {
+  double position_m = 0.005;
+  double angle_rad = 0.2617993877991494;  // 15°
+};
+
+enum class RankBy { stability_index, robust_index, required_grip_force, epsilon };
+std::string_view to_string(RankBy rank_by);
+
+// What a grasp's figures are computed with besides its contacts: plan() and score().
+struct FigureOptions {
+  std::optional<ObjectLoad> load;                            // none: no grip force figures
+  std::optional<PoseTolerance> pose_tolerance = PoseTolerance{};  // none: no robust figures
+};
+
 struct PlanOptions {
   GripperParams gripper;
   size_t max_grasps = 10;
@@ -73,6 +107,9 @@ struct PlanOptions {
   bool allow_non_force_closure = false;  // also return grasps with epsilon 0
   Deadline deadline;
   Scene scene;  // object pose and obstacles; the default: no obstacle, W = O
+  FigureOptions figures;
+  RankBy rank_by = RankBy::stability_index;
+  MinSeparation min_separation;
 };
 
 struct Grasp {
@@ -83,6 +120,14 @@ struct Grasp {
   std::array<PadContact, 2> contacts;  // [0]: finger at +x_G, [1]: at −x_G
   double stability_index = 0;          // m
   double epsilon = 0;                  // dimensionless
+  // With FigureOptions::load: the grip force each pad must press with (newtons) to hold
+  // the weight at this pose (+inf: no force does); with a pose tolerance as well, the
+  // worst over the perturbed poses.
+  std::optional<double> required_grip_force_N;
+  std::optional<double> robust_required_grip_force_N;
+  // With FigureOptions::pose_tolerance: the worst stability index over the perturbed
+  // poses (m), never above stability_index.
+  std::optional<double> robust_index;
 };
 
 struct PlanStats {
@@ -116,6 +161,7 @@ struct ScoreResult {
 };
 ScoreResult score(const PlanningContext& context, const Eigen::Isometry3d& X_OG,
                   const std::optional<GraspSource>& source, const GripperParams& gripper,
-                  ContactModelKind model, const Scene& scene = {});
+                  ContactModelKind model, const Scene& scene = {},
+                  const FigureOptions& figures = {});
 
 }  // namespace quadgrasp
