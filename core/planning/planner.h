@@ -96,7 +96,7 @@ std::string_view to_string(RankBy rank_by);
 
 // What a grasp's figures are computed with besides its contacts: plan() and score().
 struct FigureOptions {
-  std::optional<ObjectLoad> load;                            // none: no grip force figures
+  std::optional<ObjectLoad> load;                                 // none: no grip force figures
   std::optional<PoseTolerance> pose_tolerance = PoseTolerance{};  // none: no robust figures
 };
 
