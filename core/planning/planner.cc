@@ -6,6 +6,9 @@
 #include <mutex>
 #include <string>
 
+#include "core/planning/grasp_figures.h"
+#include "core/planning/ranking.h"
+
 namespace quadgrasp {
 
 struct PlanMemo {
@@ -65,20 +68,6 @@ PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segm
 }
 
 namespace {
-
-GraspSurfaces surfaces_for(const PlanningContext& c, const GraspSource& source,
-                           ContactModelKind model) {
-  GraspSurfaces s;
-  s.mesh = c.mesh;
-  s.mesh_surface = &c.mesh_surface;
-  s.cluster_of_face = &c.cluster_of_face[source.level];
-  s.target_clusters = source.clusters;
-  std::sort(s.target_clusters.begin(), s.target_clusters.end());
-  s.model = model;
-  s.face_moments = &c.face_moments;
-  if (source.ccp) s.ccp = source.ccp, s.ccp_cluster = source.clusters[0];
-  return s;
-}
 
 // What a candidate is checked against besides its own surfaces.
 struct Checker {
@@ -154,79 +143,6 @@ struct Checker {
   }
 };
 
-Grasp to_grasp(const GraspEvaluation& e, std::optional<GraspSource> source) {
-  Grasp g;
-  g.source = std::move(source);
-  g.X_OG = e.X_OG;
-  g.width_m = e.width_m;
-  g.contacts = e.contacts;
-  g.stability_index = e.stability_index;
-  return g;
-}
-
-double epsilon_of(const PlanningContext& c, const Grasp& g, const GripperParams& gripper) {
-  std::vector<SoftContact> contacts;
-  for (const PadContact& pad : g.contacts)
-    contacts.push_back({pad.p_OC, -pad.n_O, pad.e_n});  // the push: inward
-  return ferrari_canny_epsilon(contacts, gripper.friction, c.mass.p_OOcm, c.mass.max_radius_m);
-}
-
-// What a grasp holds at its final pose. Refinement slides a constriction's pads along
-// its axis, sometimes off the crease onto one of its two clusters: the label then names
-// that cluster with its own type (and no cutting plane). Each pad's pressed region is
-// sampled on the mesh, an 11 × 7 lattice (about 2 mm across the pad's width, the
-// direction refinement slides in): a lattice point is pressed where the surface lies
-// within closing_depth of the pad's first touch, weighted by that indentation. A cluster
-// with under 2 % of the indentation of the source's clusters (a speck, as the contact
-// model counts them) is not pressed. Other sources, and a constriction whose pads
-// press both of its clusters, keep their label.
-std::optional<GraspSource> held_source(const PlanningContext& c, const GraspEvaluation& e,
-                                       const GraspSource& source, const GripperParams& g) {
-  if (source.type != GraspSourceType::constriction || source.clusters.size() != 2) return source;
-  constexpr int ny = 11, nz = 7;
-  const std::vector<int32_t>& cluster_of_face = c.cluster_of_face[source.level];
-  double pressed[2] = {0, 0};
-  for (int k : {1, -1}) {
-    const Eigen::Isometry3d X_OP = open_pad_frame(e.X_OG, k, g.max_opening);
-    const Eigen::Vector3d d_O = X_OP.linear().col(0);
-    RayHit hits[ny * nz];
-    double t_min = kNoHit;
-    for (int iy = 0; iy < ny; ++iy)
-      for (int iz = 0; iz < nz; ++iz) {
-        const double y = g.pad_width * (double(iy) / (ny - 1) - 0.5),
-                     z = g.pad_length * (double(iz) / (nz - 1) - 0.5);
-        RayHit& hit = hits[iy * nz + iz];
-        hit = first_front_hit(c.mesh_surface.bvh, X_OP * Eigen::Vector3d(0, y, z), d_O);
-        if (hit.face >= 0) t_min = std::min(t_min, hit.t);
-      }
-    for (const RayHit& hit : hits) {
-      if (hit.face < 0 || !(hit.t < t_min + g.closing_depth)) continue;
-      const int32_t cluster = cluster_of_face[hit.face];
-      for (int i = 0; i < 2; ++i)
-        if (cluster == source.clusters[i]) pressed[i] += g.closing_depth - (hit.t - t_min);
-    }
-  }
-  const double total = pressed[0] + pressed[1];
-  if (!(total > 0)) return source;
-  for (int i = 0; i < 2; ++i) {
-    if (pressed[1 - i] >= 0.02 * total) continue;
-    const Cluster& held = c.segmentation->levels[source.level].clusters[source.clusters[i]];
-    GraspSource single{GraspSourceType::ellipsoid, source.level, {held.id}, std::nullopt};
-    switch (held.form.type) {
-      case QuadricType::elliptic_cylinder:
-        single.type = GraspSourceType::elliptic_cylinder;
-        break;
-      case QuadricType::one_sheet_hyperboloid:
-        single.type = GraspSourceType::one_sheet_hyperboloid;
-        break;
-      default:
-        break;  // a constriction joins quadrics only: ellipsoid
-    }
-    return single;
-  }
-  return source;
-}
-
 // The steps of plan_uncached(), in the order it takes them.
 
 // Every candidate's seed (contact, then collision, backed off where blocked) and the
@@ -278,33 +194,58 @@ std::vector<size_t> distinct_ranking(const std::vector<GraspEvaluation>& refined
   return distinct;
 }
 
-// Down the ranking until max_grasps are kept: epsilon (and the label of what the pads
-// hold) for a batch of as many as are still missing, in parallel, then kept in order.
-void keep_down_ranking(const PlanningContext& c, const CandidateSet& set,
-                       const PlanOptions& options, const std::vector<size_t>& alive,
-                       const std::vector<GraspEvaluation>& refined,
-                       const std::vector<size_t>& distinct, ThreadPool* pool, PlanResult& result) {
-  const GripperParams& g = options.gripper;
-  for (size_t next = 0; next < distinct.size() && result.grasps.size() < options.max_grasps;) {
-    const size_t batch =
-        std::min(distinct.size() - next, options.max_grasps - result.grasps.size());
-    std::vector<Grasp> grasps(batch);
-    parallel_for(pool, batch, [&](size_t b) {
-      const size_t j = distinct[next + b];
-      const GraspEvaluation& e = refined[j];
-      grasps[b] = to_grasp(e, held_source(c, e, set.candidates[alive[j]].source, g));
-      grasps[b].epsilon = epsilon_of(c, grasps[b], g);
-    });
-    for (Grasp& grasp : grasps) {
-      if (!(grasp.epsilon > 0)) {
-        ++result.stats.rejected[RejectReason::not_force_closure];
-        if (!options.allow_non_force_closure) continue;
-      }
-      if (result.grasps.size() < options.max_grasps) result.grasps.push_back(std::move(grasp));
+// Every distinct refined survivor on the final model: the mesh contact model at its
+// refined pose (and the collision filter again, at the re-centred pose), in parallel;
+// with contact_model mesh, the refined evaluation itself. Those it rejects are counted.
+std::vector<RankEntry> final_entries(const PlanningContext& c, const CandidateSet& set,
+                                     const PlanOptions& options, const Checker& checker,
+                                     const std::vector<size_t>& alive,
+                                     const std::vector<GraspEvaluation>& refined,
+                                     const std::vector<size_t>& distinct, ThreadPool* pool,
+                                     PlanStats& stats) {
+  std::vector<GraspEvaluation> on_mesh(distinct.size());
+  parallel_for(pool, distinct.size(), [&](size_t d) {
+    if ((d & 15) == 0) options.deadline.check();
+    const size_t j = distinct[d];
+    on_mesh[d] =
+        options.contact_model == ContactModelKind::mesh
+            ? refined[j]
+            : checker.evaluate(refined[j].X_OG, surfaces_for(c, set.candidates[alive[j]].source,
+                                                             ContactModelKind::mesh));
+  });
+  std::vector<RankEntry> entries;
+  for (size_t d = 0; d < distinct.size(); ++d) {
+    if (on_mesh[d].reject != RejectReason::none) {
+      ++stats.rejected[on_mesh[d].reject];
+      continue;
     }
-    next += batch;
-    options.deadline.check();
+    const size_t candidate = alive[distinct[d]];
+    entries.push_back({to_grasp(on_mesh[d], set.candidates[candidate].source), candidate});
   }
+  return entries;
+}
+
+// The kept grasps with every figure: what the pads hold, the grip force, the robust
+// figures (for those the ranking did not need them for), in parallel.
+std::vector<Grasp> complete_kept(const PlanningContext& c, const PlanOptions& options,
+                                 std::vector<RankEntry>& entries, const std::vector<size_t>& kept,
+                                 ThreadPool* pool) {
+  const GripperParams& g = options.gripper;
+  const Eigen::Isometry3d X_WO = options.scene.object_pose();
+  parallel_for(pool, kept.size(), [&](size_t k) {
+    Grasp& grasp = entries[kept[k]].grasp;
+    grasp.source = held_source(c, grasp.X_OG, *grasp.source, g);
+    if (options.figures.load && !grasp.required_grip_force_N)
+      grasp.required_grip_force_N =
+          required_grip_force_of(grasp.contacts, *options.figures.load, X_WO, g.friction);
+  });
+  std::vector<Grasp*> robust;
+  for (size_t i : kept)
+    if (!entries[i].has_robust) robust.push_back(&entries[i].grasp);
+  add_robust_figures(c, robust, g, options.figures, X_WO, pool);
+  std::vector<Grasp> grasps;
+  for (size_t i : kept) grasps.push_back(std::move(entries[i].grasp));
+  return grasps;
 }
 
 }  // namespace
@@ -320,9 +261,17 @@ std::optional<std::string> memo_key(const PlanOptions& o) {
     const double* v = f.values(o.gripper);
     for (int i = 0; i < f.count(); ++i) put(v[i]);
   }
-  for (double v :
-       {double(o.max_grasps), double(o.contact_model), double(o.allow_non_force_closure)})
+  for (double v : {double(o.max_grasps), double(o.contact_model), double(o.allow_non_force_closure),
+                   double(o.rank_by), o.min_separation.position_m, o.min_separation.angle_rad})
     put(v);
+  const FigureOptions& f = o.figures;
+  put(f.load.has_value());
+  if (f.load) {
+    put(f.load->mass_kg);
+    for (int i = 0; i < 3; ++i) put(f.load->p_OOcm[i]), put(f.load->gravity_W[i]);
+  }
+  put(f.pose_tolerance.has_value());
+  if (f.pose_tolerance) put(f.pose_tolerance->position_m), put(f.pose_tolerance->angle_rad);
   const Eigen::Matrix4d X_WO = o.scene.object_pose().matrix();
   for (int i = 0; i < 16; ++i) put(X_WO(i));
   for (const Obstacle& obstacle : o.scene.obstacles) {
@@ -344,6 +293,7 @@ std::optional<std::string> memo_key(const PlanOptions& o) {
 
 PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool) {
   validate(options.gripper);
+  validate_ranking(options);
   const auto key = c.memo ? memo_key(options) : std::nullopt;
   if (key) {
     std::lock_guard lock(c.memo->mutex);
@@ -371,6 +321,7 @@ size_t plan_memo_bytes(const PlanningContext& c) {
 }
 
 PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool) {
+  validate_ranking(options);
   PlanResult result;
   const GripperParams& g = options.gripper;
   CandidateSet set = generate_candidates(*c.mesh, *c.segmentation, g);
@@ -399,7 +350,11 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
   const std::vector<size_t> distinct = distinct_ranking(refined, result.stats);
   options.deadline.check();
 
-  keep_down_ranking(c, set, options, alive, refined, distinct, pool, result);
+  std::vector<RankEntry> entries =
+      final_entries(c, set, options, checker, alive, refined, distinct, pool, result.stats);
+  options.deadline.check();
+  const std::vector<size_t> kept = rank_and_keep(c, options, entries, pool, result.stats);
+  result.grasps = complete_kept(c, options, entries, kept, pool);
   for (size_t k = 0; k < result.grasps.size(); ++k)
     result.grasps[k].id = result.grasps[k].rank = int(k);
   result.stats.returned = result.grasps.size();
@@ -408,26 +363,25 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
 
 ScoreResult score(const PlanningContext& c, const Eigen::Isometry3d& X_OG,
                   const std::optional<GraspSource>& source, const GripperParams& gripper,
-                  ContactModelKind model, const Scene& scene, const FigureOptions& figures) {
-  (void)figures;  // issue 11: the load and robust figures (not computed yet)
+                  ContactModelKind /*model: the figures are the mesh model's*/, const Scene& scene,
+                  const FigureOptions& figures) {
   validate(gripper);
   ScoreResult out;
-  GraspSurfaces s;
-  if (source) {
-    s = surfaces_for(c, *source, model);
-  } else {
-    // No target: each pad is judged on whatever it touches first.
-    s.mesh = c.mesh;
-    s.mesh_surface = &c.mesh_surface;
-    s.face_moments = &c.face_moments;
-    s.model = model;
-  }
+  // The final model, as plan() returns its grasps with: the mesh contact model.
+  const GraspSurfaces s = source ? surfaces_for(c, *source, ContactModelKind::mesh)
+                                 : untargeted_surfaces(c, ContactModelKind::mesh);
   const auto obstacles = make_scene_collision_model(scene);
-  const GraspEvaluation e =
-      Checker{c, obstacles.get(), scene.object_pose(), gripper}.evaluate(X_OG, s);
+  const Eigen::Isometry3d X_WO = scene.object_pose();
+  const GraspEvaluation e = Checker{c, obstacles.get(), X_WO, gripper}.evaluate(X_OG, s);
   out.reject = e.reject;
   out.grasp = to_grasp(e, source);
-  if (e.reject == RejectReason::none) out.grasp.epsilon = epsilon_of(c, out.grasp, gripper);
+  if (e.reject != RejectReason::none) return out;
+  Grasp& g = out.grasp;
+  g.epsilon = epsilon_of(c, g, gripper);
+  if (figures.load)
+    g.required_grip_force_N =
+        required_grip_force_of(g.contacts, *figures.load, X_WO, gripper.friction);
+  add_robust_figures(c, {&g}, gripper, figures, X_WO, nullptr);
   return out;
 }
 

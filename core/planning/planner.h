@@ -13,19 +13,46 @@
 // along y_G (the pad-width direction: a waist's axis) to maximise the index, staying
 // collision-free. Candidate steps run on the pool.
 //
-// One ranking, whatever max_grasps is: the refined survivors by decreasing index, ties
-// by candidate order; a pose within same_grasp_pose() of a better one is dropped as a
-// repeat. Down that ranking epsilon is computed until max_grasps grasps are kept; one
-// with epsilon 0 (not force closure) is counted in rejected[not_force_closure] and
-// skipped unless allow_non_force_closure. So the answer for N grasps is the first N of
-// the answer for any larger N, and the same on any number of workers; the
-// not_force_closure count covers only the grasps ranked above the last one returned.
+// Two models (issue 11): the contact model (PlanOptions::contact_model, the quadric
+// one by default) ranks the seeds and refines them; every returned grasp's figures
+// (contacts, e_n, index, and so its rank) come from the final model, the mesh contact
+// model (grasp_figures.h), as score() computes them. The refined survivors by
+// decreasing contact-model index, ties by candidate order, lose those within
+// same_grasp_pose() of a better one (repeats); every one left is evaluated again on
+// the mesh at its refined pose (and the collision filter again at the re-centred
+// pose), in parallel: one that is now rejected (off_target, no_contact, degenerate,
+// collision) is counted and dropped. With contact_model mesh the refined evaluation
+// is the final one. (All of them, not a block at the top: on the shipped bottle and
+// the real scans there are 20-40, one mesh evaluation each, and a grasp the quadric
+// model underrates by a third still finds its place.)
+//
+// One ranking of those, whatever max_grasps is, by rank_by, ties by candidate index:
+//   stability_index  decreasing (the default)
+//   robust_index     decreasing; evaluated lazily down the index ranking, which bounds
+//                    it (robust_index ≤ stability_index), so exactly the order of all
+//   required_grip_force  increasing, +inf last (needs FigureOptions::load)
+//   epsilon          decreasing
+// A key the ranking needs is computed for every grasp ranked (robust_index: as far as
+// the bound requires); the other figures only for the grasps returned. Down the
+// ranking a grasp is kept unless it is too close to one kept before it
+// (min_separation: TCPs nearer than position AND rotation angle below angle, through
+// the gripper's half-turn symmetry; counted in stats.duplicates) or has epsilon 0 (not
+// force closure: counted in rejected[not_force_closure] and skipped unless
+// allow_non_force_closure), until max_grasps are kept. So the answer for N grasps is
+// the first N of the answer for any larger N, and byte-identical on any number of
+// workers and run after run (no figure depends on which thread computed it); the
+// counts cover only the grasps ranked above the last one returned.
 //
 // A grasp's source says what its pads hold at the returned pose: a constriction whose
 // refined pads press only one of its two clusters (under 2 % of the pressed
 // indentation on the other, sampled on the mesh under each pad) is relabelled to that
 // cluster, with that cluster's type (ellipsoid, elliptic_cylinder or
 // one_sheet_hyperboloid) and no ccp; its figures are those computed at the pose.
+//
+// Figures besides the index (FigureOptions, grasp_figures.h): epsilon; with a load, the
+// grip force each pad needs; with a pose tolerance (2 mm, 0.05 rad by default), the
+// worst index (and force) over 8 perturbed poses: ±position along y_G and z_G, ±angle
+// about x_G and y_G, each closed again on the mesh without a target or collision check.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -138,7 +165,7 @@ struct PlanStats {
 };
 
 struct PlanResult {
-  std::vector<Grasp> grasps;  // by decreasing stability_index
+  std::vector<Grasp> grasps;  // in rank order (PlanOptions::rank_by)
   PlanStats stats;
 };
 
@@ -154,7 +181,10 @@ size_t plan_memo_bytes(const PlanningContext& context);
 
 // Score one pose. With a source (as a plan answer gives it) the pads are judged against
 // its target; without one, each pad against whatever it touches first. `reject` tells
-// why a pose has no grasp.
+// why a pose has no grasp. The figures are the final model's (the mesh contact model,
+// whatever `model` says: it names the model a plan ranked with), with every figure
+// FigureOptions asks for, so scoring a plan's grasp (pose, source, the same gripper and
+// figure options) gives its figures back.
 struct ScoreResult {
   RejectReason reject = RejectReason::none;
   Grasp grasp;

@@ -75,6 +75,7 @@ void BM_PlanSegmentedBottle(benchmark::State& state) {
   ThreadPool pool(int(state.range(0)));
   PlanOptions options;
   if (state.range(1)) options.scene = table();
+  if (!state.range(2)) options.figures.pose_tolerance.reset();
   size_t candidates = 0, refined = 0;
   const std::clock_t cpu_start = std::clock();  // all threads: the plan's cost whatever the load
   for (auto _ : state) {
@@ -87,13 +88,16 @@ void BM_PlanSegmentedBottle(benchmark::State& state) {
   state.counters["refined"] = double(refined);
   state.counters["cpu_ms"] =
       1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
-  state.SetLabel(std::to_string(state.range(0)) + " workers" + (state.range(1) ? ", table" : ""));
+  state.SetLabel(std::to_string(state.range(0)) + " workers" + (state.range(1) ? ", table" : "") +
+                 (state.range(2) ? "" : ", no robust figures"));
 }
+// Arguments: workers, table, robust figures (the default pose tolerance) or none.
 BENCHMARK(BM_PlanSegmentedBottle)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({1, 1})
-    ->Args({2, 1})
+    ->Args({1, 0, 1})
+    ->Args({2, 0, 1})
+    ->Args({2, 0, 0})
+    ->Args({1, 1, 1})
+    ->Args({2, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -128,6 +132,7 @@ void BM_PlanSegmentedScan(benchmark::State& state) {
   }
   ThreadPool pool(int(state.range(0)));
   PlanOptions options;
+  if (!state.range(1)) options.figures.pose_tolerance.reset();
   size_t candidates = 0, refined = 0;
   const std::clock_t cpu_start = std::clock();  // all threads: the plan's cost whatever the load
   for (auto _ : state) {
@@ -140,9 +145,16 @@ void BM_PlanSegmentedScan(benchmark::State& state) {
   state.counters["refined"] = double(refined);
   state.counters["cpu_ms"] =
       1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
-  state.SetLabel("ycb_windex_spray_bottle, " + std::to_string(state.range(0)) + " workers");
+  state.SetLabel("ycb_windex_spray_bottle, " + std::to_string(state.range(0)) + " workers" +
+                 (state.range(1) ? "" : ", no robust figures"));
 }
-BENCHMARK(BM_PlanSegmentedScan)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arguments: workers, robust figures (the default pose tolerance) or none.
+BENCHMARK(BM_PlanSegmentedScan)
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({2, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_PlanningContext(benchmark::State& state) {
   const auto& b = bottle();
