@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <numbers>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "core/import/mesh_import.h"
@@ -137,28 +139,85 @@ TEST(SharedMeshes, MillimetreFileReadWithUnitMmGivesTheSameAnswer) {
   EXPECT_TRUE(has_waist(segment(mm.mesh, SegmentationOptions{}), 0.085, 0.028, 0.005, 0.10));
 }
 
+// The real scans of ../shared/meshes/real, imported and segmented once for the tests
+// below (empty without ../shared).
+struct RealScan {
+  std::string path;
+  Mesh mesh;
+  Segmentation segmentation;
+  PlanningContext context;
+};
+const std::vector<std::unique_ptr<RealScan>>& real_scans() {
+  static const auto scans = [] {
+    std::vector<std::unique_ptr<RealScan>> out;
+    const auto shared = testing::shared_dir();
+    if (!shared) return out;
+    std::vector<std::string> paths;
+    for (const auto& entry : std::filesystem::directory_iterator(*shared + "/meshes/real"))
+      if (mesh_format_from_filename(entry.path().string())) paths.push_back(entry.path().string());
+    std::sort(paths.begin(), paths.end());
+    for (const std::string& path : paths) {
+      auto scan = std::make_unique<RealScan>();
+      scan->path = path;
+      const auto start = std::chrono::steady_clock::now();
+      scan->mesh = load(path).mesh;
+      scan->segmentation = segment(scan->mesh, SegmentationOptions{});
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf("%s: import and segment %.2f s\n", path.c_str(), seconds);  // timing: tests/bench
+      scan->context = make_planning_context(scan->mesh, scan->segmentation);
+      out.push_back(std::move(scan));
+    }
+    return out;
+  }();
+  return scans;
+}
+
 TEST(SharedMeshes, EveryRealMeshSegmentsAndPlans) {
   const auto shared = testing::shared_dir();
   if (!shared) GTEST_SKIP() << "../shared is absent";
   int with_grasps = 0, meshes = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(*shared + "/meshes/real")) {
-    const std::string path = entry.path().string();
-    if (!mesh_format_from_filename(path)) continue;
+  for (const auto& scan : real_scans()) {
     ++meshes;
-    const auto start = std::chrono::steady_clock::now();
-    const ImportedMesh m = load(path);
-    const Segmentation s = segment(m.mesh, SegmentationOptions{});
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("%s: import and segment %.2f s\n", path.c_str(), seconds);  // timing: tests/bench
-    EXPECT_FALSE(s.levels.empty()) << path;
-    const PlanningContext context = make_planning_context(m.mesh, s);
-    const PlanResult r = plan(context, PlanOptions{});
+    EXPECT_FALSE(scan->segmentation.levels.empty()) << scan->path;
+    const PlanResult r = plan(scan->context, PlanOptions{});
     with_grasps += !r.grasps.empty();
   }
   if (meshes == 0) GTEST_SKIP() << *shared << "/meshes/real holds no mesh";
   EXPECT_GE(2 * with_grasps, meshes) << "most real meshes should get grasps";
   std::printf("%d of %d real meshes get grasps\n", with_grasps, meshes);
+}
+
+// Issue 11 item 6: the quadric model ranks candidates, but every returned pad's e_n is
+// the mesh contact model's at the returned pose, here evaluated again independently of
+// the plan (evaluate_grasp on the mesh model, no target: what the pads touch there).
+TEST(SharedMeshes, EveryReturnedPadOfTheTopFiveOnRealScansIsTheMeshModelsWithinFivePercent) {
+  if (real_scans().empty()) GTEST_SKIP() << "../shared/meshes/real is absent or empty";
+  const GripperParams gripper;
+  int pads = 0, within_5 = 0;
+  for (const auto& scan : real_scans()) {
+    PlanOptions options;
+    options.max_grasps = 5;
+    const PlanResult r = plan(scan->context, options);
+    GraspSurfaces mesh_model;
+    mesh_model.mesh = &scan->mesh;
+    mesh_model.mesh_surface = &scan->context.mesh_surface;
+    mesh_model.face_moments = &scan->context.face_moments;
+    mesh_model.model = ContactModelKind::mesh;
+    for (const Grasp& g : r.grasps) {
+      const GraspEvaluation e = evaluate_grasp(g.X_OG, mesh_model, gripper);
+      ASSERT_EQ(e.reject, RejectReason::none) << scan->path << " rank " << g.rank;
+      for (int i = 0; i < 2; ++i) {
+        const double reference = e.contacts[i].e_n, reported = g.contacts[i].e_n;
+        ++pads;
+        const bool close = std::abs(reported - reference) <= 0.05 * reference;
+        within_5 += close;
+        EXPECT_TRUE(close) << scan->path << " rank " << g.rank << " pad " << i << ": e_n "
+                           << 1e3 * reported << " mm, the mesh model " << 1e3 * reference << " mm";
+      }
+    }
+  }
+  std::printf("e_n against the mesh model: %d of %d pads within 5 %%\n", within_5, pads);
 }
 
 }  // namespace

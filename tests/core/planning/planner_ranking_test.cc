@@ -8,9 +8,11 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <numbers>
 
 #include "core/import/mesh_import.h"
 #include "core/planning/planner.h"
+#include "core/planning/ranking.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/segmented_mesh.h"
 #include "tests/support/test_meshes.h"
@@ -203,6 +205,181 @@ TEST(PlannerRanking, SnowmanConstrictionGraspsPressTheCreaseAndTheOthersNameTheS
     }
   }
   EXPECT_GT(slid_onto_the_upper_sphere, 0);
+}
+
+// Issue 11: rank_by, min_separation and answers that do not depend on the run.
+
+TEST(PlannerRanking, GraspAngleComparesPosesThroughTheGrippersHalfTurn) {
+  const Eigen::Isometry3d A = grasp_pose({0, 0, 0.05}, {-1, 0, 0}, {0, 1, 0});
+  auto turned = [&](double angle, const Eigen::Vector3d& axis_G) {
+    Eigen::Isometry3d B = A;
+    B.linear() = A.linear() * Eigen::AngleAxisd(angle, axis_G).toRotationMatrix();
+    return B;
+  };
+  const double pi = std::numbers::pi;
+  EXPECT_NEAR(grasp_angle_rad(A, turned(pi, Eigen::Vector3d::UnitZ())), 0, 1e-6);
+  EXPECT_NEAR(grasp_angle_rad(A, turned(0.3, Eigen::Vector3d::UnitX())), 0.3, 1e-9);
+  EXPECT_NEAR(grasp_angle_rad(A, turned(pi - 0.2, Eigen::Vector3d::UnitZ())), 0.2, 1e-9);
+  EXPECT_NEAR(grasp_angle_rad(A, turned(pi / 2, Eigen::Vector3d::UnitZ())), pi / 2, 1e-9);
+  // Too close only when both the position and the angle are within the separation.
+  const MinSeparation s;  // 5 mm, 15°
+  Eigen::Isometry3d B = turned(pi, Eigen::Vector3d::UnitZ());
+  B.translation() += Eigen::Vector3d(0.004, 0, 0);
+  EXPECT_TRUE(too_close(A, B, s));
+  B.translation() += Eigen::Vector3d(0.002, 0, 0);
+  EXPECT_FALSE(too_close(A, B, s));
+  EXPECT_FALSE(too_close(A, turned(0.3, Eigen::Vector3d::UnitY()), s));
+}
+
+void expect_separated(const PlanResult& r, const MinSeparation& s, const std::string& what) {
+  for (size_t i = 0; i < r.grasps.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      EXPECT_FALSE(too_close(r.grasps[i].X_OG, r.grasps[j].X_OG, s))
+          << what << ": ranks " << j << " and " << i << " "
+          << 1e3 * (r.grasps[i].X_OG.translation() - r.grasps[j].X_OG.translation()).norm()
+          << " mm, " << grasp_angle_rad(r.grasps[i].X_OG, r.grasps[j].X_OG) << " rad apart";
+}
+
+TEST(PlannerRanking, NoTwoReturnedGraspsAreCloserThanMinSeparation) {
+  for (auto& [name, mesh] : example_meshes()) {
+    const auto p = prepare(mesh);
+    PlanOptions options;
+    options.max_grasps = 50;
+    const PlanResult r = plan_uncached(p->context, options);
+    expect_separated(r, options.min_separation, name);
+    // Wider apart, fewer grasps (the ones dropped counted as duplicates), still separated.
+    PlanOptions wide = options;
+    wide.min_separation = MinSeparation{0.02, 0.8};
+    const PlanResult w = plan_uncached(p->context, wide);
+    expect_separated(w, wide.min_separation, name + " (20 mm, 0.8 rad)");
+    EXPECT_LE(w.grasps.size(), r.grasps.size()) << name;
+    if (w.grasps.size() < r.grasps.size())
+      EXPECT_GT(w.stats.duplicates, r.stats.duplicates) << name;
+    // The best grasp is the same: separation only drops grasps below a kept one.
+    if (!r.grasps.empty())
+      EXPECT_EQ(w.grasps.at(0).X_OG.matrix(), r.grasps[0].X_OG.matrix()) << name;
+  }
+}
+
+// The key each rank_by orders by, in the order it is documented (greater first).
+double rank_key(const Grasp& g, RankBy rank_by) {
+  switch (rank_by) {
+    case RankBy::robust_index:
+      return *g.robust_index;
+    case RankBy::required_grip_force:
+      return -*g.required_grip_force_N;
+    case RankBy::epsilon:
+      return g.epsilon;
+    default:
+      return g.stability_index;
+  }
+}
+
+PlanOptions figure_options(const Prepared& p, RankBy rank_by) {
+  PlanOptions options;
+  options.max_grasps = 12;
+  options.rank_by = rank_by;
+  options.figures.load = ObjectLoad{0.35, p.context.mass.p_OOcm, {0, 0, -9.81}};
+  options.figures.pose_tolerance = PoseTolerance{0.005, 0.05};
+  double lowest_z = 1e300;  // a table under the object
+  for (const Eigen::Vector3d& v : p.mesh.vertices) lowest_z = std::min(lowest_z, v.z());
+  options.scene.obstacles.push_back(ObstaclePlane{{0, 0, lowest_z}, {0, 0, 1}});
+  return options;
+}
+
+TEST(PlannerRanking, EachRankByOrdersTheAnswerByItsKey) {
+  for (const char* name : {"pet_bottle", "snowman", "tokkuri"}) {
+    Mesh mesh;
+    for (auto& [n, m] : example_meshes())
+      if (n == name) mesh = m;
+    const auto p = prepare(mesh);
+    for (RankBy rank_by : {RankBy::stability_index, RankBy::robust_index,
+                           RankBy::required_grip_force, RankBy::epsilon}) {
+      const std::string what = std::string(name) + " by " + std::string(to_string(rank_by));
+      const PlanResult r = plan_uncached(p->context, figure_options(*p, rank_by));
+      ASSERT_FALSE(r.grasps.empty()) << what;
+      for (size_t i = 1; i < r.grasps.size(); ++i)
+        EXPECT_GE(rank_key(r.grasps[i - 1], rank_by), rank_key(r.grasps[i], rank_by))
+            << what << " rank " << i;
+      for (const Grasp& g : r.grasps) EXPECT_LE(*g.robust_index, g.stability_index) << what;
+    }
+  }
+}
+
+TEST(PlannerRanking, OnTheBottleOnATableRobustIndexTurnsTheWinnerFromTheWaistToTheBody) {
+  // With 5 mm of pose error the waist's two-patch contact (0.0100) falls to one edge
+  // patch (0.0038), while the cylindrical body keeps its 0.0076 along the axis.
+  const auto p = prepare(make_pet_bottle());
+  const double waist_z = pet_bottle_waist().z_m;
+  const PlanResult by_index =
+      plan_uncached(p->context, figure_options(*p, RankBy::stability_index));
+  const PlanResult by_robust = plan_uncached(p->context, figure_options(*p, RankBy::robust_index));
+  ASSERT_FALSE(by_index.grasps.empty());
+  ASSERT_FALSE(by_robust.grasps.empty());
+  const Grasp &waist = by_index.grasps[0], &body = by_robust.grasps[0];
+  auto side = [](const Grasp& g) { return std::abs(g.X_OG.linear().col(2).z()) < 0.1; };
+  EXPECT_TRUE(side(waist));
+  EXPECT_NEAR(waist.X_OG.translation().z(), waist_z, 0.003);
+  EXPECT_LT(*waist.robust_index, 0.5 * waist.stability_index);
+  EXPECT_TRUE(side(body));
+  EXPECT_GT(std::abs(body.X_OG.translation().z() - waist_z), 0.02);
+  EXPECT_GT(*body.robust_index, 1.5 * *waist.robust_index);
+  EXPECT_LT(body.stability_index, waist.stability_index);
+}
+
+// Every number of two answers the same, bit for bit.
+void expect_identical(const PlanResult& a, const PlanResult& b, const std::string& what) {
+  ASSERT_EQ(a.grasps.size(), b.grasps.size()) << what;
+  EXPECT_EQ(a.stats.duplicates, b.stats.duplicates) << what;
+  EXPECT_EQ(a.stats.rejected, b.stats.rejected) << what;
+  for (size_t i = 0; i < a.grasps.size(); ++i) {
+    const Grasp &x = a.grasps[i], &y = b.grasps[i];
+    const std::string at = what + " rank " + std::to_string(i);
+    EXPECT_EQ(x.X_OG.matrix(), y.X_OG.matrix()) << at;
+    EXPECT_EQ(x.width_m, y.width_m) << at;
+    EXPECT_EQ(x.stability_index, y.stability_index) << at;
+    EXPECT_EQ(x.epsilon, y.epsilon) << at;
+    EXPECT_EQ(x.robust_index, y.robust_index) << at;
+    EXPECT_EQ(x.required_grip_force_N, y.required_grip_force_N) << at;
+    EXPECT_EQ(x.robust_required_grip_force_N, y.robust_required_grip_force_N) << at;
+    ASSERT_EQ(x.source.has_value(), y.source.has_value()) << at;
+    if (x.source) {
+      EXPECT_EQ(x.source->type, y.source->type) << at;
+      EXPECT_EQ(x.source->clusters, y.source->clusters) << at;
+    }
+    for (int k = 0; k < 2; ++k) {
+      const PadContact &c = x.contacts[k], &d = y.contacts[k];
+      EXPECT_EQ(c.e_n, d.e_n) << at;
+      EXPECT_EQ(c.area, d.area) << at;
+      EXPECT_EQ(c.force_integral_m3, d.force_integral_m3) << at;
+      EXPECT_EQ(c.p_OC, d.p_OC) << at;
+      EXPECT_EQ(c.n_O, d.n_O) << at;
+      EXPECT_EQ(c.regions, d.regions) << at;
+    }
+  }
+}
+
+TEST(PlannerRanking, TheSameRequestGivesIdenticalGraspsOnOneAndTwoWorkersRunAfterRun) {
+  for (const char* name : {"pet_bottle", "snowman", "box"}) {
+    Mesh mesh;
+    for (auto& [n, m] : example_meshes())
+      if (n == name) mesh = m;
+    const auto p = prepare(mesh);
+    for (RankBy rank_by : {RankBy::stability_index, RankBy::robust_index}) {
+      const std::string what = std::string(name) + " by " + std::string(to_string(rank_by));
+      PlanOptions options = figure_options(*p, rank_by);
+      options.max_grasps = 20;
+      auto run = [&](int workers) {
+        ThreadPool pool(workers);
+        return run_in_pool(pool, [&] { return plan_uncached(p->context, options, &pool); });
+      };
+      const PlanResult first = run(2), again = run(2), one = run(1);
+      ASSERT_FALSE(first.grasps.empty()) << what;
+      expect_identical(first, again, what + ", run after run");
+      expect_identical(first, one, what + ", 2 workers against 1");
+      expect_separated(first, options.min_separation, what);
+    }
+  }
 }
 
 }  // namespace
