@@ -306,6 +306,32 @@ TEST(PlannerRanking, EachRankByOrdersTheAnswerByItsKey) {
   }
 }
 
+TEST(PlannerRanking, RankedByRobustIndexTheTopNIsTheStartOfTheTopFiftyAndTheBestOfAll) {
+  // robust_index is evaluated only as far down the index ranking as its bound needs: the
+  // answer must still be the exact order of them all, whatever max_grasps.
+  for (const char* name : {"pet_bottle", "snowman", "tokkuri", "hourglass"}) {
+    Mesh mesh;
+    for (auto& [n, m] : example_meshes())
+      if (n == name) mesh = m;
+    const auto p = prepare(mesh);
+    PlanOptions options = figure_options(*p, RankBy::robust_index);
+    options.max_grasps = 50;
+    const PlanResult fifty = plan_uncached(p->context, options);
+    ASSERT_FALSE(fifty.grasps.empty()) << name;
+    for (size_t n : {1, 2, 5}) {
+      options.max_grasps = n;
+      expect_prefix(plan_uncached(p->context, options), fifty, n,
+                    std::string(name) + " by robust_index");
+    }
+    // Every grasp the index ranking has (each with its robust figures) is no more robust
+    // than the first of the robust ranking.
+    PlanOptions by_index = figure_options(*p, RankBy::stability_index);
+    by_index.max_grasps = 1000;
+    for (const Grasp& g : plan_uncached(p->context, by_index).grasps)
+      EXPECT_LE(*g.robust_index, *fifty.grasps[0].robust_index) << name << " rank " << g.rank;
+  }
+}
+
 TEST(PlannerRanking, OnTheBottleOnATableRobustIndexTurnsTheWinnerFromTheWaistToTheBody) {
   // With 5 mm of pose error the waist's two-patch contact (0.0100) falls to one edge
   // patch (0.0038), while the cylindrical body keeps its 0.0076 along the axis.
