@@ -26,8 +26,8 @@
 // the contacts' midpoint and divided by their half distance, so every column of A is of
 // order one). The feasible set of (z, s) is convex, and the answer is N = |F| / s_max.
 // A is 6 × 7 of rank 6 for any two contacts that make a grasp, so z = z_c + s z_w + y v
-// (particular solutions from an SVD, v spanning its null space: for antipodal pads the
-// split of the torque about the axis between the two pads): the problem is
+// (particular solutions from a rank-revealing QR, v spanning A's null space: for
+// antipodal pads the split of the torque about the axis between the two pads): the problem is
 // two-dimensional, maximise s over (y, s). For a fixed s each cone is an interval of y,
 // exactly from one quadratic (cone_interval below), so feasibility of s is whether two
 // intervals meet. Feasible s form an interval [0, s_max] (the set is convex and
@@ -35,8 +35,9 @@
 // s ≤ 2 √(1 + μ²) (what the two cones can push at all) down to the first feasible s,
 // then bisection on log s until the bracket is within a factor 1 + 1e-9. The N returned
 // is the feasible end of the bracket: at most 1e-9 (relative) above the exact minimum,
-// never below it. About 35 feasibility tests of a few dozen flops each, after one 6 × 7
-// SVD: ~3 µs (tests/bench/stability_bench).
+// never below it. About 35 feasibility tests of a few dozen flops each, after one
+// pivoted QR of the 7 × 6 Aᵀ: 2-3 µs a call (tests/bench/stability_bench, on a busy
+// 2-core machine).
 //
 // What counts as not holding (+infinity):
 // - the squeeze alone cannot be balanced (s = 0 infeasible: the pads' normals are
@@ -53,7 +54,7 @@
 #include "core/mechanics/grip_force.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -167,26 +168,31 @@ double required_grip_force(const SoftContact& a, const SoftContact& b, double fr
     w << f_hat, ((load.p_OOcm - p_OP) / length).cross(f_hat);
   }
 
-  const Eigen::JacobiSVD<decltype(A)> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const auto& sigma = svd.singularValues();
-  int rank = 0;
-  while (rank < sigma.size() && sigma(rank) > 1e-10 * sigma(0)) ++rank;
-  const auto U_r = svd.matrixU().leftCols(rank);
-  const auto V_r = svd.matrixV().leftCols(rank);
-  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1> Uc = U_r.transpose() * c,
-                                                          Uw = U_r.transpose() * w;
-  // A wrench outside A's range cannot be made by the contacts at any force.
-  if ((c - U_r * Uc).norm() > 1e-9 || (w - U_r * Uw).norm() > 1e-9) return kInf;
+  // A rank-revealing QR of Aᵀ = Q R Pᵀ (column pivoting): A z = b reads Rᵀ (Qᵀ z) = Pᵀ b,
+  // triangular in the first `rank` entries of Qᵀ z; the remaining rows of Pᵀ b must then
+  // agree (b in A's range), and Q's last columns span A's null space. Five times faster
+  // than an SVD of A here, and as reliable for the rank of a 6 × 7 matrix.
+  using Vec7 = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>;
+  Eigen::ColPivHouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 6, 0, 7, 6>> qr(A.transpose());
+  qr.setThreshold(1e-10);
+  const int rank = static_cast<int>(qr.rank());
   if (cols - rank > 1) return kInf;
-  const Eigen::Array<double, Eigen::Dynamic, 1, 0, 6, 1> inv_sigma =
-      sigma.head(rank).array().inverse();
-  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1> z_c =
-      -(V_r * (inv_sigma * Uc.array()).matrix());
-  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1> z_w =
-      -(V_r * (inv_sigma * Uw.array()).matrix());
-  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1> v =
-      Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>::Zero(cols);
-  if (cols > rank) v = svd.matrixV().col(rank);
+  Eigen::Matrix<double, 6, 2> rhs;
+  rhs << -c, -w;
+  const Eigen::Matrix<double, 6, 2> b_perm = qr.colsPermutation().transpose() * rhs;
+  const auto R = qr.matrixQR().topRows(rank);
+  const Eigen::Matrix<double, Eigen::Dynamic, 2, 0, 6, 2> y =
+      R.leftCols(rank).triangularView<Eigen::Upper>().transpose().solve(b_perm.topRows(rank));
+  // A wrench outside A's range cannot be made by the contacts at any force.
+  const Eigen::Matrix<double, Eigen::Dynamic, 2, 0, 6, 2> residual =
+      R.rightCols(6 - rank).transpose() * y - b_perm.bottomRows(6 - rank);
+  if (residual.col(0).norm() > 1e-9 * std::max(1.0, c.norm()) ||
+      residual.col(1).norm() > 1e-9 * std::max(1.0, w.norm()))
+    return kInf;
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 7, 7> Q = qr.householderQ();
+  const Vec7 z_c = Q.leftCols(rank) * y.col(0), z_w = Q.leftCols(rank) * y.col(1);
+  Vec7 v = Vec7::Zero(cols);
+  if (cols > rank) v = Q.col(rank);
 
   ConeAlongFamily cone[2];
   for (int i = 0; i < 2; ++i) {

@@ -33,7 +33,7 @@ struct GripLoad {
 // larger force holds it too. Within 1e-9 (relative) of the exact minimum and never below
 // it. +infinity when no finite force does: the load cannot be balanced by these contacts,
 // or the squeeze alone would slip (the pads' normals further apart than friction
-// allows). 0 for a zero load on contacts that hold their own squeeze. ~3 µs.
+// allows). 0 for a zero load on contacts that hold their own squeeze. 2-3 µs a call.
 // Throws std::invalid_argument for a negative or non-finite friction, eccentricity or
 // load, or a non-finite contact point.
 double required_grip_force(const SoftContact& a, const SoftContact& b, double friction,
