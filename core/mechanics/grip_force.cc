@@ -132,11 +132,11 @@ void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& t1, Eigen::Vector3
 double required_grip_force(const SoftContact& a, const SoftContact& b, double friction,
                            const GripLoad& load) {
   if (!(friction >= 0) || !std::isfinite(friction) || !load.force_O.allFinite() ||
-      !load.p_OOcm.allFinite() || !a.p_OC.allFinite() || !b.p_OC.allFinite() ||
-      !(a.e_n_m >= 0) || !(b.e_n_m >= 0))
+      !load.p_OOcm.allFinite() || !a.p_OC.allFinite() || !b.p_OC.allFinite() || !(a.e_n_m >= 0) ||
+      !(b.e_n_m >= 0))
     throw std::invalid_argument("required_grip_force: non-finite or negative input");
   const SoftContact* contact[2] = {&a, &b};
-  const Eigen::Vector3d p_OP = (a.p_OC + b.p_OC) / 2;  // the moment reference P
+  const Eigen::Vector3d p_OP = (a.p_OC + b.p_OC) / 2;                   // the moment reference P
   const double length = std::max((b.p_OC - a.p_OC).norm() / 2, 1e-12);  // moments / length
   const double load_n = load.force_O.norm();
 

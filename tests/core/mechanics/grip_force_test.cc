@@ -64,8 +64,7 @@ TEST(GripForce, WeightOffTheMidpointLoadsTheNearerPadMore) {
   const auto [a, b] = pinch_on_x(half_width, 0.005, 0.005);
   for (const double x0 : {0.01, -0.025}) {
     const double expected = m * kG * (0.5 + std::abs(x0) / (2 * half_width)) / mu;
-    EXPECT_NEAR(required_grip_force(a, b, mu, weight(m, {x0, 0, 0.02})), expected,
-                1e-6 * expected)
+    EXPECT_NEAR(required_grip_force(a, b, mu, weight(m, {x0, 0, 0.02})), expected, 1e-6 * expected)
         << x0;
   }
 }
@@ -87,8 +86,8 @@ TEST(GripForce, WeightBesideTheAxisNeedsForceAndTorqueThroughBothEllipsoids) {
   }
   // Far from the axis the torque dominates: the bound becomes the answer.
   const double d = 0.5;
-  EXPECT_NEAR(required_grip_force(a, b, mu, weight(m, {0, d, 0})),
-              m * kG * d / (mu * (e1 + e2)), 0.01 * m * kG * d / (mu * (e1 + e2)));
+  EXPECT_NEAR(required_grip_force(a, b, mu, weight(m, {0, d, 0})), m * kG * d / (mu * (e1 + e2)),
+              0.01 * m * kG * d / (mu * (e1 + e2)));
 }
 
 // A load along the closing axis is carried by Δ: the pad it presses towards pushes
@@ -104,8 +103,7 @@ TEST(GripForce, LoadAlongTheAxisIsCarriedByTheDifferenceOfTheNormalForces) {
                 1e-6 * std::abs(fx));
     const double h = 0.02;
     const double expected = std::abs(fx) / 2 + h * std::abs(fx) / (mu * 2 * half_width);
-    EXPECT_NEAR(required_grip_force(a, b, mu, {{fx, 0, 0}, {0, 0, h}}), expected,
-                1e-6 * expected);
+    EXPECT_NEAR(required_grip_force(a, b, mu, {{fx, 0, 0}, {0, 0, h}}), expected, 1e-6 * expected);
   }
 }
 
@@ -196,9 +194,8 @@ struct BruteForce {
   double worst(double N, double tau_a) const {
     const Eigen::Vector3d &n1 = c[0].push_direction_O, &n2 = c[1].push_direction_O;
     Eigen::Matrix<double, 6, 1> rhs;
-    rhs << -(N * (n1 + n2) + load.force_O),
-        -(N * (c[0].p_OC.cross(n1) + c[1].p_OC.cross(n2)) + tau_a * n1 +
-          load.p_OOcm.cross(load.force_O));
+    rhs << -(N * (n1 + n2) + load.force_O), -(N * (c[0].p_OC.cross(n1) + c[1].p_OC.cross(n2)) +
+                                              tau_a * n1 + load.p_OOcm.cross(load.force_O));
     const Eigen::Matrix<double, 6, 1> x = lu.solve(rhs);
     const double Ni[2] = {N + x(0), N - x(0)};
     const double f2[2] = {x(1) * x(1) + x(2) * x(2), x(3) * x(3) + x(4) * x(4)};
@@ -207,8 +204,8 @@ struct BruteForce {
     for (int i = 0; i < 2; ++i) {
       if (Ni[i] <= 0) return kInf;
       const double lim = mu * Ni[i];
-      out = std::max(out, f2[i] / (lim * lim) +
-                              tau[i] * tau[i] / (lim * lim * c[i].e_n_m * c[i].e_n_m));
+      out = std::max(out,
+                     f2[i] / (lim * lim) + tau[i] * tau[i] / (lim * lim * c[i].e_n_m * c[i].e_n_m));
     }
     return out;
   }
@@ -292,8 +289,8 @@ TEST(GripForce, AgreesWithABruteForceSearchOverLoadSplits) {
   // The draw covers both regimes: force-limited and torsion-limited grasps.
   EXPECT_GT(torque_dominated, 10);
   EXPECT_LT(torque_dominated, 55);
-  std::printf("worst relative difference %.2g over %d wrenches (%d torque-dominated)\n",
-              worst_rel, compared, torque_dominated);
+  std::printf("worst relative difference %.2g over %d wrenches (%d torque-dominated)\n", worst_rel,
+              compared, torque_dominated);
 }
 
 TEST(GripForce, RejectsNonFiniteInput) {
