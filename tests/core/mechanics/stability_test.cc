@@ -1,6 +1,9 @@
 // Scores: the stability index and the soft-contact Ferrari-Canny epsilon.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <utility>
+
 #include "core/mechanics/stability.h"
 #include "core/shapes/mesh_generators.h"
 
@@ -84,7 +87,101 @@ TEST(Stability, MassPropertiesDoNotDependOnWhereTheMeshSits) {
     const auto there = mass_properties(transformed(bottle, X));
     EXPECT_LT((there.p_OOcm - X.translation() - here.p_OOcm).norm(), 1e-9) << d;
     EXPECT_NEAR(there.max_radius_m, here.max_radius_m, 1e-9) << d;
+    EXPECT_NEAR(there.volume_m3, here.volume_m3, 1e-9 * here.volume_m3) << d;
+    EXPECT_TRUE(there.closed) << d;
   }
+}
+
+// A box's faces are planar grids and a cylinder's mesh is a prism on a regular n-gon
+// (every vertex on the circle, flat caps): their polyhedra's volumes are known exactly.
+TEST(Stability, MassPropertiesVolumeOfABoxAndOfACylindersPrismAreExact) {
+  const auto box = mass_properties(make_box({0.06, 0.04, 0.1}));
+  EXPECT_NEAR(box.volume_m3, 0.06 * 0.04 * 0.1, 1e-12 * 2.4e-4);
+  EXPECT_TRUE(box.closed);
+  const double r = 0.03, h = 0.12;
+  const Mesh cylinder = make_cylinder(r, h);
+  int n = 0;  // the polygon's sides: the vertices on the top rim
+  for (const auto& v : cylinder.vertices)
+    if (std::abs(v.z() - h / 2) < 1e-12 && std::abs(v.head<2>().norm() - r) < 1e-12) ++n;
+  ASSERT_GE(n, 8);
+  const auto mp = mass_properties(cylinder);
+  const double prism = 0.5 * n * r * r * std::sin(2 * M_PI / n) * h;
+  EXPECT_NEAR(mp.volume_m3, prism, 1e-10 * prism);
+  // And the prism is the inscribed polygon's (2π/n)²/6 short of π r² h.
+  EXPECT_NEAR(mp.volume_m3 / (M_PI * r * r * h), 1 - std::pow(2 * M_PI / n, 2) / 6, 1e-5);
+  EXPECT_TRUE(mp.closed);
+  EXPECT_LT(mp.p_OOcm.norm(), 1e-12);
+}
+
+// Curved surfaces: an inscribed tessellation is short by O(h²), so the error at four
+// times the resolution (edges half as long) is about a quarter of it.
+TEST(Stability, MassPropertiesVolumeOfCurvedShapesWithinTheTessellationsError) {
+  const double r = 0.04, exact = 4.0 / 3.0 * M_PI * r * r * r;
+  const double err1 = 1 - mass_properties(make_sphere(r)).volume_m3 / exact;
+  const double err4 = 1 - mass_properties(make_sphere(r, 4.0)).volume_m3 / exact;
+  EXPECT_GT(err1, 0);  // inscribed: never more than the sphere
+  EXPECT_LT(err1, 0.005);
+  EXPECT_NEAR(err4 / err1, 0.25, 0.05);
+  // The ellipsoid is the unit sphere's mesh scaled by its radii: volume × abc exactly.
+  const Eigen::Vector3d radii(0.05, 0.03, 0.02);
+  EXPECT_NEAR(mass_properties(make_ellipsoid(radii)).volume_m3,
+              mass_properties(make_sphere(1.0)).volume_m3 * radii.prod(), 1e-12);
+  // Hourglass r = a √(1 + z²/c²) over |z| ≤ H: π a² (2H + 2H³/(3c²)).
+  const double a = 0.02, c = 0.03, H = 0.05;
+  const double hourglass = M_PI * a * a * (2 * H + 2 * H * H * H / (3 * c * c));
+  EXPECT_NEAR(mass_properties(make_hourglass(a, c, H)).volume_m3, hourglass, 0.003 * hourglass);
+  // The PET bottle against ∫ π r(z)² dz of its own profile (Simpson, 20000 steps).
+  const RevolutionProfile profile = pet_bottle_profile();
+  const int steps = 20000;
+  const double dz = (profile.z_top - profile.z_bottom) / steps;
+  double integral = 0;
+  for (int i = 0; i <= steps; ++i) {
+    const double z = profile.z_bottom + i * dz, w = (i == 0 || i == steps) ? 1 : (i % 2 ? 4 : 2);
+    integral += w * M_PI * std::pow(profile.radius(z), 2) * dz / 3;
+  }
+  // Its rings are regular n-gons, short of their circles by sin(2π/n) n / (2π); what
+  // is left is the profile's chords.
+  const Mesh bottle_mesh = make_pet_bottle();
+  int n = 0;
+  for (const auto& v : bottle_mesh.vertices)
+    if (std::abs(v.z()) < 1e-12 && std::abs(v.head<2>().norm() - profile.radius(0)) < 1e-12) ++n;
+  ASSERT_GE(n, 8);
+  const double polygon = std::sin(2 * M_PI / n) * n / (2 * M_PI);
+  const auto bottle = mass_properties(bottle_mesh);
+  EXPECT_NEAR(bottle.volume_m3, polygon * integral, 0.0005 * integral);
+  EXPECT_TRUE(bottle.closed);
+}
+
+Mesh inside_out(Mesh mesh) {
+  for (Face& f : mesh.faces) std::swap(f[1], f[2]);
+  return mesh;
+}
+
+TEST(Stability, MassPropertiesOfAnInsideOutMeshAreTheSame) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.3, -0.1, 0.2);
+  const Mesh bottle = transformed(make_pet_bottle(), X);
+  const auto out = mass_properties(bottle), in = mass_properties(inside_out(bottle));
+  EXPECT_GT(out.volume_m3, 1e-4);
+  EXPECT_NEAR(in.volume_m3, out.volume_m3, 1e-12 * out.volume_m3);
+  EXPECT_LT((in.p_OOcm - out.p_OOcm).norm(), 1e-12);
+  EXPECT_TRUE(in.closed);  // reversed everywhere is still consistent
+}
+
+TEST(Stability, AMeshWithAHoleOrAFlippedFaceIsNotClosed) {
+  const Mesh sphere = make_sphere(0.04);
+  ASSERT_TRUE(mass_properties(sphere).closed);
+  Mesh holed = sphere;
+  holed.faces.erase(holed.faces.begin() + 17);
+  EXPECT_FALSE(mass_properties(holed).closed);
+  Mesh flipped = sphere;
+  std::swap(flipped.faces[17][1], flipped.faces[17][2]);
+  EXPECT_FALSE(mass_properties(flipped).closed);
+  // The same faces twice (two coincident shells) use every edge four times.
+  Mesh doubled = sphere;
+  doubled.faces.insert(doubled.faces.end(), sphere.faces.begin(), sphere.faces.end());
+  EXPECT_FALSE(mass_properties(doubled).closed);
+  EXPECT_FALSE(mass_properties(Mesh{}).closed);
 }
 
 }  // namespace
