@@ -131,10 +131,14 @@ void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& t1, Eigen::Vector3
 
 double required_grip_force(const SoftContact& a, const SoftContact& b, double friction,
                            const GripLoad& load) {
+  auto valid = [](const SoftContact& c) {
+    return c.p_OC.allFinite() && c.push_direction_O.allFinite() && c.push_direction_O.norm() > 0 &&
+           c.e_n_m >= 0 && std::isfinite(c.e_n_m);
+  };
   if (!(friction >= 0) || !std::isfinite(friction) || !load.force_O.allFinite() ||
-      !load.p_OOcm.allFinite() || !a.p_OC.allFinite() || !b.p_OC.allFinite() || !(a.e_n_m >= 0) ||
-      !(b.e_n_m >= 0))
-    throw std::invalid_argument("required_grip_force: non-finite or negative input");
+      !load.p_OOcm.allFinite() || !valid(a) || !valid(b))
+    throw std::invalid_argument(
+        "required_grip_force: a negative or non-finite input, or a zero push direction");
   const SoftContact* contact[2] = {&a, &b};
   const Eigen::Vector3d p_OP = (a.p_OC + b.p_OC) / 2;                   // the moment reference P
   const double length = std::max((b.p_OC - a.p_OC).norm() / 2, 1e-12);  // moments / length

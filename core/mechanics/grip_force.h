@@ -34,8 +34,8 @@ struct GripLoad {
 // it. +infinity when no finite force does: the load cannot be balanced by these contacts,
 // or the squeeze alone would slip (the pads' normals further apart than friction
 // allows). 0 for a zero load on contacts that hold their own squeeze. 2-3 µs a call.
-// Throws std::invalid_argument for a negative or non-finite friction, eccentricity or
-// load, or a non-finite contact point.
+// Throws std::invalid_argument for a negative or non-finite friction or eccentricity, a
+// non-finite load or contact point, or a zero push direction (it need not be unit).
 double required_grip_force(const SoftContact& a, const SoftContact& b, double friction,
                            const GripLoad& load);
 

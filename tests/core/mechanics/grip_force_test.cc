@@ -156,6 +156,33 @@ TEST(GripForce, TwiceTheLoadNeedsTwiceTheForce) {
   EXPECT_LT(required_grip_force(a, b, 0.6, load), n);
 }
 
+// Forces do not change when every length is scaled (the torques and the eccentricities
+// that resist them scale together), nor when the grasp moves 1 km.
+TEST(GripForce, TheAnswerDependsOnNeitherTheLengthScaleNorWhereTheGraspIs) {
+  const SoftContact a{{-0.031, 0.002, -0.001}, Eigen::Vector3d(1, 0.05, -0.08).normalized(), 0.004};
+  const SoftContact b{{0.029, -0.001, 0.003}, Eigen::Vector3d(-1, 0.03, 0.02).normalized(), 0.006};
+  const GripLoad load{{0.3, -0.4, -2.9}, {0.004, 0.011, 0.02}};
+  const double n = required_grip_force(a, b, 0.45, load);
+  ASSERT_TRUE(std::isfinite(n));
+  for (const double k : {1e-3, 30.0}) {
+    SoftContact ka = a, kb = b;
+    ka.p_OC *= k, kb.p_OC *= k, ka.e_n_m *= k, kb.e_n_m *= k;
+    EXPECT_NEAR(required_grip_force(ka, kb, 0.45, {load.force_O, k * load.p_OOcm}), n, 1e-6 * n)
+        << k;
+  }
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(700, -700, 300);
+  EXPECT_NEAR(required_in_frame(X, a, b, 0.45, load), n, 1e-6 * n);
+}
+
+// Without friction only the normal forces act: they can carry a load along the axis
+// (N = |F|/2) and nothing else.
+TEST(GripForce, WithoutFrictionOnlyALoadAlongTheAxisIsHeld) {
+  const auto [a, b] = pinch_on_x(0.03, 0.005, 0.005);
+  EXPECT_NEAR(required_grip_force(a, b, 0.0, {{-3, 0, 0}, {0, 0, 0}}), 1.5, 1e-6);
+  EXPECT_EQ(required_grip_force(a, b, 0.0, weight(0.1, {0, 0, 0})), kInf);
+}
+
 // ---- Brute force -------------------------------------------------------------------
 // Independent of the solver's scaling and elimination: unknowns in newtons and N·m,
 // moments about O's origin, the torsion of contact a swept on a grid (zoomed twice
@@ -298,6 +325,9 @@ TEST(GripForce, RejectsNonFiniteInput) {
   EXPECT_THROW(required_grip_force(a, b, -0.1, {}), std::invalid_argument);
   EXPECT_THROW(required_grip_force(a, b, 0.5, {{0, 0, std::nan("")}, {0, 0, 0}}),
                std::invalid_argument);
+  SoftContact no_push = a;
+  no_push.push_direction_O.setZero();
+  EXPECT_THROW(required_grip_force(no_push, b, 0.5, {}), std::invalid_argument);
 }
 
 }  // namespace
