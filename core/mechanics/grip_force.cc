@@ -13,11 +13,12 @@
 //     Σ_i (N_i n_i + f_i) + F = 0,
 //     Σ_i (p_i × (N_i n_i + f_i) + τ_i n_i) + p_cm × F = 0.
 // required_grip_force() is the smallest N for which some (Δ, f_1, f_2, τ_1, τ_2)
-// satisfies all of this: the grasping-force optimisation of Buss, Hashimoto and Moore
-// ("Dextrous hand grasping force optimization", IEEE TRA 12(3), 1996), which Lobo,
-// Vandenberghe, Boyd and Lebret ("Applications of second-order cone programming",
-// Linear Algebra Appl. 284, 1998, §2.6) and Boyd and Wegbreit ("Fast computation of
-// optimal contact forces", IEEE TRO 23(6), 2007) write as a second-order cone program.
+// satisfies all of this: a grasping-force optimisation in the sense of Buss, Hashimoto
+// and Moore ("Dextrous hand grasping force optimization", IEEE TRA 12(3), 1996), posed
+// as a second-order cone program as in Lobo, Vandenberghe, Boyd and Lebret
+// ("Applications of second-order cone programming", Linear Algebra Appl. 284, 1998) and
+// Boyd and Wegbreit ("Fast computation of optimal contact forces", IEEE TRO 23(6),
+// 2007), with the squeeze of a two-pad gripper as the objective.
 //
 // What is solved. Divide every force by N: δ = Δ/N, u_i = f_i/N, t_i = τ_i/(N e_i) and
 // s = |F|/N. The ellipsoid becomes ‖(u_i, t_i)‖ ≤ μ (1 ± δ), a second-order cone, and
@@ -25,10 +26,11 @@
 // (c: the squeeze's own wrench, ŵ: the load's wrench per newton; moments are taken about
 // the contacts' midpoint and divided by their half distance, so every column of A is of
 // order one). The feasible set of (z, s) is convex, and the answer is N = |F| / s_max.
-// A is 6 × 7 of rank 6 for any two contacts that make a grasp, so z = z_c + s z_w + y v
-// (particular solutions from a rank-revealing QR, v spanning A's null space: for
-// antipodal pads the split of the torque about the axis between the two pads): the problem is
-// two-dimensional, maximise s over (y, s). For a fixed s each cone is an interval of y,
+// A is 6 × 7 of rank 6 for any two contacts that make a grasp (6 × 6 or 6 × 5 of full
+// column rank without the t_i of point contacts), so z = z_c + s z_w + y v (particular
+// solutions from a rank-revealing QR; v spans A's null space, for antipodal pads the
+// split of the torque about the axis between them, and is 0 when A has none): the
+// problem is two-dimensional, maximise s over (y, s). For a fixed s each cone is an interval of y,
 // exactly from one quadratic (cone_interval below), so feasibility of s is whether two
 // intervals meet. Feasible s form an interval [0, s_max] (the set is convex and
 // contains s = 0, see below), so s_max is found by bisection: halving from the bound
