@@ -37,7 +37,7 @@ double required_in_frame(const Eigen::Isometry3d& X, SoftContact a, SoftContact 
   return required_grip_force(a, b, mu, load);
 }
 
-TEST(GripForce, WeightBelowTheMidpointOfAHorizontalAxisNeedsMgOver2Mu) {
+TEST(GripForce, WeightOnTheVerticalThroughTheAxisMidpointNeedsMgOver2Mu) {
   const auto [a, b] = pinch_on_x(0.03, 0.004, 0.006);
   const double m = 0.35, mu = 0.5;
   // The centre of mass anywhere on the vertical through the pads' midpoint.
@@ -279,8 +279,9 @@ TEST(GripForce, AgreesWithABruteForceSearchOverLoadSplits) {
   double worst_rel = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const double half_width = 0.01 + 0.04 * unit(rng), mu = 0.3 + 0.7 * unit(rng);
-    // Nearly antipodal: each normal within 0.25 rad of the axis (inside every friction
-    // cone drawn here, atan 0.3 = 0.29 rad), points off the axis by up to 3 mm.
+    // Nearly antipodal: each normal within 0.25 rad of the axis, points off it by up to
+    // 3 mm; μ ≥ 0.3 (atan 0.3 = 0.29 rad), so every pair holds its own squeeze and both
+    // answers are finite (asserted below).
     auto tilted = [&](const Eigen::Vector3d& axis) {
       const Eigen::Vector3d v = random_unit();
       return (axis + std::tan(0.25 * unit(rng)) * (v - v.dot(axis) * axis).normalized())
