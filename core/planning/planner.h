@@ -52,7 +52,8 @@
 // Figures besides the index (FigureOptions, grasp_figures.h): epsilon; with a load, the
 // grip force each pad needs; with a pose tolerance (2 mm, 0.05 rad by default), the
 // worst index (and force) over 8 perturbed poses: ±position along y_G and z_G, ±angle
-// about x_G and y_G, each closed again on the mesh without a target or collision check.
+// about x_G and y_G, each closed again on the mesh without a target or collision check,
+// its pads sampled more coarsely (a third of the cost, within 1 % on the bottle).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -160,6 +161,8 @@ struct Grasp {
 struct PlanStats {
   size_t candidates = 0, returned = 0;
   std::map<RejectReason, size_t> rejected;  // width, ..., not_force_closure (see above)
+  // Repeated candidates, refined poses within same_grasp_pose() of a better one, and
+  // grasps dropped for min_separation (down to the last one returned).
   size_t duplicates = 0;
   size_t refined = 0;  // every survivor of the seed checks
 };

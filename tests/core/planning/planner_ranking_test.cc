@@ -253,11 +253,13 @@ TEST(PlannerRanking, NoTwoReturnedGraspsAreCloserThanMinSeparation) {
     const PlanResult w = plan_uncached(p->context, wide);
     expect_separated(w, wide.min_separation, name + " (20 mm, 0.8 rad)");
     EXPECT_LE(w.grasps.size(), r.grasps.size()) << name;
-    if (w.grasps.size() < r.grasps.size())
+    if (w.grasps.size() < r.grasps.size()) {
       EXPECT_GT(w.stats.duplicates, r.stats.duplicates) << name;
+    }
     // The best grasp is the same: separation only drops grasps below a kept one.
-    if (!r.grasps.empty())
+    if (!r.grasps.empty()) {
       EXPECT_EQ(w.grasps.at(0).X_OG.matrix(), r.grasps[0].X_OG.matrix()) << name;
+    }
   }
 }
 
