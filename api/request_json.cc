@@ -41,6 +41,7 @@ GripperParams parse_gripper(const Json& j) {
     const GripperField* f = find_gripper_field(key);
     if (!f) bad("gripper." + key + ": unknown field (known: " + gripper_field_names() + ")");
     const std::string name = "gripper." + key;
+    if (f->is_optional() && value.is_null()) continue;  // null: absent, as if left out
     double* v = f->values(g);
     if (f->count() == 1) {
       *v = number(value, name);
@@ -56,6 +57,7 @@ GripperParams parse_gripper(const Json& j) {
 Json gripper_json(const GripperParams& g) {
   Json out = Json::object();
   for (const GripperField& f : gripper_fields()) {
+    if (!f.present(g)) continue;  // an optional field nobody gave: no value to echo
     const double* v = f.values(g);
     if (f.count() == 1) {
       out[f.name] = *v;

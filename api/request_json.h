@@ -14,7 +14,9 @@
 namespace quadgrasp::api {
 
 // {max_opening, min_opening, pad_width, ...} over the defaults; null or absent = defaults.
+// An optional field (max_grip_force) given as null is absent.
 GripperParams parse_gripper(const Json& j);
+// Every value in force, in table order; an absent optional field is left out.
 Json gripper_json(const GripperParams& g);
 
 // {position[3], orientation[4] (x, y, z, w)} or {matrix[16]} (row-major) -> X.

@@ -50,13 +50,18 @@ constexpr GripperField kFields[] = {
      "how far back along −z_G the approach starts"},
     {"clearance", &GripperParams::clearance, nullptr, "m", "", 0, 0.5, true,
      "extra opening per side on the approach"},
+    {"max_grip_force", nullptr, nullptr, "N", "a force", 0, 1e5, false,
+     "the most each pad can press with (optional: absent, no grasp says whether it holds)",
+     &GripperParams::max_grip_force},
 };
 
 // Every member of GripperParams has its row: their sizes add up to the struct's.
 constexpr size_t table_bytes() {
   size_t bytes = 0;
   for (const GripperField& f : kFields)
-    bytes += f.scalar ? sizeof(double) : sizeof(Eigen::Vector3d);
+    bytes += f.scalar     ? sizeof(double)
+             : f.optional ? sizeof(std::optional<double>)
+                          : sizeof(Eigen::Vector3d);
   return bytes;
 }
 static_assert(table_bytes() == sizeof(GripperParams),
@@ -69,6 +74,22 @@ std::string format_number(double v) {
 }
 
 }  // namespace
+
+double* GripperField::values(GripperParams& g) const {
+  if (scalar) return &(g.*scalar);
+  if (vector) return (g.*vector).data();
+  std::optional<double>& v = g.*optional;
+  if (!v) v = 0.0;
+  return &*v;
+}
+
+const double* GripperField::values(const GripperParams& g) const {
+  static constexpr double kAbsent = std::numeric_limits<double>::quiet_NaN();
+  if (scalar) return &(g.*scalar);
+  if (vector) return (g.*vector).data();
+  const std::optional<double>& v = g.*optional;
+  return v ? &*v : &kAbsent;
+}
 
 bool GripperField::in_range(double v) const {
   return std::isfinite(v) && (lo_closed ? v >= lo : v > lo) && v <= hi;
@@ -107,6 +128,7 @@ void validate(const GripperParams& g) {
   // then the rules between two fields, naming both with their values (either may be
   // the one the client sent, the other a default).
   for (const GripperField& f : kFields) {
+    if (!f.present(g)) continue;  // an optional field left out
     const double* v = f.values(g);
     for (int i = 0; i < f.count(); ++i)
       if (!f.in_range(v[i])) require(false, f.name, f.range_text().c_str());

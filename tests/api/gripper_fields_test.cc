@@ -26,6 +26,15 @@ GripperParams nudged(const GripperField& f, GripperParams g = {}) {
   return g;
 }
 
+// The same value (or both absent: an optional field reads as NaN then).
+bool same_values(const GripperField& f, const GripperParams& a, const GripperParams& b) {
+  if (f.present(a) != f.present(b)) return false;
+  if (!f.present(a)) return true;
+  for (int i = 0; i < f.count(); ++i)
+    if (f.values(a)[i] != f.values(b)[i]) return false;
+  return true;
+}
+
 Json values_json(const GripperField& f, const GripperParams& g) {
   const double* v = f.values(g);
   if (f.count() == 1) return *v;
@@ -46,9 +55,29 @@ TEST(GripperFields, EveryFieldIsParsedIntoItsMember) {
     ASSERT_NO_THROW(validate(want));
     const GripperParams got = parse_gripper(Json{{f.name, values_json(f, want)}});
     for (const GripperField& other : gripper_fields())
-      for (int i = 0; i < other.count(); ++i)
-        EXPECT_EQ(other.values(got)[i], other.values(want)[i]) << other.name << "[" << i << "]";
+      EXPECT_TRUE(same_values(other, got, want)) << other.name;
   }
+}
+
+// max_grip_force: absent by default, left out of the echo, null reads as absent, and
+// the memo key tells absence from any value (values() reads it as NaN).
+TEST(GripperFields, AnOptionalFieldIsAbsentUntilGiven) {
+  const GripperField* f = find_gripper_field("max_grip_force");
+  ASSERT_NE(f, nullptr);
+  EXPECT_TRUE(f->is_optional());
+  const GripperParams defaults;
+  EXPECT_FALSE(f->present(defaults));
+  EXPECT_TRUE(std::isnan(f->values(defaults)[0]));
+  EXPECT_FALSE(gripper_json(defaults).contains("max_grip_force"));
+  EXPECT_NO_THROW(validate(defaults));
+  EXPECT_FALSE(parse_gripper(Json{{"max_grip_force", nullptr}}).max_grip_force.has_value());
+  const GripperParams given = parse_gripper(Json{{"max_grip_force", 40}});
+  ASSERT_TRUE(given.max_grip_force.has_value());
+  EXPECT_EQ(*given.max_grip_force, 40);
+  EXPECT_EQ(gripper_json(given)["max_grip_force"], 40.0);
+  EXPECT_EQ(f->range_text(), "must be a force in (0, 100000] N");
+  for (const Json& bad : {Json(0), Json(-1), Json("40"), Json(2e5)})
+    EXPECT_THROW(parse_gripper(Json{{"max_grip_force", bad}}), InputError) << bad;
 }
 
 TEST(GripperFields, EveryFieldIsEchoedInTableOrderAndReadsBack) {
@@ -63,8 +92,7 @@ TEST(GripperFields, EveryFieldIsEchoedInTableOrderAndReadsBack) {
   for (const GripperField& f : gripper_fields())
     EXPECT_EQ(echo[f.name], values_json(f, g)) << f.name;
   const GripperParams back = parse_gripper(echo);
-  for (const GripperField& f : gripper_fields())
-    for (int i = 0; i < f.count(); ++i) EXPECT_EQ(f.values(back)[i], f.values(g)[i]) << f.name;
+  for (const GripperField& f : gripper_fields()) EXPECT_TRUE(same_values(f, back, g)) << f.name;
 }
 
 TEST(GripperFields, EveryValueOutOfItsRangeIsRefusedByName) {
@@ -97,7 +125,7 @@ TEST(GripperFields, RangeMessagesAreTheOnesClientsKnow) {
   EXPECT_EQ(gripper_field_names(),
             "max_opening, min_opening, pad_width, pad_length, finger_thickness, finger_length, "
             "palm_size, "
-            "closing_depth, friction, pregrasp_distance, clearance");
+            "closing_depth, friction, pregrasp_distance, clearance, max_grip_force");
   try {
     parse_gripper(Json{{"closing_dept", 0.002}});
     ADD_FAILURE() << "a misspelt field was accepted";
@@ -153,6 +181,10 @@ TEST(GripperFields, TheOpenApiSchemasListEveryFieldWithItsDefault) {
       ASSERT_TRUE(properties.contains(f.name)) << f.name;
       EXPECT_EQ(properties[f.name]["type"], f.count() == 1 ? "number" : "array") << f.name;
       const std::string description = properties[f.name]["description"];
+      if (f.is_optional()) {  // no default: the description says what absence means
+        EXPECT_NE(description.find("optional"), std::string::npos) << f.name;
+        continue;
+      }
       const size_t at = description.rfind("default ");
       ASSERT_NE(at, std::string::npos) << f.name;
       EXPECT_EQ(Json::parse(description.substr(at + 8)), defaults[f.name]) << f.name;
