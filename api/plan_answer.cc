@@ -1,5 +1,7 @@
 #include "api/plan_answer.h"
 
+#include <cmath>
+
 #include "api/request_json.h"
 #include "core/mechanics/stability.h"
 
@@ -15,7 +17,36 @@ Json source_json(const std::optional<GraspSource>& source) {
   return j;
 }
 
-Json grasp_json(const Grasp& g, const std::optional<Eigen::Isometry3d>& X_WO) {
+namespace {
+
+// The figures issue 11 adds, each only when it was computed and is a number.
+void put_robust_and_grip_figures(Json& j, const Grasp& g, std::optional<double> max_grip_force_N) {
+  auto finite = [](const std::optional<double>& v) { return v && std::isfinite(*v); };
+  if (finite(g.robust_index)) j["robust_index"] = *g.robust_index;
+  const auto& required = g.required_grip_force_N;
+  if (finite(required)) j["required_grip_force"] = *required;
+  if (finite(g.robust_required_grip_force_N))
+    j["robust_required_grip_force"] = *g.robust_required_grip_force_N;
+  if (!required || std::isnan(*required) || !max_grip_force_N) return;
+  if (std::isinf(*required)) {  // no grip force holds the weight here
+    j["holds"] = false;
+    return;
+  }
+  j["holds"] = *required <= *max_grip_force_N;
+  j["grip_force_margin"] = *max_grip_force_N - *required;
+}
+
+Json answer_head(const std::string& mesh_id, bool cached, const GripperParams& gripper,
+                 const Figures& figures, const RankingRequest* ranking) {
+  Json j = {{"mesh_id", mesh_id}, {"cached", cached}, {"gripper", gripper_json(gripper)}};
+  put_figures_json(j, figures, ranking);
+  return j;
+}
+
+}  // namespace
+
+Json grasp_json(const Grasp& g, const std::optional<Eigen::Isometry3d>& X_WO,
+                std::optional<double> max_grip_force_N) {
   Json contacts = Json::array();
   for (const PadContact& c : g.contacts)
     contacts.push_back({{"position", to_json(c.p_OC)},
@@ -36,6 +67,7 @@ Json grasp_json(const Grasp& g, const std::optional<Eigen::Isometry3d>& X_WO) {
   j["contacts"] = contacts;
   j["stability_index"] = g.stability_index;
   j["epsilon"] = g.epsilon;
+  put_robust_and_grip_figures(j, g, max_grip_force_N);
   return j;
 }
 
@@ -61,35 +93,41 @@ Json stats_json(const PlanStats& s) {
 
 Json plan_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper,
                  const PlanResult& result, const std::optional<Eigen::Isometry3d>& X_WO,
-                 const Json& timing_ms, const std::vector<std::string>& warnings) {
+                 const Json& timing_ms, const std::vector<std::string>& warnings,
+                 const Figures& figures, const RankingRequest& ranking) {
   Json grasps = Json::array();
-  for (const Grasp& g : result.grasps) grasps.push_back(grasp_json(g, X_WO));
-  return {{"mesh_id", mesh_id},
-          {"cached", cached},
-          {"gripper", gripper_json(gripper)},
-          {"grasps", grasps},
-          {"stats", stats_json(result.stats)},
-          {"warnings", warnings},
-          {"timing_ms", timing_ms}};
+  for (const Grasp& g : result.grasps)
+    grasps.push_back(grasp_json(g, X_WO, gripper.max_grip_force));
+  Json j = answer_head(mesh_id, cached, gripper, figures, &ranking);
+  j["grasps"] = grasps;
+  j["stats"] = stats_json(result.stats);
+  j["warnings"] = warnings;
+  j["timing_ms"] = timing_ms;
+  return j;
 }
 
 Json score_answer(const std::string& mesh_id, bool cached, const GripperParams& gripper,
                   const ScoreResult& result, const std::optional<Eigen::Isometry3d>& X_WO,
-                  const Json& timing_ms, const std::vector<std::string>& warnings) {
+                  const Json& timing_ms, const std::vector<std::string>& warnings,
+                  const Figures& figures) {
   const bool held = result.reject == RejectReason::none;
-  Json grasp = grasp_json(result.grasp, X_WO);
+  Json grasp = grasp_json(result.grasp, X_WO, gripper.max_grip_force);
   // A rejected pose holds nothing: its figures are null, not zeros that read as a grasp
-  // (a width of 0, contacts at the origin, an index without an epsilon). The pose stays.
-  if (!held)
+  // (a width of 0, contacts at the origin, an index without an epsilon). The pose stays;
+  // the figures that are there only when computed are not there.
+  if (!held) {
     for (const char* key : {"width", "contacts", "stability_index", "epsilon"})
       grasp[key] = nullptr;
-  return {{"mesh_id", mesh_id},
-          {"cached", cached},
-          {"gripper", gripper_json(gripper)},
-          {"grasp", grasp},
-          {"rejected", held ? Json(nullptr) : Json(std::string(to_string(result.reject)))},
-          {"warnings", warnings},
-          {"timing_ms", timing_ms}};
+    for (const char* key : {"robust_index", "required_grip_force", "robust_required_grip_force",
+                            "holds", "grip_force_margin"})
+      grasp.erase(key);
+  }
+  Json j = answer_head(mesh_id, cached, gripper, figures, nullptr);
+  j["grasp"] = grasp;
+  j["rejected"] = held ? Json(nullptr) : Json(std::string(to_string(result.reject)));
+  j["warnings"] = warnings;
+  j["timing_ms"] = timing_ms;
+  return j;
 }
 
 }  // namespace quadgrasp::api

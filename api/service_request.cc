@@ -37,6 +37,14 @@ void refuse_unknown(const Json& body, const std::set<std::string>& known, const 
       bad(key + ": unknown field of " + what + " (known: " + joined(known) + ")");
 }
 
+// The fields of a request: `base` and the figure fields (api/figures_json.h).
+std::set<std::string> with_figures(std::set<std::string> base, bool ranking) {
+  for (const char* f : kFigureFields) base.insert(f);
+  if (ranking)
+    for (const char* f : kRankingFields) base.insert(f);
+  return base;
+}
+
 std::vector<double> normalized_levels(std::vector<double> levels) {
   std::sort(levels.begin(), levels.end());
   levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
@@ -46,8 +54,9 @@ std::vector<double> normalized_levels(std::vector<double> levels) {
 std::vector<double> levels_from_json(const Json& j) {
   if (j.is_null()) return normalized_levels(SegmentationOptions{}.levels_m);
   if (j.is_string()) return normalized_levels(parse_levels(j.get<std::string>()));
-  if (!j.is_array() || j.empty() || j.size() > 16)
-    bad("levels: must be an array of 1 to 16 error thresholds in metres, e.g. [0.001, 0.002]");
+  if (!j.is_array() || j.empty() || j.size() > kMaxLevels)
+    bad("levels: must be an array of 1 to " + std::to_string(kMaxLevels) +
+        " error thresholds in metres, e.g. [0.001, 0.002]");
   std::vector<double> levels;
   for (size_t i = 0; i < j.size(); ++i) {
     const double v = j[i].is_number() ? j[i].get<double>() : NAN;
@@ -84,7 +93,7 @@ ContactModelKind contact_model_from_json(const Json& j) {
 }
 
 size_t max_grasps_from_json(const Json& j) {
-  if (j.is_null()) return 10;
+  if (j.is_null()) return PlanOptions{}.max_grasps;
   if (!j.is_number_integer() || j.get<int64_t>() < 1 || j.get<int64_t>() > int64_t(kMaxGraspsLimit))
     bad("max_grasps: must be an integer in [1, " + std::to_string(kMaxGraspsLimit) + "]");
   return j.get<size_t>();
@@ -193,10 +202,12 @@ SegmentRequest parse_segment_request(const Json& body) {
 
 PlanRequest parse_plan_request(const Json& body) {
   require_object(body);
-  refuse_unknown(body,
-                 {"mesh", "mesh_id", "unit", "levels", "gripper", "obstacles", "object_pose",
-                  "max_grasps", "contact_model", "allow_non_force_closure"},
-                 "a plan request");
+  refuse_unknown(
+      body,
+      with_figures({"mesh", "mesh_id", "unit", "levels", "gripper", "obstacles", "object_pose",
+                    "max_grasps", "contact_model", "allow_non_force_closure"},
+                   true),
+      "a plan request");
   PlanRequest r;
   r.mesh = mesh_ref_from_json(body);
   r.levels = levels_from_json(field(body, "levels"));
@@ -208,14 +219,21 @@ PlanRequest parse_plan_request(const Json& body) {
     bad("allow_non_force_closure: must be true or false");
   r.allow_non_force_closure = allow.is_boolean() && allow.get<bool>();
   r.scene = parse_scene(field(body, "obstacles"), field(body, "object_pose"));
+  r.figures = parse_figures(body);
+  r.ranking = parse_ranking(body, r.figures);
   return r;
 }
 
 ScoreRequest parse_score_request(const Json& body) {
   require_object(body);
+  for (const char* f : kRankingFields)
+    if (body.contains(f))
+      bad(std::string(f) + ": ranks and spaces a plan's grasps; a score has one grasp (send " + f +
+          " to /v1/plan)");
   refuse_unknown(body,
-                 {"mesh", "mesh_id", "unit", "levels", "gripper", "obstacles", "object_pose",
-                  "contact_model", "grasp"},
+                 with_figures({"mesh", "mesh_id", "unit", "levels", "gripper", "obstacles",
+                               "object_pose", "contact_model", "grasp"},
+                              false),
                  "a score request");
   ScoreRequest r;
   r.mesh = mesh_ref_from_json(body);
@@ -224,6 +242,7 @@ ScoreRequest parse_score_request(const Json& body) {
   r.contact_model = contact_model_from_json(field(body, "contact_model"));
   r.grasp = parse_grasp(field(body, "grasp"));
   r.scene = parse_scene(field(body, "obstacles"), field(body, "object_pose"));
+  r.figures = parse_figures(body);
   return r;
 }
 
@@ -239,8 +258,10 @@ SegmentRequest segment_request_from_query(std::string bytes, std::optional<MeshF
 
 PlanRequest plan_request_from_query(std::string bytes, std::optional<MeshFormat> format,
                                     const QueryParams& params) {
-  const Query q(params, {"unit", "format", "levels", "max_grasps", "contact_model",
-                         "allow_non_force_closure"});
+  std::set<std::string> known = {"unit",       "format",        "levels",
+                                 "max_grasps", "contact_model", "allow_non_force_closure"};
+  for (const char* p : kFigureQueryParameters) known.insert(p);
+  const Query q(params, known);
   PlanRequest r;
   r.mesh = mesh_ref_from_query(std::move(bytes), format, q);
   r.levels = levels_from_query(q);
@@ -254,6 +275,14 @@ PlanRequest plan_request_from_query(std::string bytes, std::optional<MeshFormat>
   if (const auto v = q.get("contact_model")) r.contact_model = contact_model_from(*v);
   if (const auto v = q.get("allow_non_force_closure"))
     r.allow_non_force_closure = bool_from("allow_non_force_closure", *v);
+  // The figure parameters as the JSON body would give them, read by the same parser.
+  Json body = Json::object();
+  for (const char* p : {"mass", "density", "center_of_mass"})
+    if (const auto v = q.get(p)) body["object"][p] = figure_query_value(p, *v);
+  for (const char* p : {"gravity", "support", "rank_by"})
+    if (const auto v = q.get(p)) body[p] = figure_query_value(p, *v);
+  r.figures = parse_figures(body);
+  r.ranking = parse_ranking(body, r.figures);
   return r;
 }
 

@@ -5,13 +5,16 @@
 // `mesh_id`, plus
 //   segment: unit, levels, face_ids
 //   plan:    unit, levels, gripper, obstacles, object_pose, max_grasps, contact_model,
-//            allow_non_force_closure
+//            allow_non_force_closure, object, gravity, pose_tolerance, support,
+//            rank_by, min_separation (api/figures_json.h)
 //   score:   unit, levels, gripper, obstacles, object_pose, contact_model, grasp {pose,
-//            source?} (a grasp of a plan answer is accepted as it is)
+//            source?} (a grasp of a plan answer is accepted as it is), object, gravity,
+//            pose_tolerance, support (one grasp: no rank_by, no min_separation)
 // Raw mesh body: the file itself; its format from the content type or `format`, and
 // the options above that are plain values as query parameters (unit, format, levels
 // "0.001,0.002", max_grasps, contact_model, allow_non_force_closure, face_ids; a
-// boolean as true/false or 1/0). Score needs a JSON body.
+// boolean as true/false or 1/0; mass, density, center_of_mass and gravity "x,y,z",
+// support, rank_by). Score needs a JSON body.
 // Unknown fields and parameters are refused, not ignored: a misspelt "max_grasp" must
 // not silently fall back to the default. Errors throw InputError naming the field.
 //
@@ -27,12 +30,15 @@
 #include <string>
 #include <vector>
 
+#include "api/figures_json.h"
 #include "api/json_geometry.h"
 #include "api/mesh_request.h"
+#include "api/options.h"
 #include "api/request_json.h"
 #include "api/scene_json.h"
 #include "core/planning/grasp_evaluation.h"
 #include "core/planning/gripper.h"
+#include "core/planning/planner.h"
 
 namespace quadgrasp::api {
 
@@ -53,10 +59,12 @@ struct PlanRequest {
   MeshRef mesh;
   std::vector<double> levels;
   GripperParams gripper;
-  size_t max_grasps = 10;
-  ContactModelKind contact_model = ContactModelKind::quadric;
+  size_t max_grasps = PlanOptions{}.max_grasps;
+  ContactModelKind contact_model = PlanOptions{}.contact_model;
   bool allow_non_force_closure = false;  // also grasps with epsilon 0
   SceneRequest scene;                    // obstacles and object_pose
+  FigureRequest figures;                 // object, gravity, pose_tolerance, support
+  RankingRequest ranking;                // rank_by, min_separation
 };
 
 struct ScoreRequest {
@@ -66,6 +74,7 @@ struct ScoreRequest {
   ContactModelKind contact_model = ContactModelKind::quadric;
   GraspRequest grasp;  // its source's level and clusters: check_source() once segmented
   SceneRequest scene;
+  FigureRequest figures;
 };
 
 constexpr size_t kMaxGraspsLimit = 1000;

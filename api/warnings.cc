@@ -147,6 +147,50 @@ std::vector<std::string> below_planes(const Mesh& mesh, const Scene& scene) {
   return out;
 }
 
+// "grasps 3, 7" / "grasp 3" / "this pose": the grasps whose figure `of` is +inf.
+std::vector<std::string> grip_force_warnings(const std::vector<const Grasp*>& grasps, bool score,
+                                             const GripperParams* gripper) {
+  std::vector<std::string> out;
+  auto named = [&](std::optional<double> Grasp::*of) -> std::string {
+    std::string ids;
+    size_t n = 0;
+    for (const Grasp* g : grasps)
+      if ((g->*of) && std::isinf(*(g->*of))) ids += (n++ ? ", " : "") + std::to_string(g->id);
+    if (n == 0) return "";
+    return score ? "at this pose" : (n == 1 ? "in grasp " : "in grasps ") + ids;
+  };
+  const std::string inf = named(&Grasp::required_grip_force_N);
+  if (!inf.empty())
+    out.push_back("no grip force holds the object's weight " + inf +
+                  " (the pads cannot resist its wrench at any force): "
+                  "required_grip_force is left out" +
+                  (gripper && gripper->max_grip_force ? ", holds is false" : ""));
+  const std::string robust_inf = named(&Grasp::robust_required_grip_force_N);
+  if (!robust_inf.empty())
+    out.push_back("no grip force holds the object's weight at every pose within pose_tolerance " +
+                  robust_inf + ": robust_required_grip_force is left out");
+  if (gripper && gripper->max_grip_force) {
+    const Grasp* least = nullptr;
+    for (const Grasp* g : grasps)
+      if (g->required_grip_force_N && std::isfinite(*g->required_grip_force_N) &&
+          (!least || *g->required_grip_force_N < *least->required_grip_force_N))
+        least = g;
+    const bool any_required = std::any_of(grasps.begin(), grasps.end(), [](const Grasp* g) {
+      return g->required_grip_force_N.has_value();
+    });
+    const double max = *gripper->max_grip_force;
+    if (any_required && (!least || *least->required_grip_force_N > max))
+      out.push_back(
+          std::string(score ? "this pose does not hold" : "none of the grasps holds") +
+          " with max_grip_force " + format("%.3g N", max) +
+          (least ? ": " + std::string(score ? "it needs " : "the least required_grip_force is ") +
+                       format("%.3g N", *least->required_grip_force_N) +
+                       (score ? "" : " (grasp " + std::to_string(least->id) + ")")
+                 : ""));
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string format_length(double metres) {
@@ -169,6 +213,14 @@ std::vector<std::string> answer_warnings(const WarningInputs& in) {
                       std::string(reject_explanation(in.score->reject));
     if (in.score->reject == RejectReason::width && in.gripper) why += " " + stroke(*in.gripper);
     out.push_back(why + ")");
+  }
+  {
+    std::vector<const Grasp*> grasps;
+    if (in.plan)
+      for (const Grasp& g : in.plan->grasps) grasps.push_back(&g);
+    if (in.score && in.score->reject == RejectReason::none) grasps.push_back(&in.score->grasp);
+    const auto grip = grip_force_warnings(grasps, in.score != nullptr, in.gripper);
+    out.insert(out.end(), grip.begin(), grip.end());
   }
 
   const double largest = size.maxCoeff();

@@ -8,6 +8,13 @@
 //                            the counts of stats.rejected by decreasing count; or no
 //                            candidate at all, with the object's size vs max_opening or
 //                            the largest cluster), or a score whose pose is rejected
+//   "no grip force holds ..." a grasp whose required_grip_force is +inf (left out of
+//                            the answer), naming the grasps; the same for
+//                            robust_required_grip_force ("... at every pose within
+//                            pose_tolerance ...")
+//   "none of the grasps ..." with max_grip_force, when no grasp with a required grip
+//                            force holds, with the least one needed (a score: "this
+//                            pose does not hold ...")
 //   "the object is ... "     its bounding box's largest side over 2 m or under 5 mm,
 //                            with the unit it was read in and the one that would fit
 //   "the object lies ..."    some of it behind a plane obstacle (world frame, object

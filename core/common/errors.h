@@ -12,7 +12,8 @@
 namespace quadgrasp {
 
 enum class InputErrorKind {
-  malformed,           // the bytes are not a valid mesh of the named format (422)
+  malformed,           // the bytes are not a valid mesh of the named format, or the mesh
+                       // cannot give what is asked of it (not closed: no volume) (422)
   unsupported_format,  // a format quadgrasp does not read (415)
   too_large,           // over a configured limit on faces, vertices or bytes (413)
   invalid_argument,    // an option is out of range or of the wrong type (400)

@@ -2,8 +2,10 @@
 // request_id}, and the one place where an exception becomes an HTTP status.
 //
 //   HttpError            its own status (401, 404, 405, 408, 413, 415, 503, ...)
-//   InputError           malformed → 422, unsupported_format → 415, too_large → 413,
-//                        invalid_argument → 400; detail = its message
+//   InputError           malformed → 422 (a mesh that is not valid, or that cannot give
+//                        what the request asks of it: an object's density or volume
+//                        centroid on a mesh that is not closed), unsupported_format → 415,
+//                        too_large → 413, invalid_argument → 400; detail = its message
 //   MeshNotFound         404, telling the client to send the mesh
 //   Overloaded           503 with Retry-After
 //   DeadlineExceeded     504

@@ -174,6 +174,12 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
   options.deadline = clock.deadline;
   options.scene = scene(request.scene, clock.deadline);
   const Resolved r = resolve(request.mesh, request.levels, clock, trace);
+  const PlanningContext& context = r.entry->context;
+  const api::Figures figures =
+      api::resolve_figures(request.figures, *context.mesh, context.mass, options.scene);
+  options.figures = figures.options();
+  options.rank_by = request.ranking.rank_by;
+  options.min_separation = request.ranking.min_separation;
   const auto start = Clock::now();
   const PlanResult result = compute_.run(
       [&] { return quadgrasp::plan(r.entry->context, options, &compute_.pool()); }, clock.deadline);
@@ -188,20 +194,23 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
                                               .segmentation = &r.entry->segmentation,
                                               .plan = &result});
   return api::plan_answer(imported.info.mesh_id, r.cached, options.gripper, result,
-                          options.scene.X_WO, timing, warnings);
+                          options.scene.X_WO, timing, warnings, figures, request.ranking);
 }
 
 api::Json Service::score(const api::ScoreRequest& request, const RequestClock& clock,
                          RequestTrace& trace) {
-  const Scene scene_W = scene(request.scene, clock.deadline);
+  Scene scene_W = scene(request.scene, clock.deadline);
   const Resolved r = resolve(request.mesh, request.levels, clock, trace);
   const auto& source = request.grasp.source;
   if (source) api::check_source(*source, r.entry->segmentation);
+  const PlanningContext& context = r.entry->context;
+  const api::Figures figures =
+      api::resolve_figures(request.figures, *context.mesh, context.mass, scene_W);
   const auto start = Clock::now();
   const ScoreResult result = compute_.run(
       [&] {
-        return quadgrasp::score(r.entry->context, request.grasp.X_OG, source, request.gripper,
-                                request.contact_model, scene_W);
+        return quadgrasp::score(context, request.grasp.X_OG, source, request.gripper,
+                                request.contact_model, scene_W, figures.options());
       },
       clock.deadline);
   const api::Json timing = timing_json(r.timing(clock), "score", ms_since(start));
@@ -213,7 +222,7 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
                                               .gripper = &request.gripper,
                                               .score = &result});
   return api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result, scene_W.X_WO,
-                           timing, warnings);
+                           timing, warnings, figures);
 }
 
 api::Json Service::mesh_status(const std::string& mesh_id) {
