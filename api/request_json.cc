@@ -197,7 +197,9 @@ GraspRequest parse_grasp(const Json& grasp) {
 
 Json read_json_file(const std::string& path, const char* what) {
   std::ifstream in(path);
-  if (!in) bad(std::string(what) + ": cannot read " + path);
+  if (!in)
+    bad(std::string(what) + ": cannot read the file " + path +
+        " (a value starting with { or [ is read as inline JSON, any other as a file's path)");
   std::ostringstream text;
   text << in.rdbuf();
   Json j = Json::parse(text.str(), nullptr, false);

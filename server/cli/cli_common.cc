@@ -116,25 +116,91 @@ void add_planning_args(CLI::App& app, MeshArgs& mesh, std::string& levels, std::
   add_mesh_args(app, mesh);
   app.add_option("--levels", levels, "Segmentation error thresholds in metres, comma separated")
       ->capture_default_str();
-  app.add_option("--gripper", gripper, "Gripper JSON (metres; missing fields take the defaults)");
+  app.add_option(
+      "--gripper", gripper,
+      std::string("Gripper JSON (metres; missing fields take the defaults)") + kJsonArgumentForms);
   app.add_option("--object-pose", object_pose,
-                 "Object pose X_WO as JSON {position, orientation}: adds pose_world");
+                 std::string("Object pose X_WO as JSON {position, orientation}: adds pose_world") +
+                     kJsonArgumentForms);
   app.add_option("--obstacles", obstacles,
-                 "Obstacles JSON, a list in the world frame: {type: plane, point, normal}, {type: "
-                 "box, pose, size}, "
-                 "{type: mesh, mesh: {vertices, faces} or {format, data (base64)}} (metres)");
+                 std::string("Obstacles JSON, a list in the world frame: {type: plane, point, "
+                             "normal}, {type: box, pose, size}, {type: mesh, mesh: {vertices, "
+                             "faces} or {format, data (base64)}} (metres)") +
+                     kJsonArgumentForms);
   app.add_option("--contact-model", model,
                  "quadric (fitted surfaces, fast) or mesh (the triangles)")
       ->check(CLI::IsMember({"quadric", "mesh"}))
       ->capture_default_str();
 }
 
-Scene scene_from(const std::string& obstacles_path, const std::string& object_pose_path) {
+void add_figure_args(CLI::App& app, FigureArgs& args) {
+  app.add_option("--object", args.object,
+                 std::string("The object's load: {\"mass\": kg} or {\"density\": kg/m³}, "
+                             "optional \"center_of_mass\": [x, y, z] (metres, object frame; "
+                             "default the mesh's volume centroid)") +
+                     kJsonArgumentForms);
+  app.add_option("--gravity", args.gravity,
+                 "Gravity in the world frame, m/s²: x,y,z or a JSON array (default 0,0,-9.81)");
+  app.add_option("--pose-tolerance", args.pose_tolerance,
+                 std::string("Pose error for the robust figures: {\"position\": m, \"angle\": "
+                             "rad} (default 0.002 m, 0.05 rad), or off") +
+                     kJsonArgumentForms);
+  app.add_option("--support", args.support,
+                 "lowest: a plane under the object's lowest point (world frame), normal against "
+                 "gravity, added to the obstacles")
+      ->check(CLI::IsMember({"lowest"}));
+}
+
+void add_ranking_args(CLI::App& app, RankingArgs& args) {
+  app.add_option("--rank-by", args.rank_by,
+                 "stability_index (default), robust_index, required_grip_force (needs --object) "
+                 "or epsilon")
+      ->check(CLI::IsMember({"stability_index", "robust_index", "required_grip_force", "epsilon"}));
+  app.add_option("--min-separation", args.min_separation,
+                 std::string("No two grasps closer than {\"position\": m, \"angle\": rad} "
+                             "(default 0.005 m, 15°)") +
+                     kJsonArgumentForms);
+}
+
+api::Json figure_body(const FigureArgs& f, const RankingArgs* ranking) {
+  api::Json body = api::Json::object();
+  if (!f.object.empty()) body["object"] = json_argument(f.object, "--object");
+  if (!f.gravity.empty()) {
+    const size_t first = f.gravity.find_first_not_of(" \t\n\r");
+    body["gravity"] = first != std::string::npos && f.gravity[first] == '['
+                          ? json_argument(f.gravity, "--gravity")
+                          : api::figure_query_value("gravity", f.gravity);
+  }
+  if (!f.pose_tolerance.empty())
+    body["pose_tolerance"] = f.pose_tolerance == "off" || f.pose_tolerance == "null"
+                                 ? api::Json(nullptr)
+                                 : json_argument(f.pose_tolerance, "--pose-tolerance");
+  if (!f.support.empty()) body["support"] = f.support;
+  if (ranking) {
+    if (!ranking->rank_by.empty()) body["rank_by"] = ranking->rank_by;
+    if (!ranking->min_separation.empty())
+      body["min_separation"] = json_argument(ranking->min_separation, "--min-separation");
+  }
+  return body;
+}
+
+api::Json json_argument(const std::string& value, const char* flag) {
+  const size_t first = value.find_first_not_of(" \t\n\r");
+  if (first == std::string::npos || (value[first] != '{' && value[first] != '['))
+    return api::read_json_file(value, flag);
+  api::Json j = api::Json::parse(value, nullptr, false);
+  if (j.is_discarded())
+    throw InputError(InputErrorKind::invalid_argument,
+                     std::string(flag) + ": starts with " + value[first] +
+                         " but is not valid JSON (inline JSON, or the path of a JSON file)");
+  return j;
+}
+
+Scene scene_from(const std::string& obstacles_value, const std::string& object_pose) {
   const api::Json obstacles =
-      obstacles_path.empty() ? api::Json() : api::read_json_file(obstacles_path, "--obstacles");
-  const api::Json pose = object_pose_path.empty()
-                             ? api::Json()
-                             : api::read_json_file(object_pose_path, "--object-pose");
+      obstacles_value.empty() ? api::Json() : json_argument(obstacles_value, "--obstacles");
+  const api::Json pose =
+      object_pose.empty() ? api::Json() : json_argument(object_pose, "--object-pose");
   const api::SceneRequest request = api::parse_scene(obstacles, pose);
   api::ObstacleMeshSource source;
   source.find = [](const std::string&, size_t index) -> std::shared_ptr<const ImportedMesh> {
@@ -150,9 +216,8 @@ Scene scene_from(const std::string& obstacles_path, const std::string& object_po
   return api::resolve_scene(request, source);
 }
 
-GripperParams gripper_from(const std::string& path) {
-  return path.empty() ? GripperParams{}
-                      : api::parse_gripper(api::read_json_file(path, "--gripper"));
+GripperParams gripper_from(const std::string& value) {
+  return value.empty() ? GripperParams{} : api::parse_gripper(json_argument(value, "--gripper"));
 }
 
 ContactModelKind model_of(const std::string& name) {

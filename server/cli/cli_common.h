@@ -5,8 +5,8 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include "api/figures_json.h"
 #include "api/json_geometry.h"
-
 #include "api/options.h"
 #include "core/import/mesh_import.h"
 #include "core/planning/grasp_evaluation.h"
@@ -52,10 +52,35 @@ void add_planning_args(CLI::App& app, MeshArgs& mesh, std::string& levels, std::
                        std::string& object_pose, std::string& obstacles, std::string& model);
 // --obstacles and --object-pose, read with the server's parser (api/scene_json.h): the
 // same forms as obstacles and object_pose, inline meshes in metres as {vertices, faces}
-// or {format, data}; a mesh_id is refused, the command line holds no meshes.
-Scene scene_from(const std::string& obstacles_path, const std::string& object_pose_path);
+// or {format, data}; a mesh_id is refused, the command line holds no meshes. Each flag
+// is inline JSON or a file (json_argument()).
+Scene scene_from(const std::string& obstacles, const std::string& object_pose);
 // --gripper (empty: the defaults).
-GripperParams gripper_from(const std::string& path);
+GripperParams gripper_from(const std::string& value);
+
+// A JSON-valued flag's value: inline JSON when it starts with `{` or `[` (after blanks),
+// else the path of a JSON file. InputError naming the flag when it is neither.
+api::Json json_argument(const std::string& value, const char* flag);
+// What the --help of a JSON-valued flag says of its forms.
+constexpr const char* kJsonArgumentForms = " (inline JSON, or the path of a JSON file)";
+
+// --object, --gravity, --pose-tolerance, --support (plan and score) and --rank-by,
+// --min-separation (plan): the request fields of api/figures_json.h, built into the same
+// JSON and read by the same parser.
+struct FigureArgs {
+  std::string object;          // JSON {mass | density, center_of_mass}
+  std::string gravity;         // "x,y,z" or a JSON array
+  std::string pose_tolerance;  // JSON {position, angle}, or off
+  std::string support;         // lowest
+};
+struct RankingArgs {
+  std::string rank_by;
+  std::string min_separation;  // JSON {position, angle}
+};
+void add_figure_args(CLI::App& app, FigureArgs& args);
+void add_ranking_args(CLI::App& app, RankingArgs& args);
+// The flags given as the request body would give them ({} for none).
+api::Json figure_body(const FigureArgs& figures, const RankingArgs* ranking);
 ContactModelKind model_of(const std::string& name);
 
 double elapsed_ms(std::chrono::steady_clock::time_point since);

@@ -1,6 +1,10 @@
 // quadgrasp plan MESH [--unit U] [--gripper G.json] [--obstacles O.json] [--object-pose P.json]
 //                     [--max-grasps N] [--contact-model quadric|mesh] [--allow-non-force-closure]
-//                     [--workers N]
+//                     [--workers N] [--object O.json] [--gravity x,y,z]
+//                     [--pose-tolerance T.json|off] [--support lowest]
+//                     [--rank-by stability_index|robust_index|required_grip_force|epsilon]
+//                     [--min-separation S.json]
+// (every JSON-valued flag: inline JSON or a file's path)
 #include "server/cli/cli_plan.h"
 
 #include "api/options.h"
@@ -24,6 +28,8 @@ void add_plan_command(CLI::App& root, PlanArgs& args) {
   app->add_option("--workers", args.workers, "Compute threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+  add_figure_args(*app, args.figures);
+  add_ranking_args(*app, args.ranking);
 }
 
 int run_plan(const PlanArgs& args) {
@@ -34,12 +40,20 @@ int run_plan(const PlanArgs& args) {
   options.contact_model = model_of(args.contact_model);
   options.allow_non_force_closure = args.allow_non_force_closure;
   options.scene = scene_from(args.obstacles_path, args.object_pose_path);
+  const api::Json body = figure_body(args.figures, &args.ranking);
+  const api::FigureRequest figure_request = api::parse_figures(body);
+  const api::RankingRequest ranking = api::parse_ranking(body, figure_request);
   const PreparedRun p = prepare(args.mesh, api::parse_levels(args.levels), start);
   const ImportedMesh& imported = *p.prepared->imported;
+  const PlanningContext& context = p.prepared->context;
+  const api::Figures figures =
+      api::resolve_figures(figure_request, *context.mesh, context.mass, options.scene);
+  options.figures = figures.options();
+  options.rank_by = ranking.rank_by;
+  options.min_separation = ranking.min_separation;
   const auto plan_start = std::chrono::steady_clock::now();
   ThreadPool pool(args.workers);
-  const PlanResult result =
-      run_in_pool(pool, [&] { return plan(p.prepared->context, options, &pool); });
+  const PlanResult result = run_in_pool(pool, [&] { return plan(context, options, &pool); });
   const api::Json timing = server::timing_json(p.timing, "plan", elapsed_ms(plan_start));
   const auto warnings = api::answer_warnings({.info = &imported.info,
                                               .mesh = &imported.mesh,
@@ -48,7 +62,7 @@ int run_plan(const PlanArgs& args) {
                                               .segmentation = &p.prepared->segmentation,
                                               .plan = &result});
   print_json(api::plan_answer(imported.info.mesh_id, false, options.gripper, result,
-                              options.scene.X_WO, timing, warnings),
+                              options.scene.X_WO, timing, warnings, figures, ranking),
              args.mesh.pretty);
   return kExitOk;
 }

@@ -8,6 +8,7 @@ namespace quadgrasp::cli {
 struct PlanArgs {
   MeshArgs mesh;
   std::string levels = api::default_levels_text();
+  // JSON-valued flags: inline JSON or a file's path (json_argument()).
   std::string gripper_path;
   std::string object_pose_path;
   std::string obstacles_path;
@@ -15,6 +16,8 @@ struct PlanArgs {
   std::string contact_model = "quadric";
   bool allow_non_force_closure = false;
   int workers = 2;
+  FigureArgs figures;
+  RankingArgs ranking;
 };
 void add_plan_command(CLI::App& root, PlanArgs& args);
 int run_plan(const PlanArgs& args);

@@ -1,5 +1,8 @@
 // quadgrasp score MESH --grasp GRASP.json [--gripper G.json] [--obstacles O.json]
 //                      [--object-pose P.json] [--contact-model quadric|mesh]
+//                      [--object O.json] [--gravity x,y,z] [--pose-tolerance T.json|off]
+//                      [--support lowest]
+// (every JSON-valued flag: inline JSON or a file's path)
 #include "server/cli/cli_score.h"
 
 #include "api/options.h"
@@ -17,25 +20,32 @@ void add_score_command(CLI::App& root, ScoreArgs& args) {
   add_planning_args(*app, args.mesh, args.levels, args.gripper_path, args.object_pose_path,
                     args.obstacles_path, args.contact_model);
   app->add_option("--grasp", args.grasp_path,
-                  "Grasp JSON: {\"pose\": {position, orientation}} or a grasp of a plan answer")
+                  std::string("Grasp JSON: {\"pose\": {position, orientation}} or a grasp of a "
+                              "plan answer") +
+                      kJsonArgumentForms)
       ->required();
+  add_figure_args(*app, args.figures);
 }
 
 int run_score(const ScoreArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const GripperParams gripper = gripper_from(args.gripper_path);
-  api::Json grasp_json = api::read_json_file(args.grasp_path, "--grasp");
+  api::Json grasp_json = json_argument(args.grasp_path, "--grasp");
   if (grasp_json.is_object() && grasp_json.contains("grasp")) grasp_json = grasp_json["grasp"];
   if (!grasp_json.is_object() || !grasp_json.contains("pose"))
     throw InputError(InputErrorKind::invalid_argument, "--grasp: expected an object with a pose");
   const api::GraspRequest grasp = api::parse_grasp(grasp_json);
-  const Scene scene = scene_from(args.obstacles_path, args.object_pose_path);
+  Scene scene = scene_from(args.obstacles_path, args.object_pose_path);
+  const api::FigureRequest figure_request = api::parse_figures(figure_body(args.figures, nullptr));
   const PreparedRun p = prepare(args.mesh, api::parse_levels(args.levels), start);
   if (grasp.source) api::check_source(*grasp.source, p.prepared->segmentation);
   const ImportedMesh& imported = *p.prepared->imported;
+  const PlanningContext& context = p.prepared->context;
+  const api::Figures figures =
+      api::resolve_figures(figure_request, *context.mesh, context.mass, scene);
   const auto score_start = std::chrono::steady_clock::now();
-  const ScoreResult result = score(p.prepared->context, grasp.X_OG, grasp.source, gripper,
-                                   model_of(args.contact_model), scene);
+  const ScoreResult result = score(context, grasp.X_OG, grasp.source, gripper,
+                                   model_of(args.contact_model), scene, figures.options());
   const api::Json timing = server::timing_json(p.timing, "score", elapsed_ms(score_start));
   const auto warnings = api::answer_warnings({.info = &imported.info,
                                               .mesh = &imported.mesh,
@@ -43,7 +53,7 @@ int run_score(const ScoreArgs& args) {
                                               .gripper = &gripper,
                                               .score = &result});
   print_json(api::score_answer(imported.info.mesh_id, false, gripper, result, scene.X_WO, timing,
-                               warnings),
+                               warnings, figures),
              args.mesh.pretty);
   return kExitOk;
 }

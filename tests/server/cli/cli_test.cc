@@ -13,6 +13,7 @@
 #include "api/base64.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"
+#include "tests/support/tiny_mesh_files.h"
 
 namespace quadgrasp {
 namespace {
@@ -322,6 +323,130 @@ TEST(CommandLine, PosesAndGripperFilesAreCheckedAndNamed) {
       EXPECT_NE(r.err.find(k.message), std::string::npos) << k.json << ": " << r.err;
     }
   }
+}
+
+// issue 11: a JSON-valued flag takes inline JSON (a value starting with { or [) or a
+// file's path; `--gripper '{"pad_width": 0.015}'` used to answer "cannot read".
+TEST(CommandLine, JsonValuedFlagsTakeInlineJsonOrAFile) {
+  const std::string bottle =
+      testing::write_temp_file("bottle_inline.stl", to_binary_stl(make_pet_bottle(0.5)));
+  const CliRun inline_gripper =
+      run("plan " + bottle + " --max-grasps 1 --gripper '  {\"pad_width\": 0.015}'");
+  ASSERT_EQ(inline_gripper.status, 0) << inline_gripper.err;
+  EXPECT_EQ(nlohmann::json::parse(inline_gripper.out)["gripper"]["pad_width"], 0.015);
+  const std::string file =
+      testing::write_temp_file("gripper_inline.json", R"({"pad_width": 0.015})");
+  const CliRun from_file = run("plan " + bottle + " --max-grasps 1 --gripper " + file);
+  ASSERT_EQ(from_file.status, 0) << from_file.err;
+  EXPECT_EQ(nlohmann::json::parse(from_file.out)["grasps"],
+            nlohmann::json::parse(inline_gripper.out)["grasps"]);
+  const CliRun inline_table = run("plan " + bottle +
+                                  " --max-grasps 1 --obstacles '[{\"type\": \"plane\", \"point\": "
+                                  "[0, 0, 0], \"normal\": [0, 0, 1]}]' "
+                                  "--object-pose '{\"position\": [0, 0, 0.001]}'");
+  ASSERT_EQ(inline_table.status, 0) << inline_table.err;
+  EXPECT_TRUE(nlohmann::json::parse(inline_table.out)["grasps"][0].contains("pose_world"));
+  const std::string grasp = nlohmann::json::parse(inline_gripper.out)["grasps"][0].dump();
+  const CliRun inline_grasp =
+      run("score " + bottle + " --gripper '{\"pad_width\": 0.015}' --grasp '" + grasp + "'");
+  ASSERT_EQ(inline_grasp.status, 0) << inline_grasp.err;
+  EXPECT_TRUE(nlohmann::json::parse(inline_grasp.out)["rejected"].is_null());
+
+  const struct {
+    std::string args, message;
+  } bad[] = {
+      {"--gripper '{\"pad_width\": 0.015'",
+       "--gripper: starts with { but is not valid JSON (inline JSON, or the path of a JSON file)"},
+      {"--gripper pad_width=0.015",
+       "--gripper: cannot read the file pad_width=0.015 (a value starting with { or [ is read as "
+       "inline JSON, any other as a file's path)"},
+      {"--obstacles '[{]'",
+       "--obstacles: starts with [ but is not valid JSON (inline JSON, or the path of a JSON "
+       "file)"},
+      {"--object '{\"mass\": 0}'", "object.mass: must be a mass in (0, 10000] kg"},
+  };
+  for (const auto& k : bad) {
+    const CliRun r = run("plan " + bottle + " " + k.args);
+    EXPECT_EQ(r.status, 2) << k.args;
+    EXPECT_EQ(r.err, "quadgrasp: error: " + k.message + "\n") << k.args;
+  }
+  const CliRun help = run("plan --help");
+  EXPECT_NE(help.out.find("inline JSON, or the path of a JSON file"), std::string::npos)
+      << help.out;
+}
+
+// issue 11: --object, --gravity, --pose-tolerance, --support, --rank-by, --min-separation
+// reach the same parser as the server's fields and come back in the echo.
+TEST(CommandLine, ObjectSupportAndRankingFlagsAreEchoedAndChecked) {
+  const std::string bottle =
+      testing::write_temp_file("bottle_object.stl", to_binary_stl(make_pet_bottle(0.5)));
+  const CliRun plan = run("plan " + bottle +
+                          " --max-grasps 3 --support lowest --object '{\"mass\": 0.35}'"
+                          " --gravity 0,0,-9.8 --pose-tolerance off --rank-by epsilon"
+                          " --min-separation '{\"position\": 0.01}'"
+                          " --gripper '{\"max_grip_force\": 30}'");
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const auto a = nlohmann::json::parse(plan.out);
+  EXPECT_EQ(a["gripper"]["max_grip_force"], 30.0);
+  EXPECT_EQ(a["object"]["mass"], 0.35);
+  EXPECT_EQ(a["object"]["mass_from"], "request");
+  EXPECT_EQ(a["object"]["center_of_mass_from"], "volume_centroid");
+  EXPECT_NEAR(a["object"]["center_of_mass"][2].get<double>(), 0.1, 0.04) << "inside the bottle";
+  EXPECT_EQ(a["gravity"], nlohmann::json::array({0.0, 0.0, -9.8}));
+  EXPECT_TRUE(a["pose_tolerance"].is_null());
+  EXPECT_EQ(a["rank_by"], "epsilon");
+  EXPECT_EQ(a["min_separation"]["position"], 0.01);
+  // The bottle stands on z = 0: the plane is there, facing up, and no grasp comes from below.
+  EXPECT_NEAR(a["support"]["point"][2].get<double>(), 0, 1e-3);
+  EXPECT_EQ(a["support"]["normal"], nlohmann::json::array({0.0, 0.0, 1.0}));
+  ASSERT_FALSE(a["grasps"].empty());
+  for (const auto& g : a["grasps"]) {
+    EXPECT_LT(g["approach"][2].get<double>(), 0.9) << g["pose"];
+    expect_all_numbers_finite(g, "grasp " + g["id"].dump());
+    EXPECT_FALSE(g.contains("robust_index")) << "the tolerance is off";
+  }
+  const std::string object = testing::write_temp_file("object.json", R"({"density": 1000})");
+  const CliRun score =
+      run("score " + bottle + " --object " + object +
+          " --pose-tolerance '{\"position\": 0.005}' --grasp '" + a["grasps"][0].dump() + "'");
+  ASSERT_EQ(score.status, 0) << score.err;
+  const auto s = nlohmann::json::parse(score.out);
+  EXPECT_EQ(s["object"]["mass_from"], "density");
+  EXPECT_GT(s["object"]["volume"].get<double>(), 1e-4);
+  EXPECT_NEAR(s["object"]["mass"].get<double>(), 1000 * s["object"]["volume"].get<double>(), 1e-9);
+  EXPECT_EQ(s["pose_tolerance"]["position"], 0.005);
+  EXPECT_FALSE(s.contains("rank_by"));
+
+  // The 12-triangle box without two of its faces: not closed.
+  testing::TinyMesh open = testing::tiny_box();
+  open.faces.resize(10);
+  const std::string open_box = testing::write_temp_file("open_box.stl", testing::binary_stl(open));
+  const struct {
+    std::string command, message;
+  } bad[] = {
+      {"plan " + bottle + " --rank-by required_grip_force",
+       "rank_by: required_grip_force needs an object {mass or density} to weigh"},
+      {"plan " + bottle + " --rank-by robust_index --pose-tolerance off",
+       "rank_by: robust_index needs a pose tolerance, and pose_tolerance is null"},
+      {"plan " + bottle + " --gravity 0,0,0", "gravity: its magnitude is 0 m/s²"},
+      {"plan " + bottle + " --pose-tolerance '{\"position\": 1}'",
+       "pose_tolerance.position: must be a length in [0, 0.05] m"},
+      {"plan " + open_box + " --object '{\"density\": 1000}'",
+       "object.density: the mesh is not closed"},
+      {"score " + open_box + " --object '{\"mass\": 0.2}' --grasp '{\"pose\": {}}'",
+       "object.center_of_mass: required for this mesh: it is not closed"},
+  };
+  for (const auto& k : bad) {
+    const CliRun r = run(k.command);
+    EXPECT_EQ(r.status, 2) << k.command;
+    EXPECT_EQ(r.err.rfind("quadgrasp: error: " + k.message, 0), 0u) << k.command << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  const CliRun given_com = run("score " + open_box +
+                               " --object '{\"mass\": 0.2, \"center_of_mass\": [0.02, 0.04, 0.05]}'"
+                               " --grasp '{\"pose\": {}}'");
+  EXPECT_EQ(given_com.status, 0) << given_com.err;
+  EXPECT_EQ(run("plan " + bottle + " --support table").status, 2);
 }
 
 }  // namespace
