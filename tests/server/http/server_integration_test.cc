@@ -207,7 +207,7 @@ TEST(ServerAnswers, SegmentPlanAndScoreAreTheCommandLinesAnswers) {
   const Json segment = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"));
   EXPECT_EQ(comparable(segment), comparable(cli("segment " + path)));
 
-  const Json gripper = {{"pad_width", 0.02}, {"friction", 0.6}};
+  const Json gripper = {{"pad_width", 0.02}, {"friction", 0.6}, {"max_grip_force", 40}};
   const Json plan = json_of(post_json(
       *c, "/v1/plan", {{"mesh_id", segment["mesh_id"]}, {"gripper", gripper}, {"max_grasps", 4}}));
   ASSERT_GE(plan["grasps"].size(), 1u) << plan.dump();
@@ -550,6 +550,157 @@ TEST(ServerOpenApi, EveryFieldTheServerEmitsIsInTheDocument) {
   EXPECT_TRUE(json_of(plan)["grasps"][0].contains("pose_world"));
 }
 
+// issue 11 over HTTP: the object, gravity, support and ranking fields in a raw-mesh query
+// and a JSON body, echoed and documented; every bad value a 400 naming its field; a mesh
+// that is not closed cannot give a density's mass or a volume centroid: 422. Where the
+// planner computes the grip force and robust figures, they are plausible: no grip holds
+// the weight with less than m·g/(2μ) per pad, and the robust figures are never better.
+TEST(ServerFigures, ObjectSupportAndRankingAreEchoedCheckedAndDocumented) {
+  ServerProcess server;
+  auto c = server.client();
+  const OpenApi doc(json_of(c->Get("/openapi.json")));
+  std::vector<std::string> errors;
+  auto documented = [&](const std::string& path, const httplib::Result& r) {
+    ASSERT_TRUE(r) << path;
+    const auto e = doc.check_answer(path, "post", r);
+    errors.insert(errors.end(), e.begin(), e.end());
+  };
+  const auto first =
+      c->Post("/v1/plan?support=lowest&mass=0.35&max_grasps=3", bottle_stl(), "model/stl");
+  ASSERT_EQ(first->status, 200) << first->body;
+  documented("/v1/plan", first);
+  const Json a = json_of(first);
+  EXPECT_EQ(a["object"]["mass"], 0.35);
+  EXPECT_EQ(a["object"]["center_of_mass_from"], "volume_centroid");
+  EXPECT_EQ(a["gravity"], Json::array({0.0, 0.0, -9.81}));
+  EXPECT_EQ(a["pose_tolerance"], Json({{"position", 0.002}, {"angle", 0.05}}));
+  EXPECT_EQ(a["rank_by"], "stability_index");
+  EXPECT_EQ(a["support"]["normal"], Json::array({0.0, 0.0, 1.0}));
+  EXPECT_NEAR(a["support"]["point"][2].get<double>(), 0, 1e-3) << "the bottle stands on z = 0";
+  ASSERT_FALSE(a["grasps"].empty()) << a["warnings"];
+  const double mu = a["gripper"]["friction"], m_g = 0.35 * 9.81;
+  for (const Json& g : a["grasps"]) {
+    const std::string what = "grasp " + g["id"].dump();
+    EXPECT_LT(g["approach"][2].get<double>(), 0.9) << what << ": from below the table";
+    if (g.contains("required_grip_force")) {
+      EXPECT_GE(g["required_grip_force"].get<double>(), 0.99 * m_g / (2 * mu)) << what;
+      EXPECT_LT(g["required_grip_force"].get<double>(), 1000) << what;
+      if (g.contains("robust_required_grip_force")) {
+        EXPECT_GE(g["robust_required_grip_force"].get<double>(),
+                  g["required_grip_force"].get<double>() * (1 - 1e-9))
+            << what;
+      }
+    }
+    if (g.contains("robust_index")) {
+      EXPECT_LE(g["robust_index"].get<double>(), g["stability_index"].get<double>() + 1e-12)
+          << what;
+    }
+    EXPECT_FALSE(g.contains("holds")) << what << ": no max_grip_force";
+  }
+  const std::string id = a["mesh_id"];
+
+  // The same in JSON, with a density, a gripper limit and a tolerance.
+  const auto dense = post_json(*c, "/v1/plan",
+                               {{"mesh_id", id},
+                                {"max_grasps", 2},
+                                {"support", "lowest"},
+                                {"object", {{"density", 500}}},
+                                {"gripper", {{"max_grip_force", 15}}},
+                                {"pose_tolerance", {{"position", 0.005}}},
+                                {"min_separation", {{"position", 0.01}, {"angle", 0.3}}}});
+  ASSERT_EQ(dense->status, 200) << dense->body;
+  documented("/v1/plan", dense);
+  const Json d = json_of(dense);
+  EXPECT_EQ(d["object"]["mass_from"], "density");
+  EXPECT_NEAR(d["object"]["mass"].get<double>(), 500 * d["object"]["volume"].get<double>(), 1e-12);
+  EXPECT_GT(d["object"]["volume"].get<double>(), 1e-4) << "a bottle of some 100 ml or more";
+  EXPECT_EQ(d["gripper"]["max_grip_force"], 15.0);
+  EXPECT_EQ(d["pose_tolerance"]["position"], 0.005);
+  EXPECT_EQ(d["min_separation"], Json({{"position", 0.01}, {"angle", 0.3}}));
+  for (const Json& g : d["grasps"])
+    if (g.contains("required_grip_force")) {
+      ASSERT_TRUE(g.contains("holds"));
+      EXPECT_EQ(g["holds"].get<bool>(), g["required_grip_force"].get<double>() <= 15);
+      EXPECT_NEAR(g["grip_force_margin"].get<double>(), 15 - g["required_grip_force"].get<double>(),
+                  1e-9);
+    }
+  const auto scored = post_json(*c, "/v1/score",
+                                {{"mesh_id", id},
+                                 {"grasp", a["grasps"][0]},
+                                 {"object", {{"mass", 0.35}, {"center_of_mass", {0, 0, 0.1}}}},
+                                 {"gravity", {0, 0, -9.81}},
+                                 {"pose_tolerance", nullptr}});
+  ASSERT_EQ(scored->status, 200) << scored->body;
+  documented("/v1/score", scored);
+  const Json s = json_of(scored);
+  EXPECT_EQ(s["object"]["center_of_mass"], Json::array({0.0, 0.0, 0.1}));
+  EXPECT_EQ(s["object"]["center_of_mass_from"], "request");
+  EXPECT_TRUE(s["pose_tolerance"].is_null());
+  EXPECT_FALSE(s["grasp"].contains("robust_index"));
+
+  // Bad values: 400 naming the field, before any work.
+  const std::vector<std::pair<std::string, std::string>> bad_queries = {
+      {"/v1/plan?mass=heavy", "mass: 'heavy' is not a number"},
+      {"/v1/plan?support=floor", "support: must be \"lowest\""},
+      {"/v1/plan?rank_by=required_grip_force", "rank_by: required_grip_force needs an object"},
+      {"/v1/plan?mass=1&density=1000", "object: give exactly one of mass (kg) and density"},
+      {"/v1/plan?gravity=0,0,0", "gravity: its magnitude is 0 m/s²"},
+      {"/v1/plan?weight=1", "weight: unknown query parameter"}};
+  for (const auto& [path, detail] : bad_queries) {
+    const auto r = c->Post(path.c_str(), bottle_stl(), "model/stl");
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 400) << path << ": " << r->body;
+    EXPECT_EQ(json_of(r)["detail"].get<std::string>().rfind(detail, 0), 0u)
+        << path << ": " << r->body;
+    documented("/v1/plan", r);
+  }
+  const std::vector<std::pair<Json, std::string>> bad_bodies = {
+      {{{"object", {{"mass", -1}}}}, "object.mass: must be a mass in (0, 10000] kg"},
+      {{{"object", {{"mass", 1}, {"volume", 1}}}}, "object.volume: unknown field of object"},
+      {{{"pose_tolerance", {{"angle", 2}}}},
+       "pose_tolerance.angle: must be an angle in [0, 0.5] rad"},
+      {{{"rank_by", "robust_index"}, {"pose_tolerance", nullptr}},
+       "rank_by: robust_index needs a pose tolerance"},
+      {{{"min_separation", {{"position", -1}}}}, "min_separation.position: must be a length"},
+      {{{"gripper", {{"max_grip_force", 0}}}},
+       "gripper.max_grip_force: must be a force in (0, 100000] N"},
+      {{{"supports", "lowest"}}, "supports: unknown field of a plan request"}};
+  for (const auto& [extra, detail] : bad_bodies) {
+    Json body = extra;
+    body["mesh_id"] = id;
+    const auto r = post_json(*c, "/v1/plan", body);
+    EXPECT_EQ(r->status, 400) << extra.dump() << ": " << r->body;
+    EXPECT_EQ(json_of(r)["detail"].get<std::string>().rfind(detail, 0), 0u) << r->body;
+  }
+  const auto ranked_score = post_json(
+      *c, "/v1/score", {{"mesh_id", id}, {"grasp", a["grasps"][0]}, {"rank_by", "epsilon"}});
+  EXPECT_EQ(ranked_score->status, 400) << ranked_score->body;
+  EXPECT_NE(json_of(ranked_score)["detail"].get<std::string>().find("a score has one grasp"),
+            std::string::npos);
+
+  // The 12-triangle box without two faces: not closed. A density or no centre of mass is
+  // a 422 naming what to give; mass and centre of mass together are answered.
+  testing::TinyMesh open = testing::tiny_box();
+  open.faces.resize(10);
+  const std::string open_stl = testing::binary_stl(open);
+  const std::vector<std::pair<std::string, std::string>> unprocessable = {
+      {"/v1/plan?density=1000", "object.density: the mesh is not closed"},
+      {"/v1/plan?mass=0.2", "object.center_of_mass: required for this mesh: it is not closed"}};
+  for (const auto& [path, detail] : unprocessable) {
+    const auto r = c->Post(path.c_str(), open_stl, "model/stl");
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, 422) << path << ": " << r->body;
+    EXPECT_EQ(json_of(r)["type"], "urn:quadgrasp:problem:unprocessable-mesh");
+    EXPECT_EQ(json_of(r)["detail"].get<std::string>().rfind(detail, 0), 0u) << r->body;
+    documented("/v1/plan", r);
+  }
+  const auto given =
+      c->Post("/v1/plan?mass=0.2&center_of_mass=0.02,0.04,0.05", open_stl, "model/stl");
+  EXPECT_EQ(given->status, 200) << given->body;
+  documented("/v1/plan", given);
+  for (const auto& e : errors) ADD_FAILURE() << e;
+}
+
 bool has_warning(const Json& answer, const std::string& text) {
   for (const auto& w : answer.at("warnings"))
     if (w.get<std::string>().find(text) != std::string::npos) return true;
@@ -792,7 +943,7 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
                            {"size", {0.1, 0.1, 0.1}}},
                           {{"type", "mesh"}, {"mesh", {{"vertices", vertices}, {"faces", faces}}}}};
   const Json pose = {{"position", {0, 0, 0.01}}, {"orientation", {0, 0, 0, 1}}};
-  const Json gripper = {{"pad_width", 0.02}, {"friction", 0.6}};
+  const Json gripper = {{"pad_width", 0.02}, {"friction", 0.6}, {"max_grip_force", 40}};
   struct Route {
     std::string path, schema;
     Json body;
@@ -813,7 +964,13 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
         {"obstacles", obstacles},
         {"object_pose", pose},
         {"max_grasps", 2},
-        {"contact_model", "quadric"}}},
+        {"contact_model", "quadric"},
+        {"object", {{"mass", 0.35}, {"center_of_mass", {0, 0, 0.1}}}},
+        {"gravity", {0, 0, -9.81}},
+        {"pose_tolerance", {{"position", 0.002}, {"angle", 0.05}}},
+        {"support", "lowest"},
+        {"rank_by", "stability_index"},
+        {"min_separation", {{"position", 0.005}, {"angle", 0.26}}}}},
       {"/v1/score",
        "ScoreRequest",
        {{"mesh_id", id},
@@ -821,7 +978,11 @@ TEST(ServerOpenApi, TheRequiredListsOfTheRequestsAreWhatTheServerRequires) {
         {"obstacles", obstacles},
         {"object_pose", pose},
         {"contact_model", "mesh"},
-        {"grasp", {{"pose", planned["grasps"][0]["pose"]}, {"source", source}}}}},
+        {"grasp", {{"pose", planned["grasps"][0]["pose"]}, {"source", source}}},
+        {"object", {{"density", 1000}}},
+        {"gravity", {0, 0, -9.81}},
+        {"pose_tolerance", {{"position", 0.002}}},
+        {"support", "lowest"}}},
   };
   const std::set<std::string> always = {"mesh", "mesh_id"};
   // The option of a oneOf that `value` matches.
