@@ -237,7 +237,7 @@ Figures resolve_figures(const FigureRequest& request, const Mesh& mesh, const Ma
     }
     ObstaclePlane plane;
     plane.point_W = p_WL;
-    plane.normal_W = -down_W;
+    plane.normal_W = -down_W + Eigen::Vector3d::Zero();  // + 0: no -0 in the answer
     scene.obstacles.push_back(plane);
     f.support = plane;
   }
