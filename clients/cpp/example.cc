@@ -1,11 +1,15 @@
-// quadgrasp-client-example [--url URL] [--unit U] [--api-key KEY] MESH
+// quadgrasp-client-example [--url URL] [--unit U] [--api-key KEY] [--mass KG] MESH
 //
-// Plans grasps on a mesh file through a running quadgrasp service, prints the best one,
-// then plans again by mesh id (served from the server's cache) to show the round trip.
+// Plans grasps on a mesh file through a running quadgrasp service (standing on a table:
+// support lowest), prints the best one (with --mass, the grip force it needs), then
+// plans again by mesh id (served from the server's cache) to show the round trip.
 // Exit status: 0 answered, 2 the server refused the request (4xx), 1 anything else.
+#include <charconv>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <optional>
+#include <string_view>
 
 #include "clients/cpp/quadgrasp_client.h"
 
@@ -14,8 +18,17 @@ namespace {
 // Help on stdout (status 0), a usage error on stderr (status 2).
 int usage(int status) {
   (status == 0 ? std::cout : std::cerr)
-      << "usage: quadgrasp-client-example [--url URL] [--unit m|cm|mm|in] [--api-key KEY] MESH\n";
+      << "usage: quadgrasp-client-example [--url URL] [--unit m|cm|mm|in] [--api-key KEY] "
+         "[--mass KG] MESH\n";
   return status;
+}
+
+// A number, whatever the locale; nullopt unless the whole text is one.
+std::optional<double> mass_of(std::string_view text) {
+  double v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
 }
 
 std::string vec(const quadgrasp::client::Json& v) {
@@ -33,6 +46,7 @@ int main(int argc, char** argv) {
   if (const char* key = std::getenv("QUADGRASP_API_KEY")) config.api_key = key;
   PlanOptions options;
   options.max_grasps = 5;
+  options.support = "lowest";
   std::string path;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -43,6 +57,8 @@ int main(int argc, char** argv) {
       options.unit = argv[++i];
     else if (arg == "--api-key" && has_value)
       config.api_key = argv[++i];
+    else if (arg == "--mass" && has_value && mass_of(argv[i + 1]))
+      options.object = {{"mass", *mass_of(argv[++i])}};
     else if (arg == "-h" || arg == "--help")
       return usage(0);
     else if (!arg.empty() && arg[0] != '-' && path.empty())
@@ -74,6 +90,9 @@ int main(int argc, char** argv) {
               << " m\n"
               << "  position " << vec(best.at("pose").at("position")) << " m, approach "
               << vec(best.at("approach")) << ", closing " << vec(best.at("closing")) << "\n";
+    if (best.contains("required_grip_force"))  // with --mass, once computed
+      std::cout << "  required_grip_force " << best.at("required_grip_force").get<double>()
+                << " N per pad for " << answer.at("object").at("mass").get<double>() << " kg\n";
     for (const Json& c : best.at("contacts"))
       std::cout << "  contact " << vec(c.at("position")) << " "
                 << c.at("condition").get<std::string>() << ", e_n " << c.at("e_n").get<double>()

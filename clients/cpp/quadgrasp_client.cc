@@ -195,8 +195,7 @@ struct Client::Impl {
     if (upload == Upload::raw && !raw_possible)
       throw std::invalid_argument(
           "a raw upload needs a MeshFile and options that fit in the query string (no gripper, "
-          "obstacles, "
-          "object_pose or grasp)");
+          "obstacles, object_pose, grasp, object, gravity, pose_tolerance or min_separation)");
     if (raw_possible && upload != Upload::json) {
       Query query;
       if (unit) query.emplace_back("unit", *unit);
@@ -248,6 +247,12 @@ Json Client::plan(const MeshInput& mesh, const PlanOptions& o) {
   if (!o.gripper.is_null()) json_only["gripper"] = o.gripper;
   if (!o.obstacles.is_null()) json_only["obstacles"] = o.obstacles;
   if (!o.object_pose.is_null()) json_only["object_pose"] = o.object_pose;
+  if (o.support) options["support"] = *o.support;
+  if (o.rank_by) options["rank_by"] = *o.rank_by;
+  if (!o.object.is_null()) json_only["object"] = o.object;
+  if (o.gravity) json_only["gravity"] = *o.gravity;
+  if (o.pose_tolerance) json_only["pose_tolerance"] = *o.pose_tolerance;
+  if (!o.min_separation.is_null()) json_only["min_separation"] = o.min_separation;
   return impl_->mesh_request("/v1/plan", mesh, o.unit, options, json_only, o.upload);
 }
 
@@ -258,6 +263,10 @@ Json Client::score(const MeshInput& mesh, const Json& grasp, const ScoreOptions&
   if (!o.gripper.is_null()) json_only["gripper"] = o.gripper;
   if (!o.obstacles.is_null()) json_only["obstacles"] = o.obstacles;
   if (!o.object_pose.is_null()) json_only["object_pose"] = o.object_pose;
+  if (o.support) options["support"] = *o.support;
+  if (!o.object.is_null()) json_only["object"] = o.object;
+  if (o.gravity) json_only["gravity"] = *o.gravity;
+  if (o.pose_tolerance) json_only["pose_tolerance"] = *o.pose_tolerance;
   return impl_->mesh_request("/v1/score", mesh, o.unit, options, json_only, Upload::json);
 }
 

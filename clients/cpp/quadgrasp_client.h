@@ -7,9 +7,11 @@
 //   cache nlohmann::json scored = client.score(MeshId{plan["mesh_id"]}, plan["grasps"][0]);
 //
 // Every call returns the service's JSON answer as it is (field names as in DESIGN §3;
-// no typed mirror to fall out of date). An answer that is not 2xx throws Error with the
-// problem+json {type, title, status, detail, request_id}; a server that cannot be
-// reached, or that does not answer within the timeout, throws Error with status() 0.
+// no typed mirror to fall out of date): with an object a grasp carries
+// required_grip_force (N), with gripper.max_grip_force holds and grip_force_margin,
+// with a pose tolerance robust_index; each only when computed (check contains()). An answer that is
+// not 2xx throws Error with the problem+json {type, title, status, detail, request_id}; a server
+// that cannot be reached, or that does not answer within the timeout, throws Error with status() 0.
 //
 // A mesh goes out as the raw body (MeshFile, when every option fits in the query
 // string), as JSON with base64 data (MeshFile with Upload::json, or when the request has
@@ -71,6 +73,17 @@ struct PlanOptions {
   std::optional<int> max_grasps;
   std::optional<std::string> contact_model;  // quadric or mesh
   bool allow_non_force_closure = false;      // also grasps with epsilon 0
+  // The load and robustness (SI units, README "Weight, grip force, ..."): object
+  // {mass (kg) | density (kg/m³), center_of_mass [3] (m, O)}; gravity (m/s², W);
+  // pose_tolerance {position (m), angle (rad)}, nullopt: the server's default, a null
+  // Json: off; support "lowest"; rank_by stability_index | robust_index |
+  // required_grip_force | epsilon; min_separation {position, angle}.
+  Json object;
+  std::optional<std::array<double, 3>> gravity;
+  std::optional<Json> pose_tolerance;
+  std::optional<std::string> support;
+  std::optional<std::string> rank_by;
+  Json min_separation;
   Upload upload = Upload::automatic;
 };
 struct ScoreOptions {
@@ -78,6 +91,10 @@ struct ScoreOptions {
   std::vector<double> levels;
   Json gripper, obstacles, object_pose;
   std::optional<std::string> contact_model;
+  Json object;  // as PlanOptions's; a score has no rank_by or min_separation
+  std::optional<std::array<double, 3>> gravity;
+  std::optional<Json> pose_tolerance;
+  std::optional<std::string> support;
 };
 
 class Error : public std::runtime_error {

@@ -183,6 +183,22 @@ expect "POST /v1/plan (JSON, mesh_id)" 200 &&
   check "plan by mesh_id uses the request's gripper" \
     "d['cached'] is True and len(d['grasps']) == 1 and abs(d['gripper']['pad_width'] - 0.02) < 1e-12"
 
+# The object on a table in one word, its weight from the query; then the JSON form.
+req POST '/v1/plan?support=lowest&mass=0.35&max_grasps=2' "${stl[@]}"
+expect "POST /v1/plan?support=lowest&mass=0.35 (raw STL)" 200 &&
+  check "plan echoes the object, gravity and the support plane" \
+    "d['object']['mass'] == 0.35 and d['gravity'] == [0, 0, -9.81] and d['support']['normal'] == [0, 0, 1]
+     and d['rank_by'] == 'stability_index' and len(d['grasps']) >= 1"
+req POST /v1/plan "${json[@]}" -d "{\"mesh_id\": \"$mesh_id\", \"max_grasps\": 1, \"object\": {\"density\": 1000},
+  \"gripper\": {\"max_grip_force\": 30}, \"pose_tolerance\": null, \"rank_by\": \"epsilon\"}"
+expect "POST /v1/plan (JSON, object density, max_grip_force)" 200 &&
+  check "plan resolves the density against the mesh's volume" \
+    "d['object']['mass_from'] == 'density' and abs(d['object']['mass'] - 1000 * d['object']['volume']) < 1e-9
+     and d['pose_tolerance'] is None and d['gripper']['max_grip_force'] == 30"
+req POST /v1/plan "${json[@]}" -d "{\"mesh_id\": \"$mesh_id\", \"rank_by\": \"required_grip_force\"}"
+problem "400 rank_by required_grip_force without an object" 400 &&
+  check "400 names rank_by" "d['detail'].startswith('rank_by: ')"
+
 # --- score: the top grasp of the raw plan, by mesh_id, base64 and vertices/faces -----
 python3 -S - "$tmp" "$mesh_id" <<'EOF'
 import json, sys

@@ -28,12 +28,24 @@ As a command line (prints the JSON answer; exit 0, 2 on a 4xx answer, 1 otherwis
 
     python3 -S quadgrasp_client.py --url URL plan MESH [--unit U] [--gripper G.json]
         [--max-grasps N] [--contact-model quadric|mesh] [--allow-non-force-closure]
+        [--object O.json] [--gravity x,y,z] [--pose-tolerance T.json|off]
+        [--support lowest] [--rank-by R] [--min-separation S.json]
     python3 -S quadgrasp_client.py --url URL segment MESH [--unit U] [--levels 0.001,0.002]
     python3 -S quadgrasp_client.py --url URL score MESH --grasp GRASP.json
     python3 -S quadgrasp_client.py --url URL mesh ID | delete ID | health | ready | version
 
 MESH is a file path (format from its ending unless --format), ``-`` for standard
-input, or a mesh id (64 hex digits).
+input, or a mesh id (64 hex digits). Every JSON-valued flag (--gripper, --obstacles,
+--object-pose, --grasp, --object, --pose-tolerance, --min-separation) takes inline JSON
+(a value starting with ``{`` or ``[``) or a file's path.
+
+The weight and robustness fields (SI units; see the README): ``object`` {mass (kg) or
+density (kg/m³), center_of_mass [3] (m, object frame)}, ``gravity`` [3] (m/s², world
+frame), ``pose_tolerance`` {position (m), angle (rad)} (``None``: the server's default;
+``OFF``: off), ``support="lowest"``, and for a plan ``rank_by`` and ``min_separation``.
+With an object a grasp has ``required_grip_force`` (N); with ``gripper["max_grip_force"]``
+also ``holds`` and ``grip_force_margin``; with a tolerance ``robust_index``: each only
+when computed (use ``grasp.get(...)``).
 """
 
 import argparse
@@ -49,7 +61,10 @@ import urllib.parse
 import urllib.request
 from typing import Any, Dict, List, Optional, Sequence, Union
 
-__all__ = ["Client", "MeshFile", "MeshArrays", "QuadgraspError", "Mesh"]
+__all__ = ["Client", "MeshFile", "MeshArrays", "QuadgraspError", "Mesh", "OFF"]
+
+# pose_tolerance=OFF sends null: no robust figures (None leaves the server's default).
+OFF = "off"
 
 FORMATS = ("stl", "obj", "ply", "off", "glb")
 # The content types the service takes a raw mesh as; others go as octet-stream + format.
@@ -155,24 +170,35 @@ class Client:
              gripper: Optional[Dict[str, Json]] = None, obstacles: Optional[List[Json]] = None,
              object_pose: Optional[Dict[str, Json]] = None, max_grasps: Optional[int] = None,
              contact_model: Optional[str] = None, allow_non_force_closure: bool = False,
-             upload: str = "auto") -> Json:
+             object: Optional[Dict[str, Json]] = None, gravity: Optional[Sequence[float]] = None,
+             pose_tolerance: Optional[Union[Dict[str, float], str]] = None,
+             support: Optional[str] = None, rank_by: Optional[str] = None,
+             min_separation: Optional[Dict[str, float]] = None, upload: str = "auto") -> Json:
         """POST /v1/plan: ranked grasps (best first); only force-closure ones unless allowed."""
-        options = {"levels": _levels(levels), "max_grasps": max_grasps, "contact_model": contact_model}
+        options = {"levels": _levels(levels), "max_grasps": max_grasps, "contact_model": contact_model,
+                   "support": support, "rank_by": rank_by}
         if allow_non_force_closure:
             options["allow_non_force_closure"] = True
-        json_only = {"gripper": gripper, "obstacles": obstacles, "object_pose": object_pose}
+        json_only = {"gripper": gripper, "obstacles": obstacles, "object_pose": object_pose,
+                     "object": object, "gravity": _vector(gravity), "min_separation": min_separation}
+        json_only.update(_tolerance(pose_tolerance))
         return self._mesh_request("/v1/plan", mesh, unit, options, json_only, upload)
 
     def score(self, mesh: Mesh, grasp: Dict[str, Json], unit: Optional[str] = None,
               levels: Optional[Sequence[float]] = None, gripper: Optional[Dict[str, Json]] = None,
               obstacles: Optional[List[Json]] = None, object_pose: Optional[Dict[str, Json]] = None,
-              contact_model: Optional[str] = None) -> Json:
+              contact_model: Optional[str] = None, object: Optional[Dict[str, Json]] = None,
+              gravity: Optional[Sequence[float]] = None,
+              pose_tolerance: Optional[Union[Dict[str, float], str]] = None,
+              support: Optional[str] = None) -> Json:
         """POST /v1/score: one pose ({"pose": {position, orientation}} or a plan's grasp).
 
         When answer["rejected"] is not None the pose holds nothing: answer["grasp"] keeps its
         pose, and its width, contacts, stability_index and epsilon are None."""
-        options = {"levels": _levels(levels), "contact_model": contact_model}
-        json_only = {"grasp": grasp, "gripper": gripper, "obstacles": obstacles, "object_pose": object_pose}
+        options = {"levels": _levels(levels), "contact_model": contact_model, "support": support}
+        json_only = {"grasp": grasp, "gripper": gripper, "obstacles": obstacles, "object_pose": object_pose,
+                     "object": object, "gravity": _vector(gravity)}
+        json_only.update(_tolerance(pose_tolerance))
         return self._mesh_request("/v1/score", mesh, unit, options, json_only, "json")
 
     def get_mesh(self, mesh_id: str) -> Json:
@@ -239,7 +265,8 @@ class Client:
         if upload not in ("auto", "raw", "json"):
             raise ValueError("upload must be 'auto', 'raw' or 'json'")
         options = {k: v for k, v in options.items() if v is not None}
-        json_only = {k: v for k, v in json_only.items() if v is not None}
+        # pose_tolerance null (off) is sent as null: _tolerance() marks it _NULL.
+        json_only = {k: (None if v is _NULL else v) for k, v in json_only.items() if v is not None}
         if isinstance(mesh, MeshFile) and upload != "json" and not json_only:
             query = {k: _query_value(v) for k, v in options.items()}
             if unit is not None:
@@ -270,6 +297,21 @@ class Client:
         body.update(json_only)
         data = json.dumps(body, allow_nan=False).encode("utf-8")
         return self.request("POST", path, data, "application/json")
+
+
+_NULL = object()  # a field sent as JSON null
+
+
+def _tolerance(tolerance: Optional[Union[Dict[str, float], str]]) -> Dict[str, Json]:
+    if tolerance is None:
+        return {}
+    if tolerance == OFF:
+        return {"pose_tolerance": _NULL}
+    return {"pose_tolerance": tolerance}
+
+
+def _vector(v: Optional[Sequence[float]]) -> Optional[List[float]]:
+    return None if v is None else [float(x) for x in v]
 
 
 def _levels(levels: Optional[Sequence[float]]) -> Optional[List[float]]:
@@ -321,6 +363,12 @@ def _problem(e: urllib.error.HTTPError) -> QuadgraspError:
 
 
 def _read_json(path: str, what: str) -> Json:
+    """A JSON-valued flag: inline JSON when it starts with { or [, else a file's path."""
+    if path.lstrip()[:1] in ("{", "["):
+        try:
+            return json.loads(path)
+        except ValueError as e:
+            raise _UsageError("%s: starts with %s but is not valid JSON: %s" % (what, path.lstrip()[0], e)) from None
     try:
         with open(path, encoding="utf-8") as f:
             return json.load(f)
@@ -394,17 +442,26 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--face-ids", action="store_true", help="list each cluster's faces")
     for name, help in (("plan", "plan ranked grasps"), ("score", "score one grasp pose")):
         c = mesh_command(name, help)
-        c.add_argument("--gripper", metavar="G.json", help="gripper JSON (metres; missing fields take defaults)")
-        c.add_argument("--obstacles", metavar="O.json", help="obstacles JSON (a list, world frame)")
-        c.add_argument("--object-pose", metavar="P.json", help="object pose X_WO {position, orientation}")
+        forms = " (inline JSON, or the path of a JSON file)"
+        c.add_argument("--gripper", metavar="G.json", help="gripper JSON (metres; missing fields take defaults)" + forms)
+        c.add_argument("--obstacles", metavar="O.json", help="obstacles JSON (a list, world frame)" + forms)
+        c.add_argument("--object-pose", metavar="P.json", help="object pose X_WO {position, orientation}" + forms)
         c.add_argument("--contact-model", choices=("quadric", "mesh"))
+        c.add_argument("--object", metavar="O.json",
+                       help="the load: {mass (kg) | density (kg/m3), center_of_mass [3] (m)}" + forms)
+        c.add_argument("--gravity", metavar="x,y,z", help="m/s2, world frame (default 0,0,-9.81)")
+        c.add_argument("--pose-tolerance", metavar="T.json",
+                       help="{position (m), angle (rad)} or off" + forms)
+        c.add_argument("--support", choices=("lowest",), help="a plane under the object's lowest point")
         if name == "plan":
+            c.add_argument("--rank-by", choices=("stability_index", "robust_index", "required_grip_force", "epsilon"))
+            c.add_argument("--min-separation", metavar="S.json", help="{position (m), angle (rad)}" + forms)
             c.add_argument("--max-grasps", type=int, metavar="N")
             c.add_argument("--allow-non-force-closure", action="store_true",
                            help="also return grasps that are not force closure (epsilon 0)")
         else:
             c.add_argument("--grasp", metavar="GRASP.json", required=True,
-                           help="{\"pose\": ...}, a grasp of a plan answer, or a plan answer (its best grasp)")
+                           help="{\"pose\": ...}, a grasp of a plan answer, or a plan answer (its best grasp)" + forms)
     sub.add_parser("mesh", help="GET /v1/meshes/{id}", parents=[common]).add_argument("id")
     sub.add_parser("delete", help="DELETE /v1/meshes/{id}", parents=[common]).add_argument("id")
     for name, route in (("health", "/healthz"), ("ready", "/readyz"), ("version", "/v1/version"),
@@ -434,13 +491,26 @@ def _run(args: argparse.Namespace) -> Json:
                 raise _UsageError("--levels %r: expected numbers separated by commas" % args.levels) from None
         if cmd == "segment":
             return client.segment(mesh, unit=unit, levels=levels, face_ids=args.face_ids, upload=args.upload)
+        gravity = None
+        if args.gravity:
+            try:
+                gravity = [float(x) for x in args.gravity.split(",")]
+            except ValueError:
+                raise _UsageError("--gravity %r: expected x,y,z in m/s2" % args.gravity) from None
+        tolerance = args.pose_tolerance
+        if tolerance is not None:
+            tolerance = OFF if tolerance in ("off", "null") else _read_json(tolerance, "--pose-tolerance")
         common = dict(unit=unit, levels=levels, contact_model=args.contact_model,
                       gripper=_read_json(args.gripper, "--gripper") if args.gripper else None,
                       obstacles=_read_json(args.obstacles, "--obstacles") if args.obstacles else None,
-                      object_pose=_read_json(args.object_pose, "--object-pose") if args.object_pose else None)
+                      object_pose=_read_json(args.object_pose, "--object-pose") if args.object_pose else None,
+                      object=_read_json(args.object, "--object") if args.object else None,
+                      gravity=gravity, pose_tolerance=tolerance, support=args.support)
         if cmd == "plan":
             return client.plan(mesh, max_grasps=args.max_grasps, upload=args.upload,
-                               allow_non_force_closure=args.allow_non_force_closure, **common)
+                               allow_non_force_closure=args.allow_non_force_closure, rank_by=args.rank_by,
+                               min_separation=(_read_json(args.min_separation, "--min-separation")
+                                               if args.min_separation else None), **common)
         if args.upload == "raw":
             raise _UsageError("score takes its mesh in a JSON body only (--upload json or auto)")
         return client.score(mesh, grasp=_grasp_argument(args.grasp), **common)

@@ -92,6 +92,24 @@ case "$mode" in
       die "python client plan by mesh id"
     [ "$(py_json "$tmp/plan_id.json" "d['cached'] is True and d['gripper']['pad_width'] == 0.02")" = True ] ||
       die "python client plan by id: not cached or gripper ignored"
+    # issue 11: inline JSON flags, the object, support and ranking.
+    "${client[@]}" plan "$id" --max-grasps 2 --support lowest --object '{"mass": 0.35}' --rank-by epsilon \
+      --gripper '{"max_grip_force": 30}' --pose-tolerance off --gravity 0,0,-9.8 \
+      --min-separation '{"position": 0.01}' >"$tmp/plan_object.json" || die "python client plan with an object"
+    [ "$(py_json "$tmp/plan_object.json" "d['object']['mass'] == 0.35 and d['rank_by'] == 'epsilon'
+         and d['pose_tolerance'] is None and d['gravity'] == [0, 0, -9.8] and d['support']['normal'] == [0, 0, 1]
+         and d['min_separation']['position'] == 0.01 and d['gripper']['max_grip_force'] == 30")" = True ] ||
+      die "python client plan with an object: $(head -c 400 "$tmp/plan_object.json")"
+    "${client[@]}" plan "$mesh" --support lowest --rank-by epsilon --max-grasps 1 >"$tmp/plan_query.json" ||
+      die "python client raw plan with support and rank_by"
+    [ "$(py_json "$tmp/plan_query.json" "d['rank_by'] == 'epsilon' and 'support' in d")" = True ] ||
+      die "python client raw plan: support or rank_by lost"
+    "${client[@]}" score "$id" --grasp "$tmp/plan.json" --object '{"density": 1000}' --support lowest \
+      >"$tmp/score_object.json" || die "python client score with an object"
+    [ "$(py_json "$tmp/score_object.json" "d['object']['mass_from'] == 'density' and 'support' in d")" = True ] ||
+      die "python client score with an object: $(head -c 400 "$tmp/score_object.json")"
+    "${client[@]}" plan "$id" --gripper '{"pad_width": ' 2>"$tmp/err.txt"
+    [ $? -eq 2 ] || die "python client: bad inline JSON must exit 2"
     "${client[@]}" segment "$mesh" --upload json --levels 0.001,0.004 >"$tmp/segment.json" || die "python client segment"
     [ "$(py_json "$tmp/segment.json" "d['mesh_id'] == '$id' and [l['max_error'] for l in d['levels']] == [0.001, 0.004]")" = True ] ||
       die "python client segment: wrong id or levels"

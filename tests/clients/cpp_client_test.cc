@@ -118,6 +118,49 @@ TEST(CppClient, PlanFindsTheWaistThenPlansByIdWithAnotherGripper) {
               best["stability_index"].get<double>(), 1e-3 * best["stability_index"].get<double>());
 }
 
+// issue 11's fields: support and rank_by fit a raw upload's query; an object, gravity,
+// a tolerance (or null: off) and min_separation go as JSON; the answer echoes them.
+TEST(CppClient, ObjectSupportAndRankingReachTheServer) {
+  testing::ServerProcess server;
+  auto c = client_of(server);
+  client::PlanOptions raw;
+  raw.support = "lowest";
+  raw.rank_by = "epsilon";
+  raw.max_grasps = 2;
+  const Json a = c.plan(hourglass_stl(), raw);
+  EXPECT_EQ(a["rank_by"], "epsilon");
+  EXPECT_EQ(a["support"]["normal"], Json::array({0.0, 0.0, 1.0}));
+  EXPECT_FALSE(a.contains("object"));
+
+  client::PlanOptions full;
+  full.object = {{"density", 1000}};
+  full.gravity = std::array<double, 3>{0, 0, -9.8};
+  full.pose_tolerance = Json(nullptr);
+  full.min_separation = {{"position", 0.01}};
+  full.gripper = {{"max_grip_force", 25}};
+  full.max_grasps = 2;
+  const Json b = c.plan(hourglass_stl(), full);
+  EXPECT_EQ(b["object"]["mass_from"], "density");
+  EXPECT_EQ(b["gravity"], Json::array({0.0, 0.0, -9.8}));
+  EXPECT_TRUE(b["pose_tolerance"].is_null());
+  EXPECT_EQ(b["min_separation"]["position"], 0.01);
+  EXPECT_EQ(b["gripper"]["max_grip_force"], 25.0);
+
+  client::ScoreOptions score;
+  score.object = {{"mass", 0.2}};
+  score.support = "lowest";
+  const Json s = c.score(MeshId{b["mesh_id"].get<std::string>()}, b["grasps"][0], score);
+  EXPECT_EQ(s["object"]["mass"], 0.2);
+  EXPECT_TRUE(s.contains("support"));
+
+  client::PlanOptions bad;
+  bad.rank_by = "required_grip_force";  // without an object
+  const client::Error e = error_of([&] { c.plan(hourglass_stl(), bad); });
+  EXPECT_EQ(e.status(), 400);
+  EXPECT_NE(e.detail().find("rank_by: required_grip_force needs an object"), std::string::npos)
+      << e.detail();
+}
+
 TEST(CppClient, DeletedMeshIsNotFoundWithAProblemThatSaysSendTheMesh) {
   testing::ServerProcess server;
   auto c = client_of(server);
