@@ -5,6 +5,8 @@
 
 #include "api/plan_answer.h"
 
+#include <limits>
+
 namespace quadgrasp {
 namespace {
 
@@ -55,6 +57,31 @@ TEST(ScoreAnswer, HeldPoseHasEveryFigure) {
   EXPECT_EQ(g["epsilon"], 0.02);
   ASSERT_EQ(g["contacts"].size(), 2u);
   EXPECT_EQ(g["contacts"][0]["e_n"], 0.004);
+}
+
+// issue 11: a rejected pose has no grip force or robust figure, even if one was set; a
+// held one that no force holds says holds false and carries no infinity.
+TEST(ScoreAnswer, RejectedPoseHasNoGripForceFiguresAndNoForceIsNoNumber) {
+  GripperParams gripper;
+  gripper.max_grip_force = 20;
+  ScoreResult rejected = scored(RejectReason::no_contact);
+  rejected.grasp.required_grip_force_N = 5;
+  rejected.grasp.robust_index = 0.003;
+  const api::Json r =
+      api::score_answer("id", false, gripper, rejected, std::nullopt, api::Json::object(), {});
+  for (const char* key : {"robust_index", "required_grip_force", "robust_required_grip_force",
+                          "holds", "grip_force_margin"})
+    EXPECT_FALSE(r["grasp"].contains(key)) << key;
+
+  ScoreResult never = scored(RejectReason::none);
+  never.grasp.required_grip_force_N = std::numeric_limits<double>::infinity();
+  const api::Json n =
+      api::score_answer("id", false, gripper, never, std::nullopt, api::Json::object(), {});
+  EXPECT_FALSE(n["grasp"].contains("required_grip_force"));
+  EXPECT_EQ(n["grasp"]["holds"], false);
+  EXPECT_FALSE(n["grasp"].contains("grip_force_margin"));
+  EXPECT_EQ(n["gripper"]["max_grip_force"], 20.0);
+  EXPECT_EQ(n.dump().find("inf"), std::string::npos);
 }
 
 }  // namespace
