@@ -19,7 +19,7 @@ target_link_libraries(quadgrasp-client-example PRIVATE quadgrasp_client)
 add_executable(quadgrasp-make-examples make_examples.cc)
 target_link_libraries(quadgrasp-make-examples PRIVATE quadgrasp_core quadgrasp_shapes)
 
-add_executable(quadgrasp-render-svg render_svg.cc)
+add_executable(quadgrasp-render-svg render_svg.cc render_scene.cc svg_picture.cc)
 target_link_libraries(quadgrasp-render-svg PRIVATE quadgrasp_core)
 add_dependencies(quadgrasp-render-svg quadgrasp-import)
 
