@@ -69,20 +69,9 @@ void describe_cluster(const Mesh& mesh, const MergeTree& tree, const QuadricMome
   cluster.form = canonical_form(cluster.coefficients, points, quadric_rms);
 }
 
-}  // namespace
-
-SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_error_m,
-                            const ClusteringOptions& options) {
+// The root node of every face after the first `cut` merges.
+std::vector<int32_t> roots_after(const MergeTree& tree, size_t cut) {
   const int32_t n = tree.face_count;
-  const auto level_cut = std::find_if(tree.cuts.begin(), tree.cuts.end(), [&](const LevelCut& c) {
-    return c.max_error_m == max_error_m;
-  });
-  if (level_cut == tree.cuts.end())
-    throw std::logic_error(
-        "cut_level: the merge tree was not built with this level in level_errors_m");
-  const size_t cut = level_cut->merges;
-
-  // Root of every face after the first `cut` merges.
   std::vector<int32_t> parent(size_t(n) + cut, -1);
   for (size_t i = 0; i < cut; ++i)
     parent[tree.merges[i].a] = parent[tree.merges[i].b] = n + int32_t(i);
@@ -95,15 +84,21 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
     root_of[r] = answer;
     return answer;
   };
+  std::vector<int32_t> face_root(n);
+  for (int32_t f = 0; f < n; ++f) face_root[f] = root(f);
+  return face_root;
+}
 
-  // Group faces by root; clusters ordered largest first (ties by root id: stable).
+// The cluster id of every face, clusters numbered largest first (ties by root id:
+// stable); root_of_cluster receives each cluster's root node.
+std::vector<int32_t> number_clusters(const MergeTree& tree, const std::vector<int32_t>& face_root,
+                                     std::vector<int32_t>& root_of_cluster) {
   std::unordered_map<int32_t, int32_t> slot;
   std::vector<int32_t> roots;
-  std::vector<int32_t> face_slot(n);
-  for (int32_t f = 0; f < n; ++f) {
-    const int32_t r = root(f);
-    auto [it, inserted] = slot.try_emplace(r, int32_t(roots.size()));
-    if (inserted) roots.push_back(r);
+  std::vector<int32_t> face_slot(face_root.size());
+  for (size_t f = 0; f < face_root.size(); ++f) {
+    auto [it, inserted] = slot.try_emplace(face_root[f], int32_t(roots.size()));
+    if (inserted) roots.push_back(face_root[f]);
     face_slot[f] = it->second;
   }
   std::vector<int32_t> order(roots.size());
@@ -113,12 +108,62 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
     return fx != fy ? fx > fy : roots[x] < roots[y];
   });
   std::vector<int32_t> id_of_slot(roots.size());
-  for (size_t i = 0; i < order.size(); ++i) id_of_slot[order[i]] = int32_t(i);
+  root_of_cluster.resize(roots.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    id_of_slot[order[i]] = int32_t(i);
+    root_of_cluster[i] = roots[order[i]];
+  }
+  std::vector<int32_t> cluster_of_face(face_root.size());
+  for (size_t f = 0; f < face_root.size(); ++f) cluster_of_face[f] = id_of_slot[face_slot[f]];
+  return cluster_of_face;
+}
+
+// The vertices every pair of touching clusters shares, sorted by (a, b).
+std::vector<ClusterBoundary> cluster_boundaries(const MergeTree& tree,
+                                                const std::vector<int32_t>& cluster_of_face) {
+  std::unordered_map<uint64_t, std::vector<int32_t>> shared;
+  for (const auto& e : tree.edges) {
+    if (e.f1 < 0) continue;
+    int32_t a = cluster_of_face[e.f0], b = cluster_of_face[e.f1];
+    if (a == b) continue;
+    if (a > b) std::swap(a, b);
+    auto& v = shared[(uint64_t(a) << 32) | uint32_t(b)];
+    v.push_back(e.v0);
+    v.push_back(e.v1);
+  }
+  std::vector<ClusterBoundary> boundaries;
+  boundaries.reserve(shared.size());
+  for (auto& [key, vertices] : shared) {
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    boundaries.push_back({int32_t(key >> 32), int32_t(key & 0xffffffffu), std::move(vertices)});
+  }
+  std::sort(boundaries.begin(), boundaries.end(),
+            [](const ClusterBoundary& x, const ClusterBoundary& y) {
+              return x.a != y.a ? x.a < y.a : x.b < y.b;
+            });
+  return boundaries;
+}
+
+}  // namespace
+
+SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_error_m,
+                            const ClusteringOptions& options) {
+  const auto level_cut = std::find_if(tree.cuts.begin(), tree.cuts.end(), [&](const LevelCut& c) {
+    return c.max_error_m == max_error_m;
+  });
+  if (level_cut == tree.cuts.end())
+    throw std::logic_error(
+        "cut_level: the merge tree was not built with this level in level_errors_m");
+  std::vector<int32_t> root_of_cluster;
+  const std::vector<int32_t> cluster_of_face =
+      number_clusters(tree, roots_after(tree, level_cut->merges), root_of_cluster);
 
   SegmentationLevel level;
   level.max_error_m = max_error_m;
-  level.clusters.resize(roots.size());
-  for (int32_t f = 0; f < n; ++f) level.clusters[id_of_slot[face_slot[f]]].faces.push_back(f);
+  level.clusters.resize(root_of_cluster.size());
+  for (int32_t f = 0; f < tree.face_count; ++f)
+    level.clusters[cluster_of_face[f]].faces.push_back(f);
   std::vector<int32_t> vertex_mark(mesh.vertices.size(), -1);
   for (size_t id = 0; id < level.clusters.size(); ++id) {
     Cluster& c = level.clusters[id];
@@ -127,30 +172,9 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
       for (int32_t v : mesh.faces[f])
         if (vertex_mark[v] != int32_t(id)) vertex_mark[v] = int32_t(id), c.vertices.push_back(v);
     std::sort(c.vertices.begin(), c.vertices.end());
-    describe_cluster(mesh, tree, level_cut->moments.at(roots[order[id]]), options, c);
+    describe_cluster(mesh, tree, level_cut->moments.at(root_of_cluster[id]), options, c);
   }
-
-  std::unordered_map<uint64_t, std::vector<int32_t>> shared;
-  for (const auto& e : tree.edges) {
-    if (e.f1 < 0) continue;
-    int32_t a = id_of_slot[face_slot[e.f0]], b = id_of_slot[face_slot[e.f1]];
-    if (a == b) continue;
-    if (a > b) std::swap(a, b);
-    auto& v = shared[(uint64_t(a) << 32) | uint32_t(b)];
-    v.push_back(e.v0);
-    v.push_back(e.v1);
-  }
-  level.boundaries.reserve(shared.size());
-  for (auto& [key, vertices] : shared) {
-    std::sort(vertices.begin(), vertices.end());
-    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
-    level.boundaries.push_back(
-        {int32_t(key >> 32), int32_t(key & 0xffffffffu), std::move(vertices)});
-  }
-  std::sort(level.boundaries.begin(), level.boundaries.end(),
-            [](const ClusterBoundary& x, const ClusterBoundary& y) {
-              return x.a != y.a ? x.a < y.a : x.b < y.b;
-            });
+  level.boundaries = cluster_boundaries(tree, cluster_of_face);
   return level;
 }
 
