@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -20,7 +21,7 @@ namespace {
 // Evenly spread unit vectors (Fibonacci lattice on the sphere).
 std::vector<Eigen::Vector3d> sphere_directions(int n) {
   std::vector<Eigen::Vector3d> out;
-  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < n; ++i) {
     const double z = 1 - (2.0 * i + 1) / n, r = std::sqrt(std::max(0.0, 1 - z * z));
     out.push_back({r * std::cos(golden * i), r * std::sin(golden * i), z});

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
 #include "core/geometry/canonical_form.h"
 
@@ -26,7 +27,7 @@ std::vector<Eigen::Vector3d> samples(const Eigen::Vector3d& q, const Eigen::Matr
   std::vector<Eigen::Vector3d> points;
   for (int i = 0; i <= 12; ++i)
     for (int j = 0; j < 24; ++j) {
-      const double u3 = axial_half_length * (2.0 * i / 12 - 1), phi = 2 * M_PI * j / 24;
+      const double u3 = axial_half_length * (2.0 * i / 12 - 1), phi = 2 * std::numbers::pi * j / 24;
       const double s = 1 - q[2] * u3 * u3;  // q₁u₁² + q₂u₂² = s
       if (s <= 0) continue;
       const Eigen::Vector3d u(std::sqrt(s / q[0]) * std::cos(phi),
@@ -41,7 +42,8 @@ Eigen::Matrix3d some_rotation() {
 }
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 / M_PI;
+  return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 /
+         std::numbers::pi;
 }
 
 TEST(CanonicalForm, EllipsoidRadiiByDecreasingSizeAndCentre) {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "core/geometry/quadric_fit.h"
@@ -43,7 +44,7 @@ QuadricMoments ellipsoid_patch(const Eigen::Vector3d& radii, const Eigen::Isomet
                                double theta_max, std::vector<Eigen::Vector3d>* points = nullptr) {
   const int nu = 40, nv = 80;
   auto point = [&](int i, int j) {
-    const double theta = theta_max * i / nu, phi = 2 * M_PI * j / nv;
+    const double theta = theta_max * i / nu, phi = 2 * std::numbers::pi * j / nv;
     return X * Eigen::Vector3d(radii.x() * std::sin(theta) * std::cos(phi),
                                radii.y() * std::sin(theta) * std::sin(phi),
                                radii.z() * std::cos(theta));
@@ -65,7 +66,7 @@ TEST(QuadricFit, TaubinRecoversARotatedEllipsoid) {
   X.translation() = Eigen::Vector3d(0.1, -0.2, 0.05);
   const Eigen::Vector3d radii(0.5, 0.3, 0.2);
   std::vector<Eigen::Vector3d> points;
-  const QuadricMoments m = ellipsoid_patch(radii, X, M_PI * 0.8, &points);
+  const QuadricMoments m = ellipsoid_patch(radii, X, std::numbers::pi * 0.8, &points);
   const QuadricFit fit = fit_quadric(m);
   // The facets are chords, so a tiny residual remains: far below the patch size.
   EXPECT_LT(std::sqrt(fit.mean_sq_distance), 2e-3);
@@ -105,11 +106,11 @@ TEST(QuadricFit, PlaneErrorIsTheRmsDistanceOfTwoParallelSheets) {
 
 TEST(QuadricFit, ResidualOfAPartMeasuresHowTheWholeFitServesIt) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  const QuadricMoments sphere = ellipsoid_patch({0.4, 0.4, 0.4}, X, M_PI * 0.6);
+  const QuadricMoments sphere = ellipsoid_patch({0.4, 0.4, 0.4}, X, std::numbers::pi * 0.6);
   QuadricFit fit = fit_quadric(sphere);
   EXPECT_LT(residual_sq(fit, sphere), 1e-5);
   // A patch of a sphere twice as large lies ~0.2-0.4 away from the first sphere.
-  const QuadricMoments other = ellipsoid_patch({0.8, 0.8, 0.8}, X, M_PI * 0.3);
+  const QuadricMoments other = ellipsoid_patch({0.8, 0.8, 0.8}, X, std::numbers::pi * 0.3);
   EXPECT_GT(std::sqrt(residual_sq(fit, other)), 0.1);
 }
 
