@@ -9,6 +9,7 @@
 #include "api/json_limits.h"
 #include "api/service_request.h"
 #include "core/common/errors.h"
+#include "core/common/parse_number.h"
 #include "server/http/json_log.h"
 #include "server/http/openapi_document.h"
 #include "server/service/problem.h"
@@ -152,7 +153,7 @@ std::optional<size_t> content_length(const Request& req) {
   const std::string v = req.get_header_value("Content-Length");
   if (v.empty() || v.size() > 19 || !std::all_of(v.begin(), v.end(), ::isdigit))
     return std::nullopt;
-  return size_t(std::stoull(v));
+  return parse_integer<size_t>(v);
 }
 
 struct BodyType {
