@@ -1,6 +1,7 @@
 #include "server/cli/cli_common.h"
 
 #include <sys/stat.h>
+#include <CLI/CLI.hpp>
 
 #include <cerrno>
 #include <cstring>

@@ -3,7 +3,6 @@
 // 1 anything else).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <string>
 #include "api/json_geometry.h"
 
@@ -13,6 +12,12 @@
 #include "core/planning/gripper.h"
 #include "core/planning/scene.h"
 #include "server/service/mesh_path.h"
+
+// CLI11 costs ~10 s of compile per file that parses it: a declaration here, the
+// header only in the files that add options.
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace quadgrasp::cli {
 

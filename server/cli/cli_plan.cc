@@ -3,6 +3,8 @@
 //                     [--workers N]
 #include "server/cli/cli_plan.h"
 
+#include <CLI/CLI.hpp>
+
 #include "api/options.h"
 #include "api/plan_answer.h"
 #include "api/service_request.h"

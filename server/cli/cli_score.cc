@@ -2,6 +2,8 @@
 //                      [--object-pose P.json] [--contact-model quadric|mesh]
 #include "server/cli/cli_score.h"
 
+#include <CLI/CLI.hpp>
+
 #include "api/options.h"
 #include "api/plan_answer.h"
 #include "api/request_json.h"

@@ -1,6 +1,8 @@
 // quadgrasp segment MESH [--unit U] [--format F] [--levels a,b,...] [--faces]
 #include "server/cli/cli_segment.h"
 
+#include <CLI/CLI.hpp>
+
 #include "api/options.h"
 #include "api/segment_answer.h"
 

@@ -2,6 +2,7 @@
 #include "server/cli/cli_serve.h"
 
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <chrono>

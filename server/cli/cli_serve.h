@@ -1,8 +1,6 @@
 #pragma once
 
-#include <CLI/CLI.hpp>
-
-#include "server/service/config.h"
+#include "server/service/config.h"  // and the declaration of CLI::App
 
 namespace quadgrasp::cli {
 

@@ -1,5 +1,6 @@
 #include "server/service/config.h"
 
+#include <CLI/CLI.hpp>
 #include <optional>
 #include <stdexcept>
 

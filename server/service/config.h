@@ -10,9 +10,14 @@
 // (ImportLimits::worker_memory_bytes each, at most `workers` at a time).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <cstddef>
 #include <string>
+
+// CLI11 costs ~10 s of compile per file that parses it: a declaration here, the
+// header only in the files that add options.
+namespace CLI {
+class App;
+}  // namespace CLI
 
 namespace quadgrasp::server {
 
