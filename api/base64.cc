@@ -16,11 +16,19 @@ constexpr std::array<int8_t, 256> decoding_table() {
 }
 constexpr auto kDecode = decoding_table();
 
+// 'c' followed by what is wrong with it (appended, not operator+ on a temporary, which
+// trips GCC 12's -Warray-bounds false positive).
+std::string quoted(unsigned char c, std::string_view what) {
+  std::string s = {'\'', char(c), '\''};
+  s.append(what);
+  return s;
+}
+
 std::string describe(unsigned char c) {
   if (c == '\n' || c == '\r' || c == ' ' || c == '\t') return "whitespace is not allowed in base64";
   if (c == '-' || c == '_')
-    return std::string("'") + char(c) + "' is URL-safe base64: use the standard alphabet (+ /)";
-  if (c >= 0x20 && c < 0x7f) return std::string("'") + char(c) + "' is not a base64 character";
+    return quoted(c, " is URL-safe base64: use the standard alphabet (+ /)");
+  if (c >= 0x20 && c < 0x7f) return quoted(c, " is not a base64 character");
   return "byte " + std::to_string(c) + " is not a base64 character";
 }
 

@@ -9,3 +9,4 @@ add_library(quadgrasp_import STATIC ${import_sources})
 target_link_libraries(quadgrasp_import PUBLIC quadgrasp_common)
 target_include_directories(quadgrasp_import PRIVATE
   $<TARGET_PROPERTY:assimp::assimp,INTERFACE_INCLUDE_DIRECTORIES>)
+target_precompile_headers(quadgrasp_import REUSE_FROM quadgrasp_common)

@@ -3,3 +3,4 @@
 file(GLOB shapes_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(quadgrasp_shapes STATIC ${shapes_sources})
 target_link_libraries(quadgrasp_shapes PUBLIC quadgrasp_common)
+target_precompile_headers(quadgrasp_shapes REUSE_FROM quadgrasp_common)
