@@ -169,20 +169,21 @@ TEST(MeshOrientation, TheShippedBottleInsideOutGetsItsIdAndGrasps) {
 
 // Debian's assimp models: OFF/Wuson.off is STL/Wuson.stl inside out.
 TEST(MeshOrientation, WusonOffAndStlAreOneMeshWithTheSameGrasps) {
-  const std::string dir = "/usr/share/assimp/models/";
-  if (!std::filesystem::exists(dir + "OFF/Wuson.off") ||
-      !std::filesystem::exists(dir + "STL/Wuson.stl"))
-    GTEST_SKIP() << "no Wuson in " << dir;
+  // Whole paths: GCC 12 warns falsely (-Warray-bounds) on the temporary
+  // std::filesystem::path that exists(a_dir + a_name) makes.
+  const std::string off_path = "/usr/share/assimp/models/OFF/Wuson.off",
+                    stl_path = "/usr/share/assimp/models/STL/Wuson.stl";
+  if (!std::filesystem::exists(std::filesystem::path(off_path)) ||
+      !std::filesystem::exists(std::filesystem::path(stl_path)))
+    GTEST_SKIP() << "no Wuson in /usr/share/assimp/models";
   ImportOptions o;
   o.format = MeshFormat::off;
-  const ImportedMesh off_mesh = import_mesh(testing::read_file(dir + "OFF/Wuson.off"), o);
+  const ImportedMesh off_mesh = import_mesh(testing::read_file(off_path), o);
   EXPECT_GT(off_mesh.info.faces_reoriented, 0u);
   EXPECT_GT(signed_volume(off_mesh.mesh), 0);
   for (LengthUnit unit : {LengthUnit::cm, LengthUnit::m}) {
-    const PlanSummary off =
-        import_and_plan(testing::read_file(dir + "OFF/Wuson.off"), MeshFormat::off, unit);
-    const PlanSummary stl =
-        import_and_plan(testing::read_file(dir + "STL/Wuson.stl"), MeshFormat::stl, unit);
+    const PlanSummary off = import_and_plan(testing::read_file(off_path), MeshFormat::off, unit);
+    const PlanSummary stl = import_and_plan(testing::read_file(stl_path), MeshFormat::stl, unit);
     EXPECT_EQ(off.mesh_id, stl.mesh_id);
     expect_same_grasps(off, stl);
   }
