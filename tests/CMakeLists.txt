@@ -1,6 +1,13 @@
-# One test executable per *_test.cc, in folders that mirror the source tree
-# (tests/core/planning/planner_test.cc tests core/planning/planner.h), so a test can be
-# built and run alone; tests/bench holds the benchmarks.
+# One test executable per folder, named after it (tests/core/planning/*_test.cc ->
+# core_planning_test, tests/api -> api_test), in folders that mirror the source tree
+# (tests/core/planning/planner_test.cc tests core/planning/planner.h); tests/bench holds
+# the benchmarks. gtest_discover_tests still makes every TEST its own ctest entry. To
+# build and run one folder, or one test:
+#   cmake --build build --target core_planning_test && ctest --test-dir build -R '^Planner\.'
+#   build/bin/core_planning_test --gtest_filter='Planner.*'
+# A binary per folder rather than per file, and one precompiled header for all of them
+# (gtest, Eigen, nlohmann/json: half of a test file's compile time is parsing them),
+# keep CI's build from growing with every test file.
 include(GoogleTest)
 set(QUADGRASP_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared folder beside the checkout (meshes with known answers); tests that need it skip when it is absent")
@@ -12,22 +19,35 @@ target_compile_definitions(quadgrasp_test_support PUBLIC
   QUADGRASP_SHARED_DIR="${QUADGRASP_SHARED_DIR}"
   QUADGRASP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   QUADGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The headers every test file parses, compiled once; the test binaries reuse it.
+target_precompile_headers(quadgrasp_test_support PRIVATE
+  <gtest/gtest.h> <Eigen/Geometry> <nlohmann/json.hpp> <string> <vector>)
+target_link_libraries(quadgrasp_test_support PRIVATE nlohmann_json::nlohmann_json)
 
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 list(FILTER test_sources EXCLUDE REGEX "/tests/bench/")
 if(NOT QUADGRASP_BUILD_CLIENTS)
   list(FILTER test_sources EXCLUDE REGEX "/tests/clients/")
 endif()
+set(test_dirs "")
 foreach(src ${test_sources})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+  get_filename_component(dir ${src} DIRECTORY)
+  list(APPEND test_dirs ${dir})
+endforeach()
+list(REMOVE_DUPLICATES test_dirs)
+foreach(dir ${test_dirs})
+  file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${dir})
+  string(REPLACE "/" "_" name "${rel}_test")
+  file(GLOB dir_sources CONFIGURE_DEPENDS ${dir}/*_test.cc)
+  add_executable(${name} ${dir_sources})
   target_link_libraries(${name} PRIVATE quadgrasp_api quadgrasp_test_support GTest::gtest_main)
+  target_precompile_headers(${name} REUSE_FROM quadgrasp_test_support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   # Tests of the server's parts link them; those that start the real `quadgrasp serve`
   # (tests/support/server_process.h) also need the binaries built first.
-  if(src MATCHES "/tests/server/")
+  if(rel MATCHES "^server/")
     target_link_libraries(${name} PRIVATE quadgrasp_server)
-    if(name MATCHES "^server_" OR name STREQUAL "mesh_cache_test")
+    if(rel MATCHES "^server/(http|service)$")
       target_sources(${name} PRIVATE support/server_process.cc)
       add_dependencies(${name} quadgrasp quadgrasp-import)
     endif()
@@ -56,9 +76,9 @@ if(QUADGRASP_BUILD_CLIENTS)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(example_meshes_up_to_date PROPERTIES TIMEOUT 300)
   # The C++ client library against a real server (tests/clients/cpp_client_test.cc).
-  target_sources(cpp_client_test PRIVATE support/server_process.cc)
-  target_link_libraries(cpp_client_test PRIVATE quadgrasp_client PkgConfig::HTTPLIB)
-  add_dependencies(cpp_client_test quadgrasp quadgrasp-import)
+  target_sources(clients_test PRIVATE support/server_process.cc)
+  target_link_libraries(clients_test PRIVATE quadgrasp_client PkgConfig::HTTPLIB)
+  add_dependencies(clients_test quadgrasp quadgrasp-import)
 endif()
 
 # The layering rule of core/ and server/ (a folder includes only the folders before it)
@@ -66,6 +86,12 @@ endif()
 add_test(NAME layering COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-layering.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME formatting COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(formatting PROPERTIES SKIP_RETURN_CODE 77)
+# ctest has no timings in a fresh build directory and would start these last; the
+# longest (20-40 s each) go first so that -j2 does not end on them alone.
+set_tests_properties(docker_files layering formatting PROPERTIES COST 20)
+foreach(mode ${client_modes})
+  set_tests_properties(clients_${mode} PROPERTIES COST 40)
+endforeach()
 # Untrusted bytes reach assimp only in the import worker: it is the one binary that
 # links libassimp.
 add_test(NAME only_the_import_worker_links_assimp
