@@ -7,6 +7,8 @@
 // (every JSON-valued flag: inline JSON or a file's path)
 #include "server/cli/cli_plan.h"
 
+#include <CLI/CLI.hpp>
+
 #include "api/options.h"
 #include "api/plan_answer.h"
 #include "api/service_request.h"

@@ -5,6 +5,8 @@
 // (every JSON-valued flag: inline JSON or a file's path)
 #include "server/cli/cli_score.h"
 
+#include <CLI/CLI.hpp>
+
 #include "api/options.h"
 #include "api/plan_answer.h"
 #include "api/request_json.h"
