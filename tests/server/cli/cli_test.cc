@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <tuple>
 
 #include "api/base64.h"
+#include "core/planning/gripper.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"
@@ -447,6 +449,70 @@ TEST(CommandLine, ObjectSupportAndRankingFlagsAreEchoedAndChecked) {
                                " --grasp '{\"pose\": {}}'");
   EXPECT_EQ(given_com.status, 0) << given_com.err;
   EXPECT_EQ(run("plan " + bottle + " --support table").status, 2);
+}
+
+// Issue 11's acceptance on the shipped bottle (350 g), asked as a user would. Standing
+// upright on a table, a side grasp at the waist needs m·g/(2μ) (its closing axis is
+// horizontal through the bottle's axis). Lying on its side (z_O along x_W, so x_O points
+// down), a top-down grasp at the cap needs many times the force of one at the waist: the
+// weight's torque about the closing axis grows with the distance to the centre of mass
+// and falls on the cap's smaller e_n (the paper's slip). With max_grip_force between the
+// two, the waist holds and the cap does not.
+TEST(CommandLine, TheLyingBottleSlipsAtTheCapAndHoldsAtTheWaist) {
+  const std::string bottle = testing::source_dir() + "/clients/meshes/pet_bottle.stl";
+  const double mass = 0.35, g = 9.81, mu = GripperParams{}.friction;
+  const CliRun upright =
+      run("plan " + bottle + " --support lowest --object '{\"mass\": 0.35}' --max-grasps 3");
+  ASSERT_EQ(upright.status, 0) << upright.err;
+  const auto u = nlohmann::json::parse(upright.out);
+  ASSERT_FALSE(u["grasps"].empty());
+  const auto& best = u["grasps"][0];
+  EXPECT_NEAR(best["pose"]["position"][2].get<double>(), 0.085, 0.005) << "the waist";
+  EXPECT_NEAR(best["approach"][2].get<double>(), 0, 0.05) << "a side grasp";
+  EXPECT_NEAR(best["required_grip_force"].get<double>(), mass * g / (2 * mu),
+              0.01 * mass * g / (2 * mu));
+
+  // Lying: R_WO = a quarter turn about y_W. Top-down is approach_W = −z_W, i.e.
+  // approach_O = +x_O.
+  const std::string lying =
+      " --support lowest --object '{\"mass\": 0.35}' --max-grasps 30"
+      " --object-pose '{\"orientation\": [0, 0.70710678118654752, 0, "
+      "0.70710678118654752]}' --gripper '{\"max_grip_force\": 30}'";
+  const CliRun side = run("plan " + bottle + lying);
+  ASSERT_EQ(side.status, 0) << side.err;
+  const auto a = nlohmann::json::parse(side.out);
+  const nlohmann::json *waist = nullptr, *cap = nullptr;
+  for (const auto& grasp : a["grasps"]) {
+    if (grasp["approach"][0].get<double>() < 0.95) continue;  // not top-down
+    const double z = grasp["pose"]["position"][2].get<double>();
+    if (!waist && std::abs(z - 0.085) < 0.01) waist = &grasp;
+    if (!cap && z > 0.2) cap = &grasp;
+  }
+  ASSERT_TRUE(waist && cap) << "a top-down grasp at the waist and at the cap among the 30";
+  const double f_waist = (*waist)["required_grip_force"].get<double>(),
+               f_cap = (*cap)["required_grip_force"].get<double>();
+  EXPECT_GT(f_cap, 5 * f_waist) << "waist " << f_waist << " N, cap " << f_cap << " N";
+  // A lower bound from the torque alone: about the line through the two contact points
+  // no contact force has a moment, only the pads' torsion, each at most μ N_i e_n,i with
+  // N_i ≤ 2N; the weight m·g is +x_O here (x_O points down).
+  auto vec = [](const nlohmann::json& v) {
+    return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  };
+  const Eigen::Vector3d p1 = vec((*cap)["contacts"][0]["position"]),
+                        p2 = vec((*cap)["contacts"][1]["position"]),
+                        com = vec(a["object"]["center_of_mass"]);
+  const double torque =
+      std::abs((p2 - p1).normalized().dot((com - p1).cross(Eigen::Vector3d(mass * g, 0, 0))));
+  const double e_max = std::max((*cap)["contacts"][0]["e_n"].get<double>(),
+                                (*cap)["contacts"][1]["e_n"].get<double>());
+  EXPECT_GE(f_cap, torque / (2 * mu * e_max) * (1 - 1e-6));
+  EXPECT_GT(torque, 0.1 * mass * g) << "the cap is over 10 cm from the centre of mass";
+  ASSERT_LT(f_waist, 30);
+  ASSERT_GT(f_cap, 30);
+  EXPECT_EQ((*waist)["holds"], true);
+  EXPECT_NEAR((*waist)["grip_force_margin"].get<double>(), 30 - f_waist, 1e-9);
+  EXPECT_EQ((*cap)["holds"], false);
+  EXPECT_LT((*cap)["grip_force_margin"].get<double>(), 0);
 }
 
 }  // namespace
