@@ -8,8 +8,8 @@
 #include <optional>
 
 #include "api/json_geometry.h"
-#include "core/planning/candidates.h"
-#include "core/planning/gripper.h"
+#include "core/grasp/candidates.h"
+#include "core/grasp/gripper.h"
 
 namespace quadgrasp::api {
 

@@ -36,8 +36,8 @@
 #include "api/options.h"
 #include "api/request_json.h"
 #include "api/scene_json.h"
-#include "core/planning/grasp_evaluation.h"
-#include "core/planning/gripper.h"
+#include "core/grasp/grasp_evaluation.h"
+#include "core/grasp/gripper.h"
 #include "core/planning/planner.h"
 
 namespace quadgrasp::api {

@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "core/common/mesh.h"
-#include "core/planning/gripper.h"
+#include "core/grasp/gripper.h"
 #include "core/planning/planner.h"
 #include "core/planning/scene.h"
 #include "core/segmentation/segmentation.h"

@@ -7,9 +7,10 @@
 #   geometry      quadric moments and fits, canonical forms, BVH, ray surfaces
 #   segmentation  face clustering into quadric patches, levels
 #   mechanics     soft-pad pressing, closed forms, stability scores
-#   planning      gripper, candidates, contact of a pose, collision filter, planner
+#   grasp         gripper, candidates, constriction, local refit, contact of a pose
+#   planning      scene, collision filter, grasp figures, ranking, planner
 #   shapes        test-only mesh generators and writers (tests, examples, benchmarks)
-foreach(dir common import geometry segmentation mechanics planning shapes)
+foreach(dir common import geometry segmentation mechanics grasp planning shapes)
   add_subdirectory(${dir})
 endforeach()
 

@@ -21,8 +21,8 @@
 
 #include "core/common/mesh.h"
 #include "core/geometry/triangle_bvh.h"
-#include "core/planning/grasp_evaluation.h"
-#include "core/planning/gripper.h"
+#include "core/grasp/grasp_evaluation.h"
+#include "core/grasp/gripper.h"
 #include "core/planning/scene.h"
 
 namespace quadgrasp {

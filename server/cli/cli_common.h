@@ -7,9 +7,9 @@
 #include "api/figures_json.h"
 #include "api/json_geometry.h"
 #include "api/options.h"
+#include "core/grasp/grasp_evaluation.h"
+#include "core/grasp/gripper.h"
 #include "core/import/mesh_import.h"
-#include "core/planning/grasp_evaluation.h"
-#include "core/planning/gripper.h"
 #include "core/planning/scene.h"
 #include "server/service/mesh_path.h"
 

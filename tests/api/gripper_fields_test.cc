@@ -1,4 +1,4 @@
-// The gripper's one field table (core/planning/gripper.h) against everything it drives:
+// The gripper's one field table (core/grasp/gripper.h) against everything it drives:
 // the JSON parsing and echo, validation, the plan memo's key, and the documentation
 // (README's gripper JSON, the OpenAPI Gripper and GripperInput schemas). A field added
 // to the table and nowhere else must pass; one that some consumer misses must fail.
@@ -10,7 +10,7 @@
 
 #include "api/request_json.h"
 #include "core/common/errors.h"
-#include "core/planning/gripper.h"
+#include "core/grasp/gripper.h"
 #include "core/planning/planner.h"
 #include "core/segmentation/segmentation.h"
 #include "core/shapes/mesh_generators.h"

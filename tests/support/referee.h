@@ -9,7 +9,7 @@
 #include <array>
 
 #include "core/common/mesh.h"
-#include "core/planning/gripper.h"
+#include "core/grasp/gripper.h"
 
 namespace quadgrasp::testing {
 

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <map>
 
+#include "core/grasp/candidates.h"
 #include "core/import/mesh_import.h"
-#include "core/planning/candidates.h"
 #include "core/planning/planner.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"

@@ -12,7 +12,7 @@
 #include <tuple>
 
 #include "api/base64.h"
-#include "core/planning/gripper.h"
+#include "core/grasp/gripper.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"

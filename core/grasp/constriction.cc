@@ -1,4 +1,4 @@
-#include "core/planning/constriction.h"
+#include "core/grasp/constriction.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>

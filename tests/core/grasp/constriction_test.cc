@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/geometry/quadric_fit.h"
-#include "core/planning/constriction.h"
+#include "core/grasp/constriction.h"
 
 namespace quadgrasp {
 namespace {

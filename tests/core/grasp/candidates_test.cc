@@ -16,7 +16,7 @@
 #include <set>
 #include <vector>
 
-#include "core/planning/candidates.h"
+#include "core/grasp/candidates.h"
 #include "core/segmentation/segmentation.h"
 #include "core/shapes/mesh_generators.h"
 

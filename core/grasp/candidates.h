@@ -25,8 +25,8 @@
 #include <vector>
 
 #include "core/common/mesh.h"
-#include "core/planning/constriction.h"
-#include "core/planning/gripper.h"
+#include "core/grasp/constriction.h"
+#include "core/grasp/gripper.h"
 #include "core/segmentation/segmentation.h"
 
 namespace quadgrasp {

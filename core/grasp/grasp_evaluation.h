@@ -29,10 +29,10 @@
 #include <vector>
 
 #include "core/geometry/ray_surfaces.h"
+#include "core/grasp/candidates.h"
+#include "core/grasp/gripper.h"
+#include "core/grasp/local_surface.h"
 #include "core/mechanics/contact_model.h"
-#include "core/planning/candidates.h"
-#include "core/planning/gripper.h"
-#include "core/planning/local_surface.h"
 #include "core/segmentation/segmentation.h"
 
 namespace quadgrasp {

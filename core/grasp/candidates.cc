@@ -1,4 +1,4 @@
-#include "core/planning/candidates.h"
+#include "core/grasp/candidates.h"
 
 #include <algorithm>
 #include <cmath>

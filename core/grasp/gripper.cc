@@ -1,4 +1,4 @@
-#include "core/planning/gripper.h"
+#include "core/grasp/gripper.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "core/planning/local_surface.h"
+#include "core/grasp/local_surface.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "core/planning/grasp_evaluation.h"
+#include "core/grasp/grasp_evaluation.h"
 
 #include <algorithm>
 #include <cmath>
