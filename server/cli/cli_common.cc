@@ -129,7 +129,8 @@ void add_planning_args(CLI::App& app, MeshArgs& mesh, std::string& levels, std::
                              "faces} or {format, data (base64)}} (metres)") +
                      kJsonArgumentForms);
   app.add_option("--contact-model", model,
-                 "quadric (fitted surfaces, fast) or mesh (the triangles)")
+                 "The model that seeds and refines candidates: quadric (fitted surfaces, fast) or "
+                 "mesh (the triangles); returned figures always come from the mesh model")
       ->check(CLI::IsMember({"quadric", "mesh"}))
       ->capture_default_str();
 }
