@@ -179,30 +179,16 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
   double t_root;
   if (!hits_box(bvh.nodes[0], p_OS, inv_d, best, &t_root)) return hit;
   stack[top++] = {0, t_root};
-  // Barycentric slack, relative to det: a ray through a shared edge hits at least one side.
-  constexpr double kSlack = 1e-12;
   while (top > 0) {
     const Entry entry = stack[--top];
     if (entry.t_enter > best) continue;  // a nearer hit was found since it was pushed
     const TriangleBvh::Node& node = bvh.nodes[entry.node];
     if (node.count > 0) {
       for (int32_t k = node.first; k < node.first + node.count; ++k) {
-        const TriangleBvh::Triangle& tri = bvh.triangles[k];
-        const Eigen::Vector3d pvec = d_O.cross(tri.e2);
-        const double det = tri.e1.dot(pvec);
-        // det = −d·(e1 × e2): positive exactly when the ray runs against the outward
-        // normal (a front face). Back faces and edge-on faces are skipped.
-        if (!(det > 0)) continue;
-        const Eigen::Vector3d tvec = p_OS - tri.v0;
-        const double u = tvec.dot(pvec);
-        if (u < -kSlack * det || u > det * (1 + kSlack)) continue;
-        const Eigen::Vector3d qvec = tvec.cross(tri.e1);
-        const double v = d_O.dot(qvec);
-        if (v < -kSlack * det || u + v > det * (1 + kSlack)) continue;
-        const double t = tri.e2.dot(qvec) / det;
+        const double t = front_face_entry(bvh.triangles[k], p_OS, d_O);
         if (t >= 0 && t < best) {
           best = t;
-          hit = {t, tri.face};
+          hit = {t, bvh.triangles[k].face};
         }
       }
       continue;

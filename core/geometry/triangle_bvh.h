@@ -18,7 +18,7 @@
 // sides (inclusive barycentric tests), so a ray through an edge cannot slip through.
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -48,6 +48,28 @@ struct RayHit {
   double t = std::numeric_limits<double>::infinity();  // metres along the unit direction
   int32_t face = -1;                                   // Mesh face index, −1 for a miss
 };
+
+// Möller–Trumbore on one triangle, front faces only (the test first_front_hit() runs
+// on each leaf triangle): the distance t along the ray p_OS + t·d_O at which it enters
+// through the triangle, or NaN when it does not (back or edge-on face, outside the
+// triangle by more than a relative 1e-12 of barycentric slack: a ray through a
+// shared edge hits at least one side). t may be negative (an entry behind S).
+inline double front_face_entry(const TriangleBvh::Triangle& tri, const Eigen::Vector3d& p_OS,
+                               const Eigen::Vector3d& d_O) {
+  constexpr double kSlack = 1e-12;
+  constexpr double kMiss = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector3d pvec = d_O.cross(tri.e2);
+  const double det = tri.e1.dot(pvec);
+  // det = −d·(e1 × e2): positive exactly when the ray runs against the outward normal.
+  if (!(det > 0)) return kMiss;
+  const Eigen::Vector3d tvec = p_OS - tri.v0;
+  const double u = tvec.dot(pvec);
+  if (u < -kSlack * det || u > det * (1 + kSlack)) return kMiss;
+  const Eigen::Vector3d qvec = tvec.cross(tri.e1);
+  const double v = d_O.dot(qvec);
+  if (v < -kSlack * det || u + v > det * (1 + kSlack)) return kMiss;
+  return tri.e2.dot(qvec) / det;
+}
 
 // The nearest front-face hit with 0 ≤ t < t_max of the ray p_OS + t·d_O from its start S
 // (d_O unit, O frame), or a miss. t_max lets a caller that only cares about near hits stop early.

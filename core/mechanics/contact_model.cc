@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
+#include "core/geometry/grid_rays.h"
 #include "core/mechanics/pad_pressure.h"
 
 namespace quadgrasp {
@@ -158,17 +160,27 @@ struct CoarseLattice {
   double t_min_m = kInf;  // the nearest entry over the nodes, at node k_min
   int k_min = -1;         // −1: no ray hits
 };
+// Only nodes nearer than t_min + δ matter (pressed_nodes_box), and t_min is at most any
+// one node's distance: the corners' and the centre's bound the others' rays, which
+// lets a mesh caster walk its BVH once for all of them. A node beyond that bound may
+// read +inf instead of its distance.
 template <class Cast>
-CoarseLattice cast_coarse_lattice(const Cast& cast, double w, double l, const PadSampling& sampling,
-                                  std::vector<double>& t) {
+CoarseLattice cast_coarse_lattice(const Cast& cast, double w, double l, double depth,
+                                  const PadSampling& sampling, std::vector<double>& t) {
   CoarseLattice c;
   const double span = std::max(w, l) / sampling.coarse_spans;
   c.cy = std::max(1, static_cast<int>(std::lround(w / span)));
   c.cz = std::max(1, static_cast<int>(std::lround(l / span)));
   c.hy = w / c.cy, c.hz = l / c.cz;
   t.resize(static_cast<size_t>(c.cy + 1) * (c.cz + 1));
-  for (int j = 0; j <= c.cz; ++j)
-    cast.row(-w / 2, c.hy, c.cy + 1, -l / 2 + j * c.hz, kInf, &t[j * (c.cy + 1)]);
+  thread_local std::vector<double> z;
+  z.resize(static_cast<size_t>(c.cz + 1));
+  for (int j = 0; j <= c.cz; ++j) z[j] = -l / 2 + j * c.hz;
+  double bound = kInf;
+  for (const auto& [i, j] :
+       {std::pair{0, 0}, {c.cy, 0}, {0, c.cz}, {c.cy, c.cz}, {c.cy / 2, c.cz / 2}})
+    bound = std::min(bound, cast(-w / 2 + i * c.hy, z[j], kInf));
+  cast.rows(-w / 2, c.hy, c.cy + 1, z.data(), c.cz + 1, bound + depth, t.data());
   for (int k = 0; k < static_cast<int>(t.size()); ++k)
     if (t[k] < c.t_min_m) c.t_min_m = t[k], c.k_min = k;
   return c;
@@ -221,8 +233,10 @@ void cast_fine_grid(const Cast& cast, double w, double l, const PadRectangle& bo
   grid.ny = ny, grid.nz = nz;
   grid.dy_m = dy, grid.dz_m = dz;
   t.resize(static_cast<size_t>(ny) * nz);
-  for (int iz = 0; iz < nz; ++iz)
-    cast.row(grid.y_at(0), grid.dy_m, ny, grid.z_at(iz), t_far, &t[iz * ny]);
+  thread_local std::vector<double> z;
+  z.resize(static_cast<size_t>(nz));
+  for (int iz = 0; iz < nz; ++iz) z[iz] = grid.z_at(iz);
+  cast.rows(grid.y_at(0), grid.dy_m, ny, z.data(), nz, t_far, t.data());
   for (double& ti : t)
     if (!(ti < t_far)) ti = kInf;
 }
@@ -288,7 +302,7 @@ PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, doub
   out.n_O = -X_OP.linear().col(0);
 
   thread_local std::vector<double> tls_coarse_t;
-  const CoarseLattice coarse = cast_coarse_lattice(cast, w, l, sampling, tls_coarse_t);
+  const CoarseLattice coarse = cast_coarse_lattice(cast, w, l, depth, sampling, tls_coarse_t);
   if (coarse.k_min < 0) return out;
   const double t_cut = coarse.t_min_m + depth;
   const PadRectangle box = pressed_nodes_box(coarse, tls_coarse_t, w, l, t_cut);
@@ -327,12 +341,39 @@ PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, doub
   return out;
 }
 
-// The casters press() takes: a ray along +x_P from (0, y, z)_P, one or a row.
+// The casters press() takes: a ray along +x_P from (0, y, z)_P, one, a row, or rows
+// (t[j·ny + i] from (0, y0 + i·dy, z[j])_P).
+template <class Caster>
+void cast_rows(const Caster& cast, double y0, double dy, int ny, const double* z, int nz,
+               double t_max, double* t) {
+  for (int j = 0; j < nz; ++j) cast.row(y0, dy, ny, z[j], t_max, &t[j * ny]);
+}
+
 struct QuadricCaster {
   QuadricRaySurface surface_P;  // in the pad frame: every ray is (0, y, z) + t·x̂
   double operator()(double y, double z, double) const { return ray_entry_along_x(surface_P, y, z); }
   void row(double y0, double dy, int n, double z, double, double* t) const {
     ray_entries_along_x(surface_P, y0, dy, n, z, t);
+  }
+  void rows(double y0, double dy, int ny, const double* z, int nz, double t_max, double* t) const {
+    cast_rows(*this, y0, dy, ny, z, nz, t_max, t);
+  }
+};
+
+// On a mesh, rows of rays are cast together (grid_rays.h: one BVH walk for all when
+// t_max bounds them, the same answers as one walk per ray).
+struct MeshCaster {
+  const MeshRaySurface& surface_O;
+  Eigen::Matrix3d R_OP;
+  Eigen::Vector3d p_OP;
+  double operator()(double y, double z, double t_max) const {
+    return ray_entry(surface_O, p_OP + y * R_OP.col(1) + z * R_OP.col(2), R_OP.col(0), t_max);
+  }
+  void row(double y0, double dy, int n, double z, double t_max, double* t) const {
+    for (int i = 0; i < n; ++i) t[i] = (*this)(y0 + i * dy, z, t_max);
+  }
+  void rows(double y0, double dy, int ny, const double* z, int nz, double t_max, double* t) const {
+    front_hits_on_grid(surface_O.bvh, R_OP, p_OP, y0, dy, ny, z, nz, t_max, t);
   }
 };
 
@@ -346,6 +387,9 @@ struct FrameCaster {
   }
   void row(double y0, double dy, int n, double z, double t_max, double* t) const {
     for (int i = 0; i < n; ++i) t[i] = (*this)(y0 + i * dy, z, t_max);
+  }
+  void rows(double y0, double dy, int ny, const double* z, int nz, double t_max, double* t) const {
+    cast_rows(*this, y0, dy, ny, z, nz, t_max, t);
   }
 };
 
@@ -382,10 +426,7 @@ PadContact press_pad(const QuadricRaySurface& surface_O, const Eigen::Isometry3d
 PadContact press_pad(const MeshRaySurface& surface_O, const Eigen::Isometry3d& X_OP, double width_m,
                      double length_m, double closing_depth_m, const PadSampling& sampling) {
   check_arguments(width_m, length_m, closing_depth_m, sampling);
-  const auto ray = [&](const Eigen::Vector3d& p_OS, const Eigen::Vector3d& d_O, double t_max) {
-    return ray_entry(surface_O, p_OS, d_O, t_max);
-  };
-  const FrameCaster<decltype(ray)> cast{ray, X_OP.linear(), X_OP.translation()};
+  const MeshCaster cast{surface_O, X_OP.linear(), X_OP.translation()};
   return press(cast, X_OP, width_m, length_m, closing_depth_m, sampling);
 }
 

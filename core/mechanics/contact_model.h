@@ -27,7 +27,10 @@
 // 0.5 % of a converged integration on the analytic tests (tests/contact_model_test.cc
 // pins 0.5 %), 7-9 µs per pad on a quadric (tests/bench/contact_bench.cc). Raise
 // fine_cells for more: the error falls as 1/fine_cells. A patch narrower than a coarse
-// span that is not the first touch, and lies between nodes, can be missed.
+// span that is not the first touch, and lies between nodes, can be missed. On a mesh the
+// coarse lattice (bounded by its corner and centre rays + δ) and each fine grid are
+// cast as one batch (core/geometry/grid_rays.h): the same distances as ray by ray,
+// about 40 µs per pad on the shipped bottle instead of 130.
 //
 // Pure functions; thread-safe (scratch buffers are thread_local).
 #pragma once

@@ -1,0 +1,25 @@
+// Many parallel rays from a regular grid of points on one plane (a pad's fine cells)
+// against a TriangleBvh, answered together: the triangles that can be hit before t_max
+// are gathered once and each is tested only against the rays whose start lies under
+// it. Every ray gets exactly what first_front_hit() gives it alone (the same
+// Möller–Trumbore arithmetic on the same ray), for a fraction of the cost when the rays
+// are many and t_max is short: one BVH walk instead of one per ray.
+//
+// Plane frame P in the object frame O: R_OP's columns are x_P (the rays' direction,
+// unit), y_P and z_P; p_OP the plane's origin. Ray (i, j) starts at
+// p_OP + y_i·y_P + z_j·z_P with y_i = y0 + i·dy (i < ny) and z_j = z[j] (j < nz, z
+// ascending), and t[j·ny + i] is its nearest front-face entry with 0 ≤ t < t_max, or
+// +inf. Thread-safe (scratch buffers are thread_local).
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "core/geometry/triangle_bvh.h"
+
+namespace quadgrasp {
+
+void front_hits_on_grid(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
+                        const Eigen::Vector3d& p_OP, double y0, double dy, int ny, const double* z,
+                        int nz, double t_max, double* t);
+
+}  // namespace quadgrasp

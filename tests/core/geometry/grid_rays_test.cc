@@ -1,0 +1,107 @@
+// Rays cast together from a grid (grid_rays.h) against the same rays cast one by one:
+// identical distances, on a bottle, for grids tilted every way, with and
+// without a reach, and with grids that miss the mesh or start inside it.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/geometry/grid_rays.h"
+#include "core/geometry/triangle_bvh.h"
+#include "core/shapes/mesh_generators.h"
+
+namespace quadgrasp {
+namespace {
+
+// A random pad-like plane frame looking at the point c from distance `away`.
+Eigen::Isometry3d looking_at(const Eigen::Vector3d& c, double away, std::mt19937& rng) {
+  std::normal_distribution<double> n01;
+  const Eigen::Vector3d x = Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).normalized();
+  const Eigen::Vector3d y = x.unitOrthogonal(), z = x.cross(y);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() << x, y, z;
+  X.translation() = c - away * x;
+  return X;
+}
+
+// Counts the grids' rays, the hits and the mismatches against one cast per ray.
+struct Tally {
+  int rays = 0, hits = 0, mismatches = 0;
+};
+
+void compare(const TriangleBvh& bvh, const Eigen::Isometry3d& X_OP, double y0, double dy, int ny,
+             const std::vector<double>& z, double t_max, Tally& tally) {
+  std::vector<double> t(static_cast<size_t>(ny) * z.size());
+  front_hits_on_grid(bvh, X_OP.linear(), X_OP.translation(), y0, dy, ny, z.data(),
+                     static_cast<int>(z.size()), t_max, t.data());
+  const Eigen::Matrix3d R = X_OP.linear();
+  const Eigen::Vector3d p = X_OP.translation();
+  for (size_t j = 0; j < z.size(); ++j)
+    for (int i = 0; i < ny; ++i) {
+      const double alone =
+          first_front_hit(bvh, p + (y0 + i * dy) * R.col(1) + z[j] * R.col(2), R.col(0), t_max).t;
+      const double together = t[j * ny + i];
+      ++tally.rays;
+      if (alone < t_max) ++tally.hits;
+      // Bit for bit: the same arithmetic on the same ray.
+      if (!(alone == together || (std::isinf(alone) && std::isinf(together)))) ++tally.mismatches;
+    }
+}
+
+std::vector<double> rows(double z0, double dz, int nz) {
+  std::vector<double> z(static_cast<size_t>(nz));
+  for (int j = 0; j < nz; ++j) z[j] = z0 + (j + 0.5) * dz;
+  return z;
+}
+
+TEST(GridRays, EveryRayIsTheSingleCastsOnABottle) {
+  const Mesh mesh = make_pet_bottle(0.5);
+  const TriangleBvh bvh = build_triangle_bvh(mesh);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> height(0.01, 0.2), reach(0.005, 0.08);
+  Tally tally;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Isometry3d X_OP = looking_at({0, 0, height(rng)}, 0.06, rng);
+    const int ny = 9 + trial % 13, nz = 7 + trial % 17;
+    const double dy = (trial % 2 ? 1 : -1) * 0.024 / ny;  // either direction along y
+    compare(bvh, X_OP, -0.012, dy, ny, rows(-0.019, 0.038 / nz, nz), reach(rng), tally);
+  }
+  EXPECT_EQ(tally.mismatches, 0) << tally.rays << " rays";
+  // The comparison means something: most grids reach the bottle.
+  EXPECT_GT(tally.hits, tally.rays / 4);
+  EXPECT_LT(tally.hits, tally.rays);
+}
+
+TEST(GridRays, UnboundedReachAndStartsInsideAgreeToo) {
+  // Rays that start inside the bottle (their first front face is beyond a back face)
+  // and rays with no reach limit (one walk per ray).
+  const Mesh mesh = make_pet_bottle(1.0);
+  const TriangleBvh bvh = build_triangle_bvh(mesh);
+  std::mt19937 rng(17);
+  Tally tally;
+  for (int trial = 0; trial < 40; ++trial) {
+    const double away = trial % 4 == 0 ? 0.0 : 0.05;  // every fourth starts inside
+    const Eigen::Isometry3d X_OP = looking_at({0.002, -0.001, 0.05 + 0.003 * trial}, away, rng);
+    const double t_max = trial % 3 == 0 ? std::numeric_limits<double>::infinity() : 0.07;
+    compare(bvh, X_OP, -0.01, 0.02 / 11, 12, rows(-0.02, 0.04 / 15, 15), t_max, tally);
+  }
+  EXPECT_EQ(tally.mismatches, 0) << tally.rays << " rays";
+  EXPECT_GT(tally.hits, tally.rays / 4);
+}
+
+TEST(GridRays, AGridBesideTheMeshHitsNothing) {
+  const Mesh mesh = make_pet_bottle(0.5);
+  const TriangleBvh bvh = build_triangle_bvh(mesh);
+  Eigen::Isometry3d X_OP = Eigen::Isometry3d::Identity();
+  X_OP.translation() = Eigen::Vector3d(-0.2, 0.5, 0.1);  // rays along +x, well clear of it
+  std::vector<double> t(6 * 4, 0.0);
+  const std::vector<double> z = rows(-0.01, 0.005, 4);
+  front_hits_on_grid(bvh, X_OP.linear(), X_OP.translation(), -0.01, 0.004, 6, z.data(), 4, 1.0,
+                     t.data());
+  for (double ti : t) EXPECT_TRUE(std::isinf(ti));
+}
+
+}  // namespace
+}  // namespace quadgrasp
