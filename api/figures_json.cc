@@ -115,7 +115,9 @@ RankBy rank_by_from_json(const Json& j) {
   for (RankBy r : {RankBy::stability_index, RankBy::robust_index, RankBy::required_grip_force,
                    RankBy::epsilon})
     if (j.get<std::string>() == to_string(r)) return r;
-  bad(std::string(message) + " ('" + j.get<std::string>() + "' is not)");
+  std::string detail(message);  // appended, not concatenated: GCC 12 warns (falsely) on +
+  detail.append(" ('").append(j.get<std::string>()).append("' is not)");
+  bad(detail);
 }
 
 Json tolerance_json(double position_m, double angle_rad) {
