@@ -61,11 +61,16 @@ set(client_modes smoke smoke_api_key python)
 if(QUADGRASP_BUILD_CLIENTS)
   list(APPEND client_modes cpp)
 endif()
+# Debian's python3 (scripts/install-deps.sh installs it) before whatever PATH has first:
+# a pyenv shim costs 0.35 s per start, and each client test starts Python ~60 times.
+find_program(QUADGRASP_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(QUADGRASP_TEST_PYTHON NAMES python3)
 foreach(mode ${client_modes})
   add_test(NAME clients_${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/clients_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    ${PROJECT_SOURCE_DIR} ${mode})
-  set_tests_properties(clients_${mode} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  set_tests_properties(clients_${mode} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
+                       ENVIRONMENT QUADGRASP_PYTHON=${QUADGRASP_TEST_PYTHON})
 endforeach()
 add_test(NAME docker_files
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/docker_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})

@@ -8,6 +8,7 @@
 #                        must then get 401)
 #   QUADGRASP_SMOKE_MESH a binary STL in metres to use (default: clients/meshes/hourglass.stl)
 #   QUADGRASP_SMOKE_TIMEOUT  seconds per request (default 60)
+#   QUADGRASP_PYTHON     the Python 3 to run (default python3 on PATH)
 #
 # Needs bash, curl and python3 (run with -S: standard library only, for JSON). Prints one
 # line per check, then "N passed, M failed"; exits 1 if any check failed.
@@ -19,7 +20,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 mesh=${QUADGRASP_SMOKE_MESH:-$here/../meshes/hourglass.stl}
 timeout=${QUADGRASP_SMOKE_TIMEOUT:-60}
 
-for tool in curl python3; do
+python=${QUADGRASP_PYTHON:-python3}
+for tool in curl "$python"; do
   command -v "$tool" >/dev/null || { echo "smoke: $tool is required" >&2; exit 1; }
 done
 [ -r "$mesh" ] || { echo "smoke: cannot read the mesh $mesh (set QUADGRASP_SMOKE_MESH)" >&2; exit 1; }
@@ -65,7 +67,7 @@ expect() {
 # py EXPR: evaluates a Python expression with d = the last answer's JSON, h = its
 # headers (lower-case names); prints the value.
 py() {
-  python3 -S - "$tmp/body" "$tmp/headers" "$1" <<'EOF'
+  "$python" -S - "$tmp/body" "$tmp/headers" "$1" <<'EOF'
 import json, sys
 body, headers, expr = sys.argv[1:4]
 h = {}
@@ -101,7 +103,7 @@ problem() {
 }
 
 # JSON bodies built from the STL (standard library only).
-python3 -S - "$mesh" "$tmp" <<'EOF' || { echo "smoke: cannot read $mesh as a binary STL" >&2; exit 1; }
+"$python" -S - "$mesh" "$tmp" <<'EOF' || { echo "smoke: cannot read $mesh as a binary STL" >&2; exit 1; }
 import base64, json, struct, sys
 path, out = sys.argv[1], sys.argv[2]
 data = open(path, "rb").read()
@@ -200,7 +202,7 @@ problem "400 rank_by required_grip_force without an object" 400 &&
   check "400 names rank_by" "d['detail'].startswith('rank_by: ')"
 
 # --- score: the top grasp of the raw plan, by mesh_id, base64 and vertices/faces -----
-python3 -S - "$tmp" "$mesh_id" <<'EOF'
+"$python" -S - "$tmp" "$mesh_id" <<'EOF'
 import json, sys
 out, mesh_id = sys.argv[1], sys.argv[2]
 try:

@@ -9,7 +9,11 @@
 #     python         clients/python/quadgrasp_client.py under python3 -S
 #     cpp            bin/quadgrasp-client-example
 # Exits 77 (ctest SKIP_RETURN_CODE) when the quadgrasp binary has no serve command.
+# QUADGRASP_PYTHON names the Python 3 to run (tests/CMakeLists.txt sets Debian's: a
+# pyenv shim on PATH costs 0.35 s per start, and these tests start Python ~60 times).
 set -uo pipefail
+python=${QUADGRASP_PYTHON:-python3}
+export QUADGRASP_PYTHON=$python
 bin=$1
 src=$2
 mode=$3
@@ -44,7 +48,7 @@ server_pid=$!
 port=""
 for _ in $(seq 1 300); do
   kill -0 "$server_pid" 2>/dev/null || die "the server exited before listening"
-  port=$(python3 -S -c '
+  port=$("$python" -S -c '
 import json, sys
 for line in open(sys.argv[1]):
     try:
@@ -66,7 +70,7 @@ for _ in $(seq 1 100); do
 done
 
 py_json() {  # py_json FILE EXPR: prints EXPR with d = the JSON in FILE
-  python3 -S -c 'import json, sys; d = json.load(open(sys.argv[1])); print(eval("(" + sys.argv[2] + ")"))' "$1" "$2"
+  "$python" -S -c 'import json, sys; d = json.load(open(sys.argv[1])); print(eval("(" + sys.argv[2] + ")"))' "$1" "$2"
 }
 
 case "$mode" in
@@ -77,7 +81,7 @@ case "$mode" in
     QUADGRASP_API_KEY=$key bash "$src/clients/curl/smoke.sh" "$url" || die "smoke.sh with an API key failed"
     ;;
   python)
-    client=(python3 -S "$src/clients/python/quadgrasp_client.py" --url "$url")
+    client=("$python" -S "$src/clients/python/quadgrasp_client.py" --url "$url")
     "${client[@]}" plan "$mesh" --unit m --max-grasps 3 --contact-model quadric >"$tmp/plan.json" ||
       die "python client plan: exit $?"
     [ "$(py_json "$tmp/plan.json" "len(d['grasps']) >= 1 and len(d['mesh_id']) == 64")" = True ] ||
@@ -128,7 +132,7 @@ case "$mode" in
     "${client[@]}" version >"$tmp/version.json" || die "python client version"
     "${client[@]}" health >/dev/null || die "python client health"
     # The library, as a library: errors carry the problem+json.
-    python3 -S - "$src/clients/python" "$url" "$mesh" <<'EOF' || die "python client as a library"
+    "$python" -S - "$src/clients/python" "$url" "$mesh" <<'EOF' || die "python client as a library"
 import sys
 sys.path.insert(0, sys.argv[1])
 from quadgrasp_client import Client, MeshArrays, MeshFile, QuadgraspError
@@ -157,7 +161,7 @@ print("library ok")
 EOF
     # Nothing outside the standard library: the module imports with site disabled and
     # only standard modules loaded.
-    python3 -S -c '
+    "$python" -S -c '
 import sys
 sys.path.insert(0, sys.argv[1])
 import quadgrasp_client

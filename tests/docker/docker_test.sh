@@ -68,22 +68,41 @@ else
   closure=$(apt-cache depends --recurse --no-recommends --no-suggests --no-conflicts --no-breaks --no-replaces \
     --no-enhances $runtime 2>/dev/null | grep -v '^ ' | sed 's/:.*//' | sort -u)
   [ -n "$closure" ] || fail "apt-cache knows none of the runtime packages: $runtime"
-  needed_packages=""
+  # Each needed library's path as ldd resolves it, and the paths dpkg may know it by
+  # (the one its package installed: /lib or /usr/lib, the link or its target); one
+  # dpkg-query for all of them (each call reads the whole database: ~0.3 s).
+  declare -A lib_path=() owner=()
+  needs=()
   for b in "$bin/quadgrasp" "$bin/quadgrasp-import"; do
     for lib in $(readelf -d "$b" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p'); do
       path=$(ldd "$b" | awk -v l="$lib" '$1 == l { print $3 }')
       [ -n "$path" ] && [ -e "$path" ] || { fail "$(basename "$b") needs $lib, which is not found"; continue; }
-      real=$(readlink -f "$path")
-      # dpkg knows a file by the path its package installed it at (/lib or /usr/lib).
-      pkg=""
-      for candidate in "$path" "$real" "${path#/usr}" "${real#/usr}" "/usr${path#/usr}" "/usr${real#/usr}"; do
-        pkg=$(dpkg-query -S "$candidate" 2>/dev/null | head -n1 | sed 's/:.*//') && [ -n "$pkg" ] && break
-      done
-      [ -n "$pkg" ] || { fail "no Debian package owns $path ($lib, needed by $(basename "$b"))"; continue; }
-      needed_packages+=" $pkg"
-      grep -qx "$pkg" <<<"$closure" ||
-        fail "$(basename "$b") needs $lib from $pkg, which the runtime list ($runtime) does not bring in"
+      needs+=("$(basename "$b") $lib")
+      lib_path[$lib]=$path
     done
+  done
+  candidates_of() {  # candidates_of PATH: the paths dpkg may know PATH by, in order
+    local path=$1 real
+    real=$(readlink -f "$path")
+    printf '%s\n' "$path" "$real" "${path#/usr}" "${real#/usr}" "/usr${path#/usr}" "/usr${real#/usr}"
+  }
+  mapfile -t all_candidates < <(for lib in "${!lib_path[@]}"; do candidates_of "${lib_path[$lib]}"; done | sort -u)
+  while IFS= read -r line; do
+    owner[${line#*: }]=${line%%:*}
+  done < <(dpkg-query -S "${all_candidates[@]}" 2>/dev/null | grep -E '^[^ ,]+: /')
+  needed_packages=""
+  for need in "${needs[@]}"; do
+    b=${need%% *}
+    lib=${need#* }
+    pkg=""
+    while IFS= read -r candidate; do
+      pkg=${owner[$candidate]:-}
+      [ -n "$pkg" ] && break
+    done < <(candidates_of "${lib_path[$lib]}")
+    [ -n "$pkg" ] || { fail "no Debian package owns ${lib_path[$lib]} ($lib, needed by $b)"; continue; }
+    needed_packages+=" $pkg"
+    grep -qx "$pkg" <<<"$closure" ||
+      fail "$b needs $lib from $pkg, which the runtime list ($runtime) does not bring in"
   done
   for p in $runtime; do
     case "$p" in
