@@ -6,15 +6,13 @@
 #include <numbers>
 #include <set>
 
+#include "api/bad_request.h"
 #include "core/common/errors.h"
 #include "core/common/parse_number.h"
 
 namespace quadgrasp::api {
 namespace {
 
-[[noreturn]] void bad(const std::string& message) {
-  throw InputError(InputErrorKind::invalid_argument, message);
-}
 [[noreturn]] void unprocessable(const std::string& message) {
   throw InputError(InputErrorKind::malformed, message);
 }

@@ -5,14 +5,11 @@
 #include <limits>
 #include <string>
 
+#include "api/bad_request.h"
 #include "core/common/errors.h"
 
 namespace quadgrasp::api {
 namespace {
-
-[[noreturn]] void bad(const std::string& message) {
-  throw InputError(InputErrorKind::invalid_argument, message);
-}
 
 // Builds the DOM from SAX events, checking the limits as it goes. Pointers into the
 // stack stay valid: only the innermost open container grows.

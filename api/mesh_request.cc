@@ -1,5 +1,6 @@
 #include "api/mesh_request.h"
 
+#include "api/bad_request.h"
 #include "api/base64.h"
 #include "api/json_limits.h"
 #include "core/common/errors.h"
@@ -7,10 +8,6 @@
 
 namespace quadgrasp::api {
 namespace {
-
-[[noreturn]] void bad(const std::string& message) {
-  throw InputError(InputErrorKind::invalid_argument, message);
-}
 
 // Rows from a packed array or, for a DOM built elsewhere, from nested arrays.
 std::vector<Eigen::Vector3d> vertex_rows(const Json& j, const std::string& field) {

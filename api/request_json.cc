@@ -7,14 +7,11 @@
 #include <numbers>
 #include <sstream>
 
+#include "api/bad_request.h"
 #include "core/common/errors.h"
 
 namespace quadgrasp::api {
 namespace {
-
-[[noreturn]] void bad(const std::string& message) {
-  throw InputError(InputErrorKind::invalid_argument, message);
-}
 
 double number(const Json& j, const std::string& field) {
   if (!j.is_number()) bad(field + ": must be a number");

@@ -4,16 +4,13 @@
 #include <map>
 #include <set>
 
+#include "api/bad_request.h"
 #include "api/request_json.h"
 #include "api/service_request.h"
 #include "core/common/errors.h"
 
 namespace quadgrasp::api {
 namespace {
-
-[[noreturn]] void bad(const std::string& message) {
-  throw InputError(InputErrorKind::invalid_argument, message);
-}
 
 Eigen::Vector3d vector3(const Json& j, const std::string& field) {
   if (!j.is_array() || j.size() != 3) bad(field + ": must be an array of 3 numbers");

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <set>
 
+#include "api/bad_request.h"
 #include "api/options.h"
 #include "api/request_json.h"
 #include "core/common/errors.h"
@@ -12,10 +13,6 @@
 
 namespace quadgrasp::api {
 namespace {
-
-[[noreturn]] void bad(const std::string& message) {
-  throw InputError(InputErrorKind::invalid_argument, message);
-}
 
 std::string joined(const std::set<std::string>& names) {
   std::string out;

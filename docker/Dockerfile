@@ -10,7 +10,7 @@ WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
 RUN bash scripts/install-deps.sh
 COPY . .
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release \
+RUN bash scripts/configure.sh build \
       -DQUADGRASP_BUILD_TESTS=OFF -DQUADGRASP_BUILD_BENCHMARKS=OFF -DQUADGRASP_BUILD_CLIENTS=OFF \
  && cmake --build build -j "$(nproc)" --target quadgrasp quadgrasp-import
 

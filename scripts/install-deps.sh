@@ -6,7 +6,7 @@
 set -euo pipefail
 
 build_packages=(
-  g++ cmake make pkg-config ca-certificates curl python3
+  g++ cmake make ninja-build pkg-config ca-certificates curl python3
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcpp-httplib-dev libfcl-dev
   libssl-dev libqhull-dev libcli11-dev libgtest-dev libbenchmark-dev
   assimp-testmodels wrk clang-format

@@ -6,6 +6,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 build=${QUADGRASP_BUILD_DIR:-build}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DQUADGRASP_BUILD_TESTS=OFF -DQUADGRASP_BUILD_BENCHMARKS=OFF
+bash scripts/configure.sh "$build" -DQUADGRASP_BUILD_TESTS=OFF -DQUADGRASP_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j "${QUADGRASP_JOBS:-2}" --target quadgrasp quadgrasp-import
 exec "$build/bin/quadgrasp" serve "$@"

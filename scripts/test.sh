@@ -4,6 +4,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 build=${QUADGRASP_BUILD_DIR:-build}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+bash scripts/configure.sh "$build"
 cmake --build "$build" -j "${QUADGRASP_JOBS:-2}"
 ctest --test-dir "$build" --output-on-failure -j "${QUADGRASP_JOBS:-2}" --timeout 600

@@ -65,10 +65,10 @@
 namespace quadgrasp {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 struct Interval {
-  double lo = -kInf, hi = kInf;
+  double lo = -kInfinity, hi = kInfinity;
 };
 
 // {y : ‖a + y g‖ ≤ p + y r}: convex, so an interval (possibly empty, lo > hi, or
@@ -81,7 +81,7 @@ Interval cone_interval(const Eigen::Vector3d& a, const Eigen::Vector3d& g, doubl
   else if (r < 0)
     out.hi = -p / r;
   else if (p < 0)
-    return {kInf, -kInf};
+    return {kInfinity, -kInfinity};
   const double qa = g.squaredNorm() - r * r, qb = a.dot(g) - p * r, qc = a.squaredNorm() - p * p;
   const double disc = qb * qb - qa * qc;
   if (qa != 0 && disc > 0) {
@@ -98,7 +98,7 @@ Interval cone_interval(const Eigen::Vector3d& a, const Eigen::Vector3d& g, doubl
       out.hi = std::min(out.hi, lo);
     }
   } else if (qa > 0) {  // q ≥ 0 everywhere: at most a touching point
-    if (disc < 0) return {kInf, -kInf};
+    if (disc < 0) return {kInfinity, -kInfinity};
     const double y = -qb / qa;
     out.lo = std::max(out.lo, y);
     out.hi = std::min(out.hi, y);
@@ -108,7 +108,7 @@ Interval cone_interval(const Eigen::Vector3d& a, const Eigen::Vector3d& g, doubl
     else if (qb < 0)
       out.lo = std::max(out.lo, -qc / (2 * qb));
     else if (qc > 0)
-      return {kInf, -kInf};
+      return {kInfinity, -kInfinity};
   }
   // qa < 0 with disc ≤ 0: q ≤ 0 everywhere, the cone is the whole half line.
   return out;
@@ -182,7 +182,7 @@ double required_grip_force(const SoftContact& a, const SoftContact& b, double fr
   Eigen::ColPivHouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, 6, 0, 7, 6>> qr(A.transpose());
   qr.setThreshold(1e-10);
   const int rank = static_cast<int>(qr.rank());
-  if (cols - rank > 1) return kInf;
+  if (cols - rank > 1) return kInfinity;
   Eigen::Matrix<double, 6, 2> rhs;
   rhs << -c, -w;
   const Eigen::Matrix<double, 6, 2> b_perm = qr.colsPermutation().transpose() * rhs;
@@ -194,7 +194,7 @@ double required_grip_force(const SoftContact& a, const SoftContact& b, double fr
       R.rightCols(6 - rank).transpose() * y - b_perm.bottomRows(6 - rank);
   if (residual.col(0).norm() > 1e-9 * std::max(1.0, c.norm()) ||
       residual.col(1).norm() > 1e-9 * std::max(1.0, w.norm()))
-    return kInf;
+    return kInfinity;
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 7, 7> Q = qr.householderQ();
   const Vec7 z_c = Q.leftCols(rank) * y.col(0), z_w = Q.leftCols(rank) * y.col(1);
   Vec7 v = Vec7::Zero(cols);
@@ -220,7 +220,7 @@ double required_grip_force(const SoftContact& a, const SoftContact& b, double fr
     return std::max(i0.lo, i1.lo) <= std::min(i0.hi, i1.hi);
   };
 
-  if (!feasible(0)) return kInf;  // the squeeze alone slips
+  if (!feasible(0)) return kInfinity;  // the squeeze alone slips
   if (load_n == 0) return 0;
   // s = |F| / N ≤ |Σ contact forces| / N ≤ (N_1 + N_2) √(1 + μ²) / N.
   double hi = 2 * std::sqrt(1 + friction * friction) * (1 + 1e-12);
@@ -229,7 +229,7 @@ double required_grip_force(const SoftContact& a, const SoftContact& b, double fr
   while (!feasible(lo)) {
     hi = lo;
     lo /= 2;
-    if (lo < 1e-30) return kInf;
+    if (lo < 1e-30) return kInfinity;
   }
   while (hi > lo * (1 + 1e-9)) {
     const double mid = std::sqrt(lo * hi);

@@ -11,7 +11,7 @@
 namespace quadgrasp::api {
 namespace {
 
-std::string error_of(const std::string& text, const JsonLimits& limits = {}) {
+std::string json_error_of(const std::string& text, const JsonLimits& limits = {}) {
   try {
     parse_request_json(text, limits);
   } catch (const InputError& e) {
@@ -28,28 +28,31 @@ TEST(RequestJson, ParsesOrdinaryJsonAsNlohmannDoes) {
 }
 
 TEST(RequestJson, RefusesDeepNestingBeforeBuildingIt) {
-  EXPECT_NE(error_of(std::string(1'000'000, '[')).find("nested deeper than 32"), std::string::npos);
-  EXPECT_EQ(error_of(std::string(32, '[') + std::string(32, ']')), "");
-  EXPECT_NE(error_of(std::string(33, '[') + std::string(33, ']')).find("nested deeper"),
+  EXPECT_NE(json_error_of(std::string(1'000'000, '[')).find("nested deeper than 32"),
+            std::string::npos);
+  EXPECT_EQ(json_error_of(std::string(32, '[') + std::string(32, ']')), "");
+  EXPECT_NE(json_error_of(std::string(33, '[') + std::string(33, ']')).find("nested deeper"),
             std::string::npos);
 }
 
 TEST(RequestJson, RefusesTooManyValues) {
   JsonLimits limits;
   limits.max_values = 10;
-  EXPECT_NE(error_of("[1,2,3,4,5,6,7,8,9,10,11]", limits).find("more than 10 values"),
+  EXPECT_NE(json_error_of("[1,2,3,4,5,6,7,8,9,10,11]", limits).find("more than 10 values"),
             std::string::npos);
-  EXPECT_EQ(error_of("[1,2,3,4,5,6,7,8,9]", limits), "");
+  EXPECT_EQ(json_error_of("[1,2,3,4,5,6,7,8,9]", limits), "");
 }
 
 TEST(RequestJson, RefusesNonFiniteNumbersAndNamesWhere) {
   // nlohmann refuses overflowing literals itself; the builder would catch any that got by.
-  EXPECT_NE(error_of(R"({"gripper": {"friction": 1e999}})").find("number overflow parsing '1e999'"),
+  EXPECT_NE(
+      json_error_of(R"({"gripper": {"friction": 1e999}})").find("number overflow parsing '1e999'"),
+      std::string::npos);
+  EXPECT_NE(json_error_of(R"({"levels": [0.001, -1e400]})").find("number overflow"),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"levels": [0.001, -1e400]})").find("number overflow"), std::string::npos);
-  EXPECT_NE(error_of(R"({"x": NaN})").find("not valid JSON"), std::string::npos);
-  EXPECT_NE(error_of(R"({"x": Infinity})").find("not valid JSON"), std::string::npos);
-  EXPECT_NE(error_of(R"({"x": 1,})").find("line 1, column"), std::string::npos);
+  EXPECT_NE(json_error_of(R"({"x": NaN})").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(json_error_of(R"({"x": Infinity})").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(json_error_of(R"({"x": 1,})").find("line 1, column"), std::string::npos);
 }
 
 TEST(RequestJson, PacksMeshArraysAndChecksTheirRows) {
@@ -66,24 +69,25 @@ TEST(RequestJson, PacksMeshArraysAndChecksTheirRows) {
   const auto payload = parse_mesh_json(j["mesh"], "mesh");
   EXPECT_EQ(std::get<MeshArrays>(payload).vertices.size(), 3u);
 
-  EXPECT_NE(
-      error_of(R"({"mesh": {"vertices": [[0, 0]]}})").find("mesh.vertices[0]: must have 3 entries"),
-      std::string::npos);
-  EXPECT_NE(error_of(R"({"mesh": {"vertices": [[0, 0, 0, 0]]}})")
+  EXPECT_NE(json_error_of(R"({"mesh": {"vertices": [[0, 0]]}})")
                 .find("mesh.vertices[0]: must have 3 entries"),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"mesh": {"vertices": [[0, "1", 0]]}})")
+  EXPECT_NE(json_error_of(R"({"mesh": {"vertices": [[0, 0, 0, 0]]}})")
+                .find("mesh.vertices[0]: must have 3 entries"),
+            std::string::npos);
+  EXPECT_NE(json_error_of(R"({"mesh": {"vertices": [[0, "1", 0]]}})")
                 .find("mesh.vertices[0][1]: must be a number"),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"mesh": {"vertices": [0, 0, 0]}})")
+  EXPECT_NE(json_error_of(R"({"mesh": {"vertices": [0, 0, 0]}})")
                 .find("mesh.vertices[0]: must be an array of 3"),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"mesh": {"faces": [[0, 1, -1]]}})")
+  EXPECT_NE(json_error_of(R"({"mesh": {"faces": [[0, 1, -1]]}})")
                 .find("mesh.faces[0][2]: vertex index out of range"),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"mesh": {"faces": [[0, 1, 2], [0, 1.5, 2]]}})").find("mesh.faces[1][1]"),
-            std::string::npos);
-  EXPECT_NE(error_of(R"({"obstacles": [{"mesh": {"faces": [[0, 1, 2], [[0]]]}}]})")
+  EXPECT_NE(
+      json_error_of(R"({"mesh": {"faces": [[0, 1, 2], [0, 1.5, 2]]}})").find("mesh.faces[1][1]"),
+      std::string::npos);
+  EXPECT_NE(json_error_of(R"({"obstacles": [{"mesh": {"faces": [[0, 1, 2], [[0]]]}}]})")
                 .find("obstacles[0].mesh.faces[1]"),
             std::string::npos);
   // Packed arrays do not count against max_values: a 100k-vertex mesh is fine.

@@ -8,6 +8,7 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -52,6 +53,16 @@ class ServerProcess {
   std::vector<std::string> lines_;
   std::optional<int> status_;
 };
+
+// The answer's body as JSON (throws on a body that is not JSON).
+inline api::Json json_of(const httplib::Result& r) {
+  return api::Json::parse(r->body);
+}
+
+// Seconds on the steady clock since t.
+inline double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 // A counter or gauge of /metrics (summed over label sets when `labels` is empty).
 double metric(const std::string& metrics_text, const std::string& name,

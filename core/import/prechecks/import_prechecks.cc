@@ -12,10 +12,6 @@ namespace {
 
 using namespace import_text;
 
-[[noreturn]] void malformed(const std::string& message) {
-  throw InputError(InputErrorKind::malformed, message);
-}
-
 uint32_t le32(const char* p) {
   const auto* u = reinterpret_cast<const unsigned char*>(p);
   return uint32_t{u[0]} | uint32_t{u[1]} << 8 | uint32_t{u[2]} << 16 | uint32_t{u[3]} << 24;

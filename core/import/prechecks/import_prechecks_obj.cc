@@ -15,10 +15,6 @@ namespace {
 
 using namespace import_text;
 
-[[noreturn]] void malformed(const std::string& message) {
-  throw InputError(InputErrorKind::malformed, message);
-}
-
 enum Kind { kPosition, kTexture, kNormal };
 
 // The highest positive index seen of each kind, and where, to check once all the

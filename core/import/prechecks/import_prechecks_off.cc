@@ -17,10 +17,6 @@ namespace {
 
 using namespace import_text;
 
-[[noreturn]] void malformed(const std::string& message) {
-  throw InputError(InputErrorKind::malformed, message);
-}
-
 constexpr size_t kMaxLine = 4000;  // assimp's line buffer is 4096
 
 bool is_line_end(char c) {

@@ -17,10 +17,6 @@ namespace {
 
 using namespace import_text;
 
-[[noreturn]] void malformed(const std::string& message) {
-  throw InputError(InputErrorKind::malformed, message);
-}
-
 enum class Encoding { ascii, little_endian, big_endian };
 
 // char uchar short ushort int uint float double, with their sized aliases.

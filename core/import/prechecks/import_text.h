@@ -16,6 +16,10 @@
 
 namespace quadgrasp::import_text {
 
+[[noreturn]] inline void malformed(const std::string& message) {
+  throw InputError(InputErrorKind::malformed, message);
+}
+
 inline bool is_blank(char c) {
   return c == ' ' || c == '\t' || c == '\v' || c == '\f';
 }

@@ -53,7 +53,7 @@ Plane local_plane(double z, const Eigen::Isometry3d& X_OL) {
   return {X_OL * Eigen::Vector3d(0, 0, z), X_OL.linear() * Eigen::Vector3d::UnitZ()};
 }
 
-std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
+std::vector<std::pair<std::string, Eigen::Isometry3d>> constriction_poses() {
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
   moved.linear() =
       Eigen::AngleAxisd(1.3, Eigen::Vector3d(0.3, -0.8, 0.5).normalized()).toRotationMatrix();
@@ -63,10 +63,10 @@ std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
 
 class Constriction : public ::testing::TestWithParam<int> {
  protected:
-  Eigen::Isometry3d X_OL() const { return poses()[GetParam()].second; }
+  Eigen::Isometry3d X_OL() const { return constriction_poses()[GetParam()].second; }
 };
 INSTANTIATE_TEST_SUITE_P(Poses, Constriction, ::testing::Values(0, 1),
-                         [](const auto& info) { return poses()[info.param].first; });
+                         [](const auto& info) { return constriction_poses()[info.param].first; });
 
 constexpr double kPadHalfWidth = 0.011;  // the default 22 mm pad
 

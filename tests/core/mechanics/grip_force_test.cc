@@ -14,7 +14,7 @@ namespace quadgrasp {
 namespace {
 
 constexpr double kG = 9.81;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // Pads on the x axis at ±half_width: contact a at −x pushes +x, b at +x pushes −x.
 std::pair<SoftContact, SoftContact> pinch_on_x(double half_width, double e_a, double e_b) {
@@ -122,8 +122,8 @@ TEST(GripForce, ContactsThatCannotHoldTheirOwnSqueezeNeverHold) {
   auto [a, b] = pinch_on_x(0.03, 0.005, 0.005);
   a.push_direction_O = Eigen::Vector3d(std::cos(0.6), 0, std::sin(0.6));
   b.push_direction_O = Eigen::Vector3d(-std::cos(0.6), 0, std::sin(0.6));
-  EXPECT_EQ(required_grip_force(a, b, 0.5, {}), kInf);
-  EXPECT_EQ(required_grip_force(a, b, 0.5, weight(0.1, {0, 0, 0})), kInf);
+  EXPECT_EQ(required_grip_force(a, b, 0.5, {}), kInfinity);
+  EXPECT_EQ(required_grip_force(a, b, 0.5, weight(0.1, {0, 0, 0})), kInfinity);
 }
 
 // Point contacts (e_n = 0) resist no torque about the axis: a weight beside it cannot be
@@ -131,8 +131,8 @@ TEST(GripForce, ContactsThatCannotHoldTheirOwnSqueezeNeverHold) {
 TEST(GripForce, PointContactsCannotHoldATorqueAboutTheAxis) {
   const double m = 0.1, mu = 0.5;
   const auto [a, b] = pinch_on_x(0.03, 0.0, 0.0);
-  EXPECT_EQ(required_grip_force(a, b, mu, weight(m, {0, 0.01, 0})), kInf);
-  EXPECT_EQ(required_grip_force(a, b, mu, weight(m, {0, 1e-6, 0})), kInf);
+  EXPECT_EQ(required_grip_force(a, b, mu, weight(m, {0, 0.01, 0})), kInfinity);
+  EXPECT_EQ(required_grip_force(a, b, mu, weight(m, {0, 1e-6, 0})), kInfinity);
   EXPECT_NEAR(required_grip_force(a, b, mu, weight(m, {0, 0, 0.04})), m * kG / (2 * mu),
               1e-6 * m * kG / (2 * mu));
   // One soft pad carries the whole torque: the formula above with e_1 = 0.
@@ -180,7 +180,7 @@ TEST(GripForce, TheAnswerDependsOnNeitherTheLengthScaleNorWhereTheGraspIs) {
 TEST(GripForce, WithoutFrictionOnlyALoadAlongTheAxisIsHeld) {
   const auto [a, b] = pinch_on_x(0.03, 0.005, 0.005);
   EXPECT_NEAR(required_grip_force(a, b, 0.0, {{-3, 0, 0}, {0, 0, 0}}), 1.5, 1e-6);
-  EXPECT_EQ(required_grip_force(a, b, 0.0, weight(0.1, {0, 0, 0})), kInf);
+  EXPECT_EQ(required_grip_force(a, b, 0.0, weight(0.1, {0, 0, 0})), kInfinity);
 }
 
 // ---- Brute force -------------------------------------------------------------------
@@ -229,7 +229,7 @@ struct BruteForce {
     const double tau[2] = {tau_a, x(5)};
     double out = 0;
     for (int i = 0; i < 2; ++i) {
-      if (Ni[i] <= 0) return kInf;
+      if (Ni[i] <= 0) return kInfinity;
       const double lim = mu * Ni[i];
       out = std::max(out,
                      f2[i] / (lim * lim) + tau[i] * tau[i] / (lim * lim * c[i].e_n_m * c[i].e_n_m));
@@ -238,7 +238,7 @@ struct BruteForce {
   }
 
   bool holds(double N) const {
-    double lo = -2 * mu * N * c[0].e_n_m, hi = -lo, best = 0, best_v = kInf;
+    double lo = -2 * mu * N * c[0].e_n_m, hi = -lo, best = 0, best_v = kInfinity;
     for (int level = 0; level < 3; ++level) {
       const int steps = 400;
       for (int j = 0; j <= steps; ++j) {
@@ -255,7 +255,7 @@ struct BruteForce {
     double hi = load.force_O.norm();
     while (!holds(hi)) {
       hi *= 2;
-      if (hi > 1e6 * load.force_O.norm()) return kInf;
+      if (hi > 1e6 * load.force_O.norm()) return kInfinity;
     }
     double lo = 0;
     while (hi - lo > 1e-5 * hi) {

@@ -12,8 +12,6 @@
 namespace quadgrasp {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 TEST(PadPressure, UniformFieldIsExact) {
   // A flat face pressed evenly over a 22 × 38 mm pad.
   const PressureGrid grid = sample_indentation([](double, double) { return 0.002; }, -0.011, 0.011,
@@ -48,8 +46,8 @@ TEST(PadPressure, ParaboloidEdgeCellsGiveAreaAndForceAtCoarseGrids) {
   for (int n : {16, 24, 48}) {
     const PressureStats stats =
         integrate_pressure(sample_indentation(g, -0.008, 0.008, -0.008, 0.008, n, n));
-    EXPECT_NEAR(stats.area / (kPi * rho * rho), 1, 5e-3) << n;
-    EXPECT_NEAR(stats.force / (kPi * rho * rho / 2), 1, 2e-3) << n;
+    EXPECT_NEAR(stats.area / (std::numbers::pi * rho * rho), 1, 5e-3) << n;
+    EXPECT_NEAR(stats.force / (std::numbers::pi * rho * rho / 2), 1, 2e-3) << n;
     EXPECT_NEAR(stats.e_n / en_paraboloid(rho, rho), 1, 3e-3) << n;
   }
 }

@@ -21,9 +21,6 @@ namespace quadgrasp {
 namespace {
 
 using Prepared = SegmentedMesh;
-std::unique_ptr<Prepared> prepare(Mesh mesh) {
-  return segment_for_planning(std::move(mesh));
-}
 
 // A shared real scan, prepared once for all the tests here; null without ../shared.
 const Prepared* shared_scan(const std::string& name) {
@@ -35,7 +32,7 @@ const Prepared* shared_scan(const std::string& name) {
     const std::string path = *shared + "/meshes/real/" + name;
     ImportOptions options;
     options.format = *mesh_format_from_filename(path);
-    p = prepare(import_mesh(testing::read_file(path), options).mesh);
+    p = segment_for_planning(import_mesh(testing::read_file(path), options).mesh);
   }
   return p.get();
 }
@@ -86,7 +83,7 @@ TEST(PlannerRanking, OneAndTwoWorkersAnswerTheSame) {
     Mesh mesh;
     for (auto& [n, m] : example_meshes())
       if (n == name) mesh = m;
-    const auto p = prepare(mesh);
+    const auto p = segment_for_planning(mesh);
     const PlanResult one = plan_with(*p, 50, 1), two = plan_with(*p, 50, 2);
     expect_prefix(one, two, 50, name);
     expect_prefix(two, one, 50, name);
@@ -112,7 +109,7 @@ void expect_force_closure_only(const Prepared& p, const std::string& what) {
 
 TEST(PlannerRanking, OnTheGeneratedMeshesTheTopNIsTheStartOfTheTopFiftyAndAllAreForceClosure) {
   for (auto& [name, mesh] : example_meshes()) {
-    const auto p = prepare(mesh);
+    const auto p = segment_for_planning(mesh);
     expect_top_n_is_a_prefix(*p, name);
     expect_force_closure_only(*p, name);
   }
@@ -176,7 +173,7 @@ TEST(PlannerRanking, SnowmanConstrictionGraspsPressTheCreaseAndTheOthersNameTheS
   // z = (D² + r1² − r2²) / 2D = 30.49 mm.
   const double r1 = 0.035, r2 = 0.026, D = 0.05;
   const double crease_z = (D * D + r1 * r1 - r2 * r2) / (2 * D);
-  const auto p = prepare(make_snowman(r1, r2, D));
+  const auto p = segment_for_planning(make_snowman(r1, r2, D));
   const PlanResult r = plan_with(*p, 200, 2);
   expect_constrictions_press_their_crease(r, "snowman");
   // The crease's seeds slide onto the upper sphere (DESIGN §1.5: a crease between
@@ -242,7 +239,7 @@ void expect_separated(const PlanResult& r, const MinSeparation& s, const std::st
 
 TEST(PlannerRanking, NoTwoReturnedGraspsAreCloserThanMinSeparation) {
   for (auto& [name, mesh] : example_meshes()) {
-    const auto p = prepare(mesh);
+    const auto p = segment_for_planning(mesh);
     PlanOptions options;
     options.max_grasps = 50;
     const PlanResult r = plan_uncached(p->context, options);
@@ -294,7 +291,7 @@ TEST(PlannerRanking, EachRankByOrdersTheAnswerByItsKey) {
     Mesh mesh;
     for (auto& [n, m] : example_meshes())
       if (n == name) mesh = m;
-    const auto p = prepare(mesh);
+    const auto p = segment_for_planning(mesh);
     for (RankBy rank_by : {RankBy::stability_index, RankBy::robust_index,
                            RankBy::required_grip_force, RankBy::epsilon}) {
       const std::string what = std::string(name) + " by " + std::string(to_string(rank_by));
@@ -315,7 +312,7 @@ TEST(PlannerRanking, RankedByRobustIndexTheTopNIsTheStartOfTheTopFiftyAndTheBest
     Mesh mesh;
     for (auto& [n, m] : example_meshes())
       if (n == name) mesh = m;
-    const auto p = prepare(mesh);
+    const auto p = segment_for_planning(mesh);
     PlanOptions options = figure_options(*p, RankBy::robust_index);
     options.max_grasps = 50;
     const PlanResult fifty = plan_uncached(p->context, options);
@@ -337,7 +334,7 @@ TEST(PlannerRanking, RankedByRobustIndexTheTopNIsTheStartOfTheTopFiftyAndTheBest
 TEST(PlannerRanking, OnTheBottleOnATableRobustIndexTurnsTheWinnerFromTheWaistToTheBody) {
   // With 5 mm of pose error the waist's two-patch contact (0.0100) falls to one edge
   // patch (0.0038), while the cylindrical body keeps its 0.0076 along the axis.
-  const auto p = prepare(make_pet_bottle());
+  const auto p = segment_for_planning(make_pet_bottle());
   const double waist_z = pet_bottle_waist().z_m;
   const PlanResult by_index =
       plan_uncached(p->context, figure_options(*p, RankBy::stability_index));
@@ -392,7 +389,7 @@ TEST(PlannerRanking, TheSameRequestGivesIdenticalGraspsOnOneAndTwoWorkersRunAfte
     Mesh mesh;
     for (auto& [n, m] : example_meshes())
       if (n == name) mesh = m;
-    const auto p = prepare(mesh);
+    const auto p = segment_for_planning(mesh);
     for (RankBy rank_by : {RankBy::stability_index, RankBy::robust_index}) {
       const std::string what = std::string(name) + " by " + std::string(to_string(rank_by));
       PlanOptions options = figure_options(*p, rank_by);

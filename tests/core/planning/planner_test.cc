@@ -14,16 +14,17 @@ namespace {
 
 using testing::referee_score;
 
-struct Planned {
+struct PlannedMesh {
   Mesh mesh;
   Segmentation segmentation;
   PlanningContext context;
   PlanResult result;
 };
 
-std::unique_ptr<Planned> plan_on(Mesh mesh, ContactModelKind model = ContactModelKind::quadric,
-                                 size_t max_grasps = 10) {
-  auto p = std::make_unique<Planned>();
+std::unique_ptr<PlannedMesh> plan_mesh(Mesh mesh,
+                                       ContactModelKind model = ContactModelKind::quadric,
+                                       size_t max_grasps = 10) {
+  auto p = std::make_unique<PlannedMesh>();
   p->mesh = std::move(mesh);
   p->segmentation = segment(p->mesh, SegmentationOptions{});
   p->context = make_planning_context(p->mesh, p->segmentation);
@@ -50,7 +51,7 @@ TEST(Planner, ReportedScoresAgreeWithTheReferee) {
   const GripperParams gripper;
   int pads = 0, within_20 = 0, within_5 = 0;
   for (auto& [name, mesh] : referee_meshes()) {
-    auto p = plan_on(mesh);
+    auto p = plan_mesh(mesh);
     ASSERT_FALSE(p->result.grasps.empty()) << name;
     double best_referee = 0, top_referee = 0;
     for (const Grasp& g : p->result.grasps) {
@@ -86,7 +87,7 @@ TEST(Planner, ReportedScoresAgreeWithTheReferee) {
 
 // A side grasp through the axis of a surface of revolution at height z: approach along
 // -x_O... closing along y_O, the pad width along z (the axis).
-Eigen::Isometry3d side_grasp(double z) {
+Eigen::Isometry3d side_grasp_through_axis(double z) {
   return grasp_pose({0, 0, z}, {-1, 0, 0}, {0, 1, 0});
 }
 
@@ -111,10 +112,10 @@ TEST(Planner, ScoreOfASideGraspMatchesTheReferee) {
   for (auto& c : cases) {
     const Segmentation s = segment(c.mesh, SegmentationOptions{});
     const PlanningContext context = make_planning_context(c.mesh, s);
-    const ScoreResult r =
-        score(context, side_grasp(c.z), std::nullopt, gripper, ContactModelKind::quadric);
+    const ScoreResult r = score(context, side_grasp_through_axis(c.z), std::nullopt, gripper,
+                                ContactModelKind::quadric);
     ASSERT_EQ(r.reject, RejectReason::none) << c.name;
-    const auto ref = referee_score(c.mesh, side_grasp(c.z), gripper);
+    const auto ref = referee_score(c.mesh, side_grasp_through_axis(c.z), gripper);
     EXPECT_NEAR(r.grasp.stability_index, ref.stability_index, c.tolerance * ref.stability_index)
         << c.name;
     EXPECT_NEAR(r.grasp.width_m, ref.width_m, 0.002) << c.name;
@@ -131,7 +132,7 @@ TEST(Planner, ScoringThePlansTopGraspReproducesItsIndex) {
     Mesh mesh;
     for (auto& [n, m] : example_meshes())
       if (n == name) mesh = m;
-    auto p = plan_on(mesh);
+    auto p = plan_mesh(mesh);
     ASSERT_FALSE(p->result.grasps.empty());
     const Grasp& top = p->result.grasps[0];
     const ScoreResult r =
@@ -145,7 +146,7 @@ TEST(Planner, BottleWaistSideGraspIsCC2AndBeatsTheBodySideGrasps) {
   // Among side grasps (approach across the axis), the best is on the waist, both pads
   // in two patches; the axial grasps (approach along the axis) are for the collision
   // filter and the table to judge.
-  auto p = plan_on(make_pet_bottle(), ContactModelKind::quadric, 200);
+  auto p = plan_mesh(make_pet_bottle(), ContactModelKind::quadric, 200);
   const Grasp* best_side = nullptr;
   for (const Grasp& g : p->result.grasps) {
     if (std::abs(g.X_OG.linear().col(2).z()) > 0.1) continue;  // not a side grasp
@@ -157,7 +158,7 @@ TEST(Planner, BottleWaistSideGraspIsCC2AndBeatsTheBodySideGrasps) {
 }
 
 TEST(Planner, EveryCandidateIsAccountedFor) {
-  auto p = plan_on(make_snowman(0.035, 0.026, 0.05), ContactModelKind::quadric, 1000);
+  auto p = plan_mesh(make_snowman(0.035, 0.026, 0.05), ContactModelKind::quadric, 1000);
   const PlanStats& s = p->result.stats;
   size_t rejected = s.duplicates;
   for (const auto& [reason, n] : s.rejected) rejected += n;
@@ -177,8 +178,8 @@ TEST(Planner, EveryCandidateIsAccountedFor) {
 }
 
 TEST(Planner, MeshContactModelAgreesWithTheQuadricModel) {
-  auto quadric = plan_on(make_hourglass(0.02, 0.03, 0.05), ContactModelKind::quadric, 4);
-  auto mesh = plan_on(make_hourglass(0.02, 0.03, 0.05), ContactModelKind::mesh, 4);
+  auto quadric = plan_mesh(make_hourglass(0.02, 0.03, 0.05), ContactModelKind::quadric, 4);
+  auto mesh = plan_mesh(make_hourglass(0.02, 0.03, 0.05), ContactModelKind::mesh, 4);
   ASSERT_FALSE(quadric->result.grasps.empty());
   ASSERT_FALSE(mesh->result.grasps.empty());
   EXPECT_NEAR(quadric->result.grasps[0].stability_index, mesh->result.grasps[0].stability_index,
@@ -245,7 +246,7 @@ TEST(Planner, EpsilonAndIndexDoNotDependOnWhereTheMeshSits) {
   Mesh bottle;
   for (auto& [n, m] : example_meshes())
     if (n == "pet_bottle") bottle = m;
-  auto here = plan_on(bottle, ContactModelKind::quadric, 3);
+  auto here = plan_mesh(bottle, ContactModelKind::quadric, 3);
   ASSERT_FALSE(here->result.grasps.empty());
   Eigen::Isometry3d X_FO = Eigen::Isometry3d::Identity();  // F: the far frame
   X_FO.translation() = Eigen::Vector3d(1000, 1000, 1000);

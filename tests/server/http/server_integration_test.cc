@@ -25,19 +25,13 @@ namespace quadgrasp {
 namespace {
 
 using api::Json;
+using testing::json_of;
+using testing::seconds_since;
 using testing::ServerProcess;
 using Clock = std::chrono::steady_clock;
 
-Json json_of(const httplib::Result& r) {
-  return Json::parse(r->body);
-}
-
 httplib::Result post_json(httplib::Client& c, const std::string& path, const Json& body) {
   return c.Post(path.c_str(), body.dump(), "application/json");
-}
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
 Json mesh_file(const std::string& format, const std::string& bytes) {

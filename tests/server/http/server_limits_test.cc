@@ -25,18 +25,12 @@ namespace quadgrasp {
 namespace {
 
 using api::Json;
+using testing::json_of;
+using testing::seconds_since;
 using testing::ServerProcess;
 using Clock = std::chrono::steady_clock;
 
 constexpr size_t kLimit = 2 << 20;  // --max-body-bytes of these tests
-
-Json json_of(const httplib::Result& r) {
-  return Json::parse(r->body);
-}
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // A plain TCP connection, to send what httplib's client would not.
 class RawConnection {

@@ -14,15 +14,12 @@
 #include "core/common/deadline.h"
 #include "server/service/compute_queue.h"
 #include "server/service/problem.h"
+#include "tests/support/wait_until.h"
 
 namespace quadgrasp::server {
 namespace {
 
-// Polls a condition that other threads are about to make true (no sleep, no clock).
-template <class F>
-void wait_until(F&& condition) {
-  while (!condition()) std::this_thread::yield();
-}
+using testing::wait_until;
 
 TEST(ComputeQueue, WithWorkersBusyAndTheQueueFullTheNextJobIsRefusedWithoutRunning) {
   constexpr int kWorkers = 2;

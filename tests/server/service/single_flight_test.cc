@@ -13,17 +13,14 @@
 #include <vector>
 
 #include "server/service/single_flight.h"
+#include "tests/support/wait_until.h"
 
 namespace quadgrasp::server {
 namespace {
 
 using Flight = SingleFlight<std::string>;
 
-// Polls a condition that another thread is about to make true (no sleep, no clock).
-template <class F>
-void wait_until(F&& condition) {
-  while (!condition()) std::this_thread::yield();
-}
+using testing::wait_until;
 
 TEST(SingleFlight, ConcurrentCallersForOneKeyMakeItOnceAndShareThePointer) {
   Flight flight;
