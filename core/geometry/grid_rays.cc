@@ -13,10 +13,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // metres has, far below any triangle, so a triangle a ray can hit is never dropped.
 constexpr double kMargin = 1e-9;
 
-// A triangle that can be hit, with the box of its corners in P (y, z only).
+// A triangle that can be hit, with the box of its corners in P (y, z only) and its
+// part of Möller–Trumbore that depends only on the rays' common direction.
 struct Candidate {
   int32_t k;  // index into TriangleBvh::triangles
   double y_lo, y_hi, z_lo, z_hi;
+  FrontFaceSetup setup;
 };
 
 // The front faces (for rays along x_P) whose corners' box in P overlaps the slab
@@ -51,14 +53,15 @@ void gather(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP, const Eigen::Ve
     }
     for (int32_t k = node.first; k < node.first + node.count; ++k) {
       const TriangleBvh::Triangle& tri = bvh.triangles[k];
-      if (!(tri.e1.dot(d_O.cross(tri.e2)) > 0)) continue;  // back or edge-on: never hit
+      const FrontFaceSetup setup = front_face_setup(tri, d_O);
+      if (!(setup.det > 0)) continue;  // back or edge-on: never hit
       const Eigen::Vector3d a = R_PO * (tri.v0 - p_OP);
       const Eigen::Vector3d b = a + R_PO * tri.e1, c = a + R_PO * tri.e2;
       const Eigen::Vector3d t_lo = a.cwiseMin(b).cwiseMin(c), t_hi = a.cwiseMax(b).cwiseMax(c);
       if ((t_hi.array() < lo_P.array() - kMargin).any() ||
           (t_lo.array() > hi_P.array() + kMargin).any())
         continue;
-      out.push_back({k, t_lo.y(), t_hi.y(), t_lo.z(), t_hi.z()});
+      out.push_back({k, t_lo.y(), t_hi.y(), t_lo.z(), t_hi.z(), setup});
     }
   }
 }
@@ -81,6 +84,12 @@ void front_hits_on_grid(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
     return;
   }
   const double y1 = y0 + (ny - 1) * dy;
+  // The rays' starts, each exactly as a single cast computes it.
+  thread_local std::vector<Eigen::Vector3d> starts;
+  starts.resize(static_cast<size_t>(ny) * nz);
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < ny; ++i)
+      starts[j * ny + i] = p_OP + (y0 + i * dy) * R_OP.col(1) + z[j] * R_OP.col(2);
   thread_local std::vector<Candidate> candidates;
   candidates.clear();
   gather(bvh, R_OP, p_OP, Eigen::Vector3d(0, std::min(y0, y1), z[0]),
@@ -96,9 +105,7 @@ void front_hits_on_grid(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
     const int j1 = static_cast<int>(std::upper_bound(z, z + nz, c.z_hi + kMargin) - z) - 1;
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
-        // The ray's start exactly as a single cast computes it.
-        const Eigen::Vector3d p = p_OP + (y0 + i * dy) * R_OP.col(1) + z[j] * R_OP.col(2);
-        const double hit = front_face_entry(tri, p, d_O);
+        const double hit = front_face_entry(tri, c.setup, starts[j * ny + i], d_O);
         double& best = t[j * ny + i];
         if (hit >= 0 && hit < t_max && hit < best) best = hit;
       }

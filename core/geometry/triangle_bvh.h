@@ -54,13 +54,26 @@ struct RayHit {
 // through the triangle, or NaN when it does not (back or edge-on face, outside the
 // triangle by more than a relative 1e-12 of barycentric slack: a ray through a
 // shared edge hits at least one side). t may be negative (an entry behind S).
-inline double front_face_entry(const TriangleBvh::Triangle& tri, const Eigen::Vector3d& p_OS,
-                               const Eigen::Vector3d& d_O) {
+// The part that depends only on the direction: pvec = d × e2 and det = e1·pvec
+// (det = −d·(e1 × e2): positive exactly when the ray runs against the outward normal).
+struct FrontFaceSetup {
+  Eigen::Vector3d pvec;
+  double det;
+};
+[[gnu::always_inline]] inline FrontFaceSetup front_face_setup(const TriangleBvh::Triangle& tri,
+                                                              const Eigen::Vector3d& d_O) {
+  const Eigen::Vector3d pvec = d_O.cross(tri.e2);
+  return {pvec, tri.e1.dot(pvec)};
+}
+// The rest, for one ray start (rays that share d_O share the setup: the same numbers).
+[[gnu::always_inline]] inline double front_face_entry(const TriangleBvh::Triangle& tri,
+                                                      const FrontFaceSetup& setup,
+                                                      const Eigen::Vector3d& p_OS,
+                                                      const Eigen::Vector3d& d_O) {
   constexpr double kSlack = 1e-12;
   constexpr double kMiss = std::numeric_limits<double>::quiet_NaN();
-  const Eigen::Vector3d pvec = d_O.cross(tri.e2);
-  const double det = tri.e1.dot(pvec);
-  // det = −d·(e1 × e2): positive exactly when the ray runs against the outward normal.
+  const Eigen::Vector3d& pvec = setup.pvec;
+  const double det = setup.det;
   if (!(det > 0)) return kMiss;
   const Eigen::Vector3d tvec = p_OS - tri.v0;
   const double u = tvec.dot(pvec);
@@ -69,6 +82,11 @@ inline double front_face_entry(const TriangleBvh::Triangle& tri, const Eigen::Ve
   const double v = d_O.dot(qvec);
   if (v < -kSlack * det || u + v > det * (1 + kSlack)) return kMiss;
   return tri.e2.dot(qvec) / det;
+}
+[[gnu::always_inline]] inline double front_face_entry(const TriangleBvh::Triangle& tri,
+                                                      const Eigen::Vector3d& p_OS,
+                                                      const Eigen::Vector3d& d_O) {
+  return front_face_entry(tri, front_face_setup(tri, d_O), p_OS, d_O);
 }
 
 // The nearest front-face hit with 0 ≤ t < t_max of the ray p_OS + t·d_O from its start S
