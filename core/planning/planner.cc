@@ -49,21 +49,31 @@ std::string_view to_string(RankBy rank_by) {
   return "?";
 }
 
-PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation) {
+PlanningContext make_mesh_structures(const Mesh& mesh) {
   PlanningContext c;
   c.mesh = &mesh;
-  c.segmentation = &segmentation;
   c.mesh_surface = make_mesh_ray_surface(mesh);
   c.face_moments = face_moments(mesh);
   c.collision = make_object_collision_model(mesh);
+  c.mass = mass_properties(mesh);
+  c.memo = std::make_shared<PlanMemo>();
+  return c;
+}
+
+void attach_segmentation(PlanningContext& c, const Segmentation& segmentation) {
+  c.segmentation = &segmentation;
+  c.cluster_of_face.clear();
   for (const auto& level : segmentation.levels) {
-    std::vector<int32_t> of_face(mesh.faces.size(), -1);
+    std::vector<int32_t> of_face(c.mesh->faces.size(), -1);
     for (const auto& cluster : level.clusters)
       for (int32_t f : cluster.faces) of_face[f] = cluster.id;
     c.cluster_of_face.push_back(std::move(of_face));
   }
-  c.mass = mass_properties(mesh);
-  c.memo = std::make_shared<PlanMemo>();
+}
+
+PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation) {
+  PlanningContext c = make_mesh_structures(mesh);
+  attach_segmentation(c, segmentation);
   return c;
 }
 

@@ -94,6 +94,11 @@ struct PlanningContext {
 };
 // Keeps pointers to mesh and segmentation: they must outlive the context.
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation);
+// The same in two steps, so that the structures of the mesh alone (its BVH, face moments,
+// FCL model and mass: most of the cost) can be built while segment() runs: the first
+// leaves segmentation and cluster_of_face unset, the second sets them.
+PlanningContext make_mesh_structures(const Mesh& mesh);
+void attach_segmentation(PlanningContext& context, const Segmentation& segmentation);
 
 // The object's weight as a load on the grasp (issue 11): mass and centre of mass in the
 // object frame O, gravity in the world frame W (rotated into O through the scene's

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <future>
 
 namespace quadgrasp::server {
 namespace {
@@ -49,9 +50,15 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
   p->levels = levels;
   SegmentationOptions options;
   options.levels_m = levels;
-  p->segmentation = segment(p->imported->mesh, options, deadline);
+  // The mesh's planning structures (BVHs, FCL model: ~110 ms for 19k faces) on a thread
+  // of their own while this one segments (~65 ms): a cold request waits for the longer
+  // of the two, not their sum. The future's destructor joins if segment() throws.
+  const Mesh& mesh = p->imported->mesh;
+  auto structures = std::async(std::launch::async, [&mesh] { return make_mesh_structures(mesh); });
+  p->segmentation = segment(mesh, options, deadline);
   deadline.check();
-  p->context = make_planning_context(p->imported->mesh, p->segmentation);
+  p->context = structures.get();
+  attach_segmentation(p->context, p->segmentation);
   p->bytes = sizeof(PreparedMesh) + estimate_bytes(p->segmentation) +
              estimate_bytes(p->context, p->imported->mesh.faces.size());
   p->segment_ms =
