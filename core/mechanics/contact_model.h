@@ -30,7 +30,7 @@
 // span that is not the first touch, and lies between nodes, can be missed. On a mesh the
 // coarse lattice (bounded by its corner and centre rays + δ) and each fine grid are
 // cast as one batch (core/geometry/grid_rays.h): the same distances as ray by ray,
-// about 40 µs per pad on the shipped bottle instead of 130.
+// about 33 µs per pad on the shipped bottle instead of 110.
 //
 // Pure functions; thread-safe (scratch buffers are thread_local).
 #pragma once
