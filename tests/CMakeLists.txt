@@ -65,12 +65,16 @@ endif()
 # a pyenv shim costs 0.35 s per start, and each client test starts Python ~60 times.
 find_program(QUADGRASP_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(QUADGRASP_TEST_PYTHON NAMES python3)
+set(client_test_environment "")
+if(QUADGRASP_TEST_PYTHON)
+  set(client_test_environment QUADGRASP_PYTHON=${QUADGRASP_TEST_PYTHON})
+endif()
 foreach(mode ${client_modes})
   add_test(NAME clients_${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/clients_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                    ${PROJECT_SOURCE_DIR} ${mode})
   set_tests_properties(clients_${mode} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
-                       ENVIRONMENT QUADGRASP_PYTHON=${QUADGRASP_TEST_PYTHON})
+                       ENVIRONMENT "${client_test_environment}")
 endforeach()
 add_test(NAME docker_files
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/docker_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
