@@ -11,7 +11,11 @@
 
 namespace quadgrasp {
 
-using ObjectBvh = fcl::BVHModel<fcl::OBBRSSd>;
+// The BV type by measured build + query cost (tests/bench/planner_bench.cc, 19k-face
+// bottle, the same collisions with any type): OBB builds the planning structures in
+// ~100 ms and checks a candidate in 13.6 µs; OBBRSS 146 ms and 14.3 µs; RSS 109 ms and
+// 320 µs; AABB 53 ms and 1 ms.
+using ObjectBvh = fcl::BVHModel<fcl::OBBd>;
 
 class ObjectCollisionModel {
  public:
