@@ -9,7 +9,8 @@
 // unit), y_P and z_P; p_OP the plane's origin. Ray (i, j) starts at
 // p_OP + y_i·y_P + z_j·z_P with y_i = y0 + i·dy (i < ny) and z_j = z[j] (j < nz, z
 // ascending), and t[j·ny + i] is its nearest front-face entry with 0 ≤ t < t_max, or
-// +inf. Thread-safe (scratch buffers are thread_local).
+// +inf. Every length (p_OP, y0, dy, z, t_max, t) in metres. Thread-safe (scratch buffers are
+// thread_local).
 #pragma once
 
 #include <Eigen/Geometry>

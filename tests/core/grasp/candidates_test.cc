@@ -19,17 +19,13 @@
 #include "core/grasp/candidates.h"
 #include "core/segmentation/segmentation.h"
 #include "core/shapes/mesh_generators.h"
+#include "tests/support/test_poses.h"
 
 namespace quadgrasp {
 namespace {
 
-std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
-  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
-  moved.linear() =
-      Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.4, -0.7, 0.6).normalized()).toRotationMatrix();
-  moved.translation() = Eigen::Vector3d(0.31, -0.12, 0.77);
-  return {{"identity", Eigen::Isometry3d::Identity()}, {"moved", moved}};
-}
+// The shape's frame L in O: the identity and a generic motion.
+const auto poses = testing::identity_and_moved;
 
 class Candidates : public ::testing::TestWithParam<int> {
  protected:

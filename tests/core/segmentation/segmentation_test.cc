@@ -9,18 +9,13 @@
 
 #include "core/segmentation/segmentation.h"
 #include "core/shapes/mesh_generators.h"
+#include "tests/support/test_poses.h"
 
 namespace quadgrasp {
 namespace {
 
 // Poses of the object frame O in the frame N the mesh is given in.
-std::vector<std::pair<std::string, Eigen::Isometry3d>> poses() {
-  Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
-  moved.linear() =
-      Eigen::AngleAxisd(2.1, Eigen::Vector3d(0.4, -0.7, 0.6).normalized()).toRotationMatrix();
-  moved.translation() = Eigen::Vector3d(0.31, -0.12, 0.77);
-  return {{"identity", Eigen::Isometry3d::Identity()}, {"moved", moved}};
-}
+const auto poses = testing::identity_and_moved;
 
 double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))) * 180 /
