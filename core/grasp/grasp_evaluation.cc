@@ -98,7 +98,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   }
   thread_local std::vector<int32_t> candidates, own;
   candidates.clear();
-  faces_in_box(s.mesh_surface->bvh, lo, hi, candidates);
+  faces_with_centroid_in_box(s.mesh_surface->bvh, lo, hi, candidates);
   const Eigen::Matrix3d R_PO = X_OP.linear().transpose();
   const Eigen::Vector3d x_P = X_OP.linear().col(0);
   // The faces facing the pad with their centroid in reach, grouped by cluster (one

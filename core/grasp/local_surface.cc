@@ -12,6 +12,8 @@ FaceMoments face_moments(const Mesh& mesh) {
   FaceMoments out;
   out.frame = normalized_frame(mesh);
   out.faces.reserve(mesh.faces.size());
+  out.centroids.reserve(mesh.faces.size());
+  out.normals.reserve(mesh.faces.size());
   std::vector<double> edges;
   edges.reserve(mesh.faces.size());
   for (const Face& f : mesh.faces) {
@@ -30,26 +32,27 @@ FaceMoments face_moments(const Mesh& mesh) {
   return out;
 }
 
-void faces_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                  std::vector<int32_t>& out) {
+void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
+                                const Eigen::Vector3d& hi, std::vector<int32_t>& out) {
   if (bvh.nodes.empty()) return;
-  auto overlaps = [&](const double* a_lo, const double* a_hi) {
-    for (int i = 0; i < 3; ++i)
-      if (a_hi[i] < lo[i] || a_lo[i] > hi[i]) return false;
-    return true;
-  };
+  // Far above the rounding of a centroid at any coordinate a mesh in metres has.
+  constexpr double kMargin = 1e-9;
+  const Eigen::Vector3d lo_m = lo.array() - kMargin, hi_m = hi.array() + kMargin;
   int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const TriangleBvh::Node& node = bvh.nodes[stack[--top]];
-    if (!overlaps(node.lo, node.hi)) continue;
+    bool overlaps = true;
+    for (int i = 0; i < 3; ++i)
+      overlaps = overlaps && node.hi[i] >= lo_m[i] && node.lo[i] <= hi_m[i];
+    if (!overlaps) continue;
     if (node.count > 0) {
       for (int32_t k = node.first; k < node.first + node.count; ++k) {
         const TriangleBvh::Triangle& t = bvh.triangles[k];
-        const Eigen::Vector3d a = t.v0, b = t.v0 + t.e1, c = t.v0 + t.e2;
-        const Eigen::Vector3d tlo = a.cwiseMin(b).cwiseMin(c), thi = a.cwiseMax(b).cwiseMax(c);
-        if (overlaps(tlo.data(), thi.data())) out.push_back(t.face);
+        const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;
+        if ((c.array() >= lo_m.array()).all() && (c.array() <= hi_m.array()).all())
+          out.push_back(t.face);
       }
       continue;
     }
@@ -63,8 +66,13 @@ void faces_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo, const Eigen
 
 std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& faces) {
   if (faces.empty()) return std::nullopt;
+  // Summed face by face in the given order, the 35 moments side by side (Eigen's packets:
+  // the same sums, faster than QuadricMoments::operator+=, which the compiler leaves scalar).
   QuadricMoments m;
-  for (int32_t f : faces) m += moments.faces[f];
+  Eigen::Map<Eigen::Matrix<double, QuadricMoments::kCount, 1>> sum(m.m.data());
+  for (int32_t f : faces)
+    sum += Eigen::Map<const Eigen::Matrix<double, QuadricMoments::kCount, 1>>(
+        moments.faces[f].m.data());
   // A flat patch must be a plane: Taubin's answer for it is the squared plane, which
   // never changes sign and so is never entered. Same rule as the segmentation's.
   const PlaneFit plane = fit_plane(m);

@@ -33,9 +33,11 @@ struct FaceMoments {
 };
 FaceMoments face_moments(const Mesh& mesh);
 
-// Faces whose bounding boxes overlap the axis-aligned box [lo, hi] (O, metres).
-void faces_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                  std::vector<int32_t>& out);
+// Faces whose centroid lies in the axis-aligned box [lo, hi] (O, metres), in the BVH's
+// leaf order; the box is grown by 1e-9 m, so every face whose exact centroid
+// (FaceMoments::centroids) is inside is among them, for the caller's exact test.
+void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
+                                const Eigen::Vector3d& hi, std::vector<int32_t>& out);
 
 // Taubin fit of the faces (a plane fit for fewer than 12), in O, signed so that f > 0
 // outside (the faces' counter-clockwise normals), and its rms error. nullopt for no face.
