@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/mechanics/grip_force.h"
+#include "core/planning/evaluation_cache.h"
 
 namespace quadgrasp {
 
@@ -29,6 +30,14 @@ GraspSurfaces untargeted_surfaces(const PlanningContext& c, ContactModelKind mod
   s.face_moments = &c.face_moments;
   s.model = model;
   return s;
+}
+
+GraspEvaluation evaluate_contact(const PlanningContext& c, EvaluationCache* cache,
+                                 const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
+                                 const GripperParams& gripper, const PadSampling& sampling) {
+  if (!cache) return evaluate_grasp(X_OG, s, gripper, sampling);
+  const int level = s.cluster_of_face ? int(s.cluster_of_face - c.cluster_of_face.data()) : -1;
+  return cache->evaluate(X_OG, s, level, gripper, sampling);
 }
 
 Grasp to_grasp(const GraspEvaluation& e, std::optional<GraspSource> source) {
@@ -98,7 +107,7 @@ std::array<Eigen::Isometry3d, kPerturbedPoses> perturbed_poses(const Eigen::Isom
 
 void add_robust_figures(const PlanningContext& c, const std::vector<Grasp*>& grasps,
                         const GripperParams& gripper, const FigureOptions& figures,
-                        const Eigen::Isometry3d& X_WO, ThreadPool* pool) {
+                        const Eigen::Isometry3d& X_WO, ThreadPool* pool, EvaluationCache* cache) {
   if (!figures.pose_tolerance || grasps.empty()) return;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   struct Perturbed {
@@ -110,7 +119,7 @@ void add_robust_figures(const PlanningContext& c, const std::vector<Grasp*>& gra
     const Grasp& g = *grasps[k / kPerturbedPoses];
     const Eigen::Isometry3d X =
         perturbed_poses(g.X_OG, *figures.pose_tolerance)[k % kPerturbedPoses];
-    const GraspEvaluation e = evaluate_grasp(X, s, gripper, kPerturbedSampling);
+    const GraspEvaluation e = evaluate_contact(c, cache, X, s, gripper, kPerturbedSampling);
     if (e.reject != RejectReason::none) return;  // index 0, no force holds
     out[k].index = e.stability_index;
     if (figures.load)

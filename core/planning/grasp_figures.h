@@ -59,9 +59,17 @@ std::array<Eigen::Isometry3d, kPerturbedPoses> perturbed_poses(const Eigen::Isom
 // its nominal figures (stability_index, required_grip_force_N: set them first) and its
 // perturbed poses, all evaluated in parallel on the pool. Without
 // figures.pose_tolerance it does nothing.
+// The perturbed poses' evaluations go through `cache` when it is not null.
 void add_robust_figures(const PlanningContext& c, const std::vector<Grasp*>& grasps,
                         const GripperParams& gripper, const FigureOptions& figures,
-                        const Eigen::Isometry3d& X_WO, ThreadPool* pool);
+                        const Eigen::Isometry3d& X_WO, ThreadPool* pool,
+                        EvaluationCache* cache = nullptr);
+
+// evaluate_grasp() on the context's surfaces, through `cache` when it is not null (the
+// same answer, remembered: evaluation_cache.h).
+GraspEvaluation evaluate_contact(const PlanningContext& c, EvaluationCache* cache,
+                                 const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
+                                 const GripperParams& gripper, const PadSampling& sampling = {});
 
 // What a grasp's pads hold at its final pose: a constriction whose pads press only one
 // of its two clusters is relabelled to that cluster (planner.h); any other source is

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <string>
 
+#include "core/planning/evaluation_cache.h"
 #include "core/planning/grasp_figures.h"
 #include "core/planning/ranking.h"
 
@@ -62,6 +63,7 @@ PlanningContext make_mesh_structures(const Mesh& mesh) {
 
 void attach_segmentation(PlanningContext& c, const Segmentation& segmentation) {
   c.segmentation = &segmentation;
+  c.evaluations = std::make_shared<EvaluationCache>();
   c.cluster_of_face.clear();
   for (const auto& level : segmentation.levels) {
     std::vector<int32_t> of_face(c.mesh->faces.size(), -1);
@@ -85,10 +87,15 @@ struct Checker {
   const SceneCollisionModel* scene;
   Eigen::Isometry3d X_WO;
   const GripperParams& gripper;
+  EvaluationCache* cache;  // null: every contact computed
+
+  GraspEvaluation contact(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s) const {
+    return evaluate_contact(context, cache, X_OG, s, gripper);
+  }
 
   // Contact, then collision: the cheap rejections first.
   GraspEvaluation evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s) const {
-    GraspEvaluation e = evaluate_grasp(X_OG, s, gripper);
+    GraspEvaluation e = contact(X_OG, s);
     if (e.reject == RejectReason::none)
       e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG,
                                   e.width_m, gripper);
@@ -138,7 +145,7 @@ struct Checker {
     auto try_offset = [&](const Eigen::Isometry3d& from, double dy) {
       Eigen::Isometry3d X = from;
       X.translation() += dy * from.linear().col(1);
-      GraspEvaluation e = evaluate_grasp(X, s, gripper);
+      GraspEvaluation e = contact(X, s);
       if (e.reject != RejectReason::none || !(e.stability_index > best.stability_index)) return;
       e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG,
                                   e.width_m, gripper);
@@ -239,7 +246,7 @@ std::vector<RankEntry> final_entries(const PlanningContext& c, const CandidateSe
 // figures (for those the ranking did not need them for), in parallel.
 std::vector<Grasp> complete_kept(const PlanningContext& c, const PlanOptions& options,
                                  std::vector<RankEntry>& entries, const std::vector<size_t>& kept,
-                                 ThreadPool* pool) {
+                                 ThreadPool* pool, EvaluationCache* cache) {
   const GripperParams& g = options.gripper;
   const Eigen::Isometry3d X_WO = options.scene.object_pose();
   parallel_for(pool, kept.size(), [&](size_t k) {
@@ -252,7 +259,7 @@ std::vector<Grasp> complete_kept(const PlanningContext& c, const PlanOptions& op
   std::vector<Grasp*> robust;
   for (size_t i : kept)
     if (!entries[i].has_robust) robust.push_back(&entries[i].grasp);
-  add_robust_figures(c, robust, g, options.figures, X_WO, pool);
+  add_robust_figures(c, robust, g, options.figures, X_WO, pool, cache);
   std::vector<Grasp> grasps;
   for (size_t i : kept) grasps.push_back(std::move(entries[i].grasp));
   return grasps;
@@ -301,6 +308,12 @@ std::optional<std::string> memo_key(const PlanOptions& o) {
 
 }  // namespace
 
+namespace {
+// plan_uncached() with the contact evaluations through `cache` (null: none).
+PlanResult plan_with(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool,
+                     EvaluationCache* cache);
+}  // namespace
+
 PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool) {
   validate(options.gripper);
   validate_ranking(options);
@@ -310,7 +323,7 @@ PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool
     for (const auto& [k, result] : c.memo->entries)
       if (k == *key) return result;
   }
-  PlanResult result = plan_uncached(c, options, pool);
+  PlanResult result = plan_with(c, options, pool, c.evaluations.get());
   if (key) {
     std::lock_guard lock(c.memo->mutex);
     const auto& [k, r] = c.memo->entries.emplace_back(*key, result);
@@ -325,12 +338,20 @@ PlanResult plan(const PlanningContext& c, const PlanOptions& options, ThreadPool
 }
 
 size_t plan_memo_bytes(const PlanningContext& c) {
-  if (!c.memo) return 0;
+  const size_t evaluations = c.evaluations ? c.evaluations->bytes() : 0;
+  if (!c.memo) return evaluations;
   std::lock_guard lock(c.memo->mutex);
-  return c.memo->bytes;
+  return c.memo->bytes + evaluations;
 }
 
 PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool) {
+  return plan_with(c, options, pool, nullptr);
+}
+
+namespace {
+
+PlanResult plan_with(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool,
+                     EvaluationCache* cache) {
   validate_ranking(options);
   PlanResult result;
   const GripperParams& g = options.gripper;
@@ -344,7 +365,7 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
   options.deadline.check();
 
   const auto scene = make_scene_collision_model(options.scene);
-  const Checker checker{c, scene.get(), options.scene.object_pose(), g};
+  const Checker checker{c, scene.get(), options.scene.object_pose(), g, cache};
   const Seeds seeds = seed_candidates(c, set, options, checker, pool, result.stats);
   const std::vector<size_t>& alive = seeds.alive;
 
@@ -363,13 +384,15 @@ PlanResult plan_uncached(const PlanningContext& c, const PlanOptions& options, T
   std::vector<RankEntry> entries =
       final_entries(c, set, options, checker, alive, refined, distinct, pool, result.stats);
   options.deadline.check();
-  const std::vector<size_t> kept = rank_and_keep(c, options, entries, pool, result.stats);
-  result.grasps = complete_kept(c, options, entries, kept, pool);
+  const std::vector<size_t> kept = rank_and_keep(c, options, entries, pool, result.stats, cache);
+  result.grasps = complete_kept(c, options, entries, kept, pool, cache);
   for (size_t k = 0; k < result.grasps.size(); ++k)
     result.grasps[k].id = result.grasps[k].rank = int(k);
   result.stats.returned = result.grasps.size();
   return result;
 }
+
+}  // namespace
 
 ScoreResult score(const PlanningContext& c, const Eigen::Isometry3d& X_OG,
                   const std::optional<GraspSource>& source, const GripperParams& gripper,
@@ -382,7 +405,7 @@ ScoreResult score(const PlanningContext& c, const Eigen::Isometry3d& X_OG,
                                  : untargeted_surfaces(c, ContactModelKind::mesh);
   const auto obstacles = make_scene_collision_model(scene);
   const Eigen::Isometry3d X_WO = scene.object_pose();
-  const GraspEvaluation e = Checker{c, obstacles.get(), X_WO, gripper}.evaluate(X_OG, s);
+  const GraspEvaluation e = Checker{c, obstacles.get(), X_WO, gripper, nullptr}.evaluate(X_OG, s);
   out.reject = e.reject;
   out.grasp = to_grasp(e, source);
   if (e.reject != RejectReason::none) return out;

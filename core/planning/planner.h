@@ -77,7 +77,8 @@
 
 namespace quadgrasp {
 
-struct PlanMemo;  // recent plan results of one mesh, by their options (planner.cc)
+struct PlanMemo;        // recent plan results of one mesh, by their options (planner.cc)
+class EvaluationCache;  // contact evaluations remembered across plans (evaluation_cache.h)
 
 struct PlanningContext {
   const Mesh* mesh = nullptr;
@@ -91,6 +92,11 @@ struct PlanningContext {
   // are kept, so a fleet asking the same question again gets it answered at once.
   // Thread-safe; shared by copies of the context. Its size: plan_memo_bytes().
   std::shared_ptr<PlanMemo> memo;
+  // plan() also remembers its contact evaluations, so that a plan with the same gripper
+  // and another scene, object pose, load or ranking recomputes only its collision checks
+  // and figures (evaluation_cache.h). Made by attach_segmentation() (the key names its
+  // cluster ids); shared by copies; counted in plan_memo_bytes().
+  std::shared_ptr<EvaluationCache> evaluations;
 };
 // Keeps pointers to mesh and segmentation: they must outlive the context.
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation);
@@ -179,12 +185,14 @@ struct PlanResult {
 
 PlanResult plan(const PlanningContext& context, const PlanOptions& options,
                 ThreadPool* pool = nullptr);
-// The same without looking in or filling the context's memo (benchmarks, tests).
+// The same without looking in or filling the context's memo or its evaluation cache
+// (benchmarks, tests): every figure computed again.
 PlanResult plan_uncached(const PlanningContext& context, const PlanOptions& options,
                          ThreadPool* pool = nullptr);
-// What the context's memo holds now, in bytes (its results by capacity; 0 without a
-// memo). It grows with each plan memoised, up to 32 results; the server's cache
-// charges it to the entry that holds the context. Thread-safe.
+// What the context's memo and evaluation cache hold now, in bytes (the results by
+// capacity, the evaluations with their keys; 0 without them). It grows with each plan,
+// up to 32 results and 2 MiB of evaluations; the server's cache charges it to the
+// entry that holds the context. Thread-safe.
 size_t plan_memo_bytes(const PlanningContext& context);
 
 // Score one pose. With a source (as a plan answer gives it) the pads are judged against

@@ -55,6 +55,7 @@ struct Figures {
   const PlanOptions& options;
   std::vector<RankEntry>& entries;
   ThreadPool* pool;
+  EvaluationCache* cache;
 
   void epsilon(const std::vector<size_t>& which) const {
     parallel_for(pool, which.size(), [&](size_t k) {
@@ -81,7 +82,7 @@ struct Figures {
       if (!entries[i].has_robust)
         missing.push_back(&entries[i].grasp), entries[i].has_robust = true;
     add_robust_figures(c, missing, options.gripper, options.figures, options.scene.object_pose(),
-                       pool);
+                       pool, cache);
   }
 };
 
@@ -152,10 +153,10 @@ class RankCursor {
 
 std::vector<size_t> rank_and_keep(const PlanningContext& c, const PlanOptions& options,
                                   std::vector<RankEntry>& entries, ThreadPool* pool,
-                                  PlanStats& stats) {
+                                  PlanStats& stats, EvaluationCache* cache) {
   validate_ranking(options);
   const RankBy rank_by = options.rank_by;
-  const Figures figures{c, options, entries, pool};
+  const Figures figures{c, options, entries, pool, cache};
   std::vector<size_t> all(entries.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = i;
   if (rank_by == RankBy::required_grip_force) figures.required_force(all);

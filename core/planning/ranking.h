@@ -38,8 +38,9 @@ void validate_ranking(const PlanOptions& options);
 // epsilon set (and, with rank_by needing them, the figures of its key). Counts
 // stats.duplicates (too close) and rejected[not_force_closure] down to the last kept.
 // Throws as validate_ranking() does.
+// The robust figures' evaluations go through `cache` when it is not null.
 std::vector<size_t> rank_and_keep(const PlanningContext& c, const PlanOptions& options,
                                   std::vector<RankEntry>& entries, ThreadPool* pool,
-                                  PlanStats& stats);
+                                  PlanStats& stats, EvaluationCache* cache = nullptr);
 
 }  // namespace quadgrasp

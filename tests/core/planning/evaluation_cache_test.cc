@@ -1,0 +1,108 @@
+// The plan's evaluation cache (core/planning/evaluation_cache.h): a plan with the same
+// gripper and another scene reuses the contact evaluations and answers exactly what a
+// plan computing everything again answers; another gripper shares nothing; the cache
+// stays within its bound.
+#include "core/planning/evaluation_cache.h"
+
+#include <gtest/gtest.h>
+
+#include "core/planning/planner.h"
+#include "core/shapes/mesh_generators.h"
+#include "tests/support/segmented_mesh.h"
+
+namespace quadgrasp {
+namespace {
+
+const SegmentedMesh& bottle() {
+  static const auto b = segment_for_planning(make_pet_bottle());
+  return *b;
+}
+
+PlanOptions on_table(double height_m) {
+  PlanOptions o;
+  o.scene.obstacles.push_back(
+      ObstaclePlane{Eigen::Vector3d(0, 0, height_m), Eigen::Vector3d::UnitZ()});
+  o.figures.load = ObjectLoad{0.3, bottle().context.mass.p_OOcm, {0, 0, -9.81}};
+  return o;
+}
+
+// Every figure of every grasp, compared exactly.
+void expect_identical(const PlanResult& a, const PlanResult& b, const std::string& what) {
+  ASSERT_EQ(a.grasps.size(), b.grasps.size()) << what;
+  EXPECT_EQ(a.stats.candidates, b.stats.candidates) << what;
+  EXPECT_EQ(a.stats.rejected, b.stats.rejected) << what;
+  for (size_t i = 0; i < a.grasps.size(); ++i) {
+    const Grasp &x = a.grasps[i], &y = b.grasps[i];
+    EXPECT_EQ(x.X_OG.matrix(), y.X_OG.matrix()) << what << " grasp " << i;
+    EXPECT_EQ(x.stability_index, y.stability_index) << what << " grasp " << i;
+    EXPECT_EQ(x.robust_index, y.robust_index) << what << " grasp " << i;
+    EXPECT_EQ(x.epsilon, y.epsilon) << what << " grasp " << i;
+    EXPECT_EQ(x.required_grip_force_N, y.required_grip_force_N) << what << " grasp " << i;
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(x.contacts[k].e_n, y.contacts[k].e_n) << what << " grasp " << i;
+      EXPECT_EQ(x.contacts[k].p_OC, y.contacts[k].p_OC) << what << " grasp " << i;
+    }
+  }
+}
+
+TEST(EvaluationCache, AnotherTableReusesTheContactsAndAnswersExactlyAsAFullPlan) {
+  const SegmentedMesh& b = bottle();
+  PlanningContext context = make_planning_context(b.mesh, b.segmentation);
+  ThreadPool pool(2);
+  const PlanResult first = plan(context, on_table(0.0), &pool);
+  const size_t filled = context.evaluations->bytes();
+  ASSERT_GT(filled, 0u) << "the plan remembered no evaluation";
+  // Higher tables: fewer grasps clear them, and every answer is the full plan's.
+  for (double height : {0.01, 0.04, 0.08}) {
+    const PlanResult again = plan(context, on_table(height), &pool);
+    const PlanResult full = plan_uncached(context, on_table(height), &pool);
+    expect_identical(again, full, "table at " + std::to_string(height) + " m");
+  }
+  // The same poses on the same surfaces: a higher table adds only backed-off poses.
+  EXPECT_LT(context.evaluations->bytes(), 3 * filled);
+  EXPECT_LE(context.evaluations->bytes(),
+            EvaluationCache::kGrippers * EvaluationCache::kTableBytes);
+  EXPECT_LE(context.evaluations->bytes(), plan_memo_bytes(context));
+}
+
+TEST(EvaluationCache, AnotherGripperGetsItsOwnEvaluations) {
+  const SegmentedMesh& b = bottle();
+  PlanningContext context = make_planning_context(b.mesh, b.segmentation);
+  PlanOptions narrow = on_table(0.0);
+  plan(context, narrow);
+  narrow.gripper.pad_width = 0.015;  // other pads: other contacts at the same poses
+  expect_identical(plan(context, narrow), plan_uncached(context, narrow), "narrower pads");
+  narrow.gripper.friction = 0.8;
+  expect_identical(plan(context, narrow), plan_uncached(context, narrow), "more friction");
+  // Three grippers seen, two tables kept.
+  EXPECT_LE(context.evaluations->bytes(),
+            EvaluationCache::kGrippers * EvaluationCache::kTableBytes);
+}
+
+TEST(EvaluationCache, RemembersWhatItComputed) {
+  const SegmentedMesh& b = bottle();
+  EvaluationCache cache;
+  GraspSurfaces s;
+  s.mesh = &b.mesh;
+  s.mesh_surface = &b.context.mesh_surface;
+  s.face_moments = &b.context.face_moments;
+  // A side grasp on the waist.
+  const Eigen::Isometry3d X = grasp_pose({0, 0, 0.085}, {-1, 0, 0}, {0, 1, 0});
+  const GraspEvaluation direct = evaluate_grasp(X, s, GripperParams{});
+  ASSERT_EQ(direct.reject, RejectReason::none);
+  const GraspEvaluation computed = cache.evaluate(X, s, -1, GripperParams{});
+  const size_t after_one = cache.bytes();
+  const GraspEvaluation remembered = cache.evaluate(X, s, -1, GripperParams{});
+  EXPECT_EQ(cache.bytes(), after_one) << "a second evaluation of the pose was stored again";
+  for (const GraspEvaluation* e : {&computed, &remembered}) {
+    EXPECT_EQ(e->reject, direct.reject);
+    EXPECT_EQ(e->stability_index, direct.stability_index);
+    EXPECT_EQ(e->X_OG.matrix(), direct.X_OG.matrix());
+  }
+  // Another sampling or model is another evaluation.
+  cache.evaluate(X, s, -1, GripperParams{}, PadSampling{6, 64});
+  EXPECT_GT(cache.bytes(), after_one);
+}
+
+}  // namespace
+}  // namespace quadgrasp
