@@ -9,43 +9,50 @@ namespace {
 constexpr int kTermExp[10][3] = {{2, 0, 0}, {0, 2, 0}, {0, 0, 2}, {1, 1, 0}, {0, 1, 1},
                                  {1, 0, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 0}};
 
-struct MonomialTable {
-  int index[5][5][5];
-  int exp[QuadricMoments::kCount][3];
-  MonomialTable() {
-    int n = 0;
-    for (int d = 0; d <= 4; ++d)
-      for (int a = d; a >= 0; --a)
-        for (int b = d - a; b >= 0; --b) {
-          int c = d - a - b;
-          index[a][b][c] = n;
-          exp[n][0] = a, exp[n][1] = b, exp[n][2] = c;
-          ++n;
+// Exponents of each moment, the inverse of monomial_index.
+struct MonomialExponents {
+  int exp[QuadricMoments::kCount][3] = {};
+  constexpr MonomialExponents() {
+    for (int a = 0; a <= 4; ++a)
+      for (int b = 0; a + b <= 4; ++b)
+        for (int c = 0; a + b + c <= 4; ++c) {
+          const int i = monomial_index(a, b, c);
+          exp[i][0] = a, exp[i][1] = b, exp[i][2] = c;
         }
   }
 };
-const MonomialTable& table() {
-  static const MonomialTable t;
-  return t;
-}
+constexpr MonomialExponents kMonomials;
+
+// Moment index of each entry of M (p pᵀ).
+struct MomentIndex {
+  int index[10][10] = {};
+  constexpr MomentIndex() {
+    for (int i = 0; i < 10; ++i)
+      for (int j = 0; j < 10; ++j)
+        index[i][j] =
+            monomial_index(kTermExp[i][0] + kTermExp[j][0], kTermExp[i][1] + kTermExp[j][1],
+                           kTermExp[i][2] + kTermExp[j][2]);
+  }
+};
+constexpr MomentIndex kMomentIndex;
 
 // One entry of N: ∫ ∂_d p_i ∂_d p_j summed over d, as weighted moment indices.
 struct GradientTerm {
-  double coef;
-  int moment;
+  double coef = 0;
+  int moment = 0;
 };
 struct GradientTable {
   // Up to three axes contribute to each entry.
-  GradientTerm terms[9][9][3];
-  int count[9][9];
-  GradientTable() {
+  GradientTerm terms[9][9][3] = {};
+  int count[9][9] = {};
+  constexpr GradientTable() {
     for (int i = 0; i < 9; ++i)
       for (int j = 0; j < 9; ++j) {
         count[i][j] = 0;
         for (int d = 0; d < 3; ++d) {
           int ei = kTermExp[i][d], ej = kTermExp[j][d];
           if (ei == 0 || ej == 0) continue;
-          int e[3];
+          int e[3] = {};
           for (int k = 0; k < 3; ++k) e[k] = kTermExp[i][k] + kTermExp[j][k];
           e[d] -= 2;
           terms[i][j][count[i][j]++] = {double(ei * ej), monomial_index(e[0], e[1], e[2])};
@@ -53,10 +60,7 @@ struct GradientTable {
       }
   }
 };
-const GradientTable& gradient_table() {
-  static const GradientTable t;
-  return t;
-}
+constexpr GradientTable kGradientTable;
 
 // Dunavant's 6-point rule, exact for polynomials of degree 4 on a triangle.
 constexpr double kW1 = 0.223381589678011, kA1 = 0.108103018168070, kB1 = 0.445948490915965;
@@ -69,16 +73,13 @@ void accumulate(QuadricMoments& out, const Eigen::Vector3d& p, double w) {
   px[3] = px[2] * p.x(), px[4] = px[2] * px[2];
   py[3] = py[2] * p.y(), py[4] = py[2] * py[2];
   pz[3] = pz[2] * p.z(), pz[4] = pz[2] * pz[2];
-  const auto& t = table();
-  for (int i = 0; i < QuadricMoments::kCount; ++i)
-    out.m[i] += w * px[t.exp[i][0]] * py[t.exp[i][1]] * pz[t.exp[i][2]];
+  for (int i = 0; i < QuadricMoments::kCount; ++i) {
+    const int* e = kMonomials.exp[i];
+    out.m[i] += w * px[e[0]] * py[e[1]] * pz[e[2]];
+  }
 }
 
 }  // namespace
-
-int monomial_index(int a, int b, int c) {
-  return table().index[a][b][c];
-}
 
 QuadricMoments triangle_moments(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                 const Eigen::Vector3d& c) {
@@ -96,17 +97,13 @@ QuadricMoments triangle_moments(const Eigen::Vector3d& a, const Eigen::Vector3d&
 
 Eigen::Matrix<double, 10, 10> moment_matrix(const QuadricMoments& moments) {
   Eigen::Matrix<double, 10, 10> M;
-  for (int i = 0; i < 10; ++i)
-    for (int j = i; j < 10; ++j) {
-      int a = kTermExp[i][0] + kTermExp[j][0], b = kTermExp[i][1] + kTermExp[j][1],
-          c = kTermExp[i][2] + kTermExp[j][2];
-      M(i, j) = M(j, i) = moments.m[monomial_index(a, b, c)];
-    }
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 10; ++i) M(i, j) = moments.m[kMomentIndex.index[i][j]];
   return M;
 }
 
 Eigen::Matrix<double, 9, 9> gradient_matrix(const QuadricMoments& moments) {
-  const auto& g = gradient_table();
+  const GradientTable& g = kGradientTable;
   Eigen::Matrix<double, 9, 9> N;
   for (int i = 0; i < 9; ++i)
     for (int j = i; j < 9; ++j) {

@@ -37,8 +37,13 @@ struct QuadricMoments {
   double area() const { return m[0]; }
 };
 
-// Index of x^a y^b z^c (a + b + c ≤ 4) in QuadricMoments::m.
-int monomial_index(int a, int b, int c);
+// Index of x^a y^b z^c (a + b + c ≤ 4) in QuadricMoments::m: by degree, then by
+// decreasing a, then by decreasing b. A constant expression, so the fits' gathers of
+// the moments into matrices compile to fixed offsets.
+constexpr int monomial_index(int a, int b, int c) {
+  const int d = a + b + c, rest = d - a;  // the C(d + 2, 3) monomials of lower degree first
+  return d * (d + 1) * (d + 2) / 6 + rest * (rest + 1) / 2 + (rest - b);
+}
 
 // Exact moments of one triangle (corners in normalized coordinates).
 QuadricMoments triangle_moments(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
