@@ -71,14 +71,16 @@ namespace {
 
 // A pair of adjacent live clusters in the queue, named by slot, with the versions
 // the slots had when the entry was pushed. error_m is exact only while both
-// versions are unchanged and `exact` is set; otherwise it is an estimate.
+// versions are unchanged; an estimate is pushed one version behind (kEstimate), so
+// it is fitted when it reaches the top like a stale entry. 24 bytes: the queue's
+// sift-down, a cache miss per level, is most of the merging loop's own time.
 struct Candidate {
   double error_m;
   int32_t a, b;
   uint32_t version_a, version_b;
-  bool exact;
   bool operator>(const Candidate& o) const { return error_m > o.error_m; }
 };
+constexpr uint32_t kEstimate = 1;  // subtracted from version_a
 
 // A neighbour and the best known estimate of the error of merging with it.
 struct Neighbour {
@@ -87,13 +89,27 @@ struct Neighbour {
 };
 using Neighbours = std::vector<Neighbour>;  // sorted by slot
 
-Neighbours::iterator lower(Neighbours& list, int32_t slot) {
+inline Neighbours::iterator lower(Neighbours& list, int32_t slot) {
   return std::lower_bound(list.begin(), list.end(), slot,
                           [](const Neighbour& x, int32_t v) { return x.slot < v; });
 }
-Neighbour* find(Neighbours& list, int32_t slot) {
+inline Neighbour* find(Neighbours& list, int32_t slot) {
   auto it = lower(list, slot);
   return it != list.end() && it->slot == slot ? &*it : nullptr;
+}
+
+// The entry of `from` becomes `to` in a sorted list holding `from` and not `to`: one
+// move of the entries between the two places (an erase and an insert move the tail
+// twice).
+void rename(Neighbours& list, int32_t from, Neighbour to) {
+  const auto old_place = lower(list, from), new_place = lower(list, to.slot);
+  if (old_place < new_place) {
+    std::move(old_place + 1, new_place, old_place);
+    *(new_place - 1) = to;
+  } else {
+    std::move_backward(new_place, old_place, old_place + 1);
+    *new_place = to;
+  }
 }
 
 using MergeQueue = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>>;
@@ -110,6 +126,7 @@ struct GreedyMerging {
   std::vector<uint32_t> version;
   std::vector<char> alive;
   std::vector<Neighbours> nbrs;
+  Neighbours merged_nbrs;  // merge()'s scratch: the survivor's next list
   size_t next_cut = 0;
 
   GreedyMerging(const ClusteringOptions& o, MergeTree& t)
@@ -167,7 +184,7 @@ struct GreedyMerging {
                           [](const Neighbour& x, const Neighbour& y) { return x.slot == y.slot; }),
               v.end());
       for (auto& g : v)
-        if (g.slot > f) initial.push_back({merged_error(f, g.slot), f, g.slot, 0, 0, true});
+        if (g.slot > f) initial.push_back({merged_error(f, g.slot), f, g.slot, 0, 0});
     }
     for (const auto& c : initial)
       find(nbrs[c.a], c.b)->error_m = find(nbrs[c.b], c.a)->error_m = c.error_m;
@@ -178,9 +195,8 @@ struct GreedyMerging {
   // be merged now: an estimate or a stale entry is fitted first, and goes back with
   // its true key when that is no longer the smallest (or is dropped past max_error_m).
   bool exact_and_smallest(Candidate& top, MergeQueue& queue) {
-    if (top.exact && top.version_a == version[top.a] && top.version_b == version[top.b])
-      return true;
-    top = {merged_error(top.a, top.b), top.a, top.b, version[top.a], version[top.b], true};
+    if (top.version_a == version[top.a] && top.version_b == version[top.b]) return true;
+    top = {merged_error(top.a, top.b), top.a, top.b, version[top.a], version[top.b]};
     find(nbrs[top.a], top.b)->error_m = find(nbrs[top.b], top.a)->error_m = top.error_m;
     if (!queue.empty() && top.error_m > queue.top().error_m) {
       queue.push(top);
@@ -201,7 +217,9 @@ struct GreedyMerging {
   }
 
   // Merges the pair: the slot with more neighbours survives; the other one's
-  // neighbours move over, a new pair queued with its estimate.
+  // neighbours move over, a new pair queued with its estimate. The survivor's list is
+  // rebuilt in one pass over both sorted lists (inserting into it one by one moves its
+  // tail each time).
   void merge(const Candidate& top, MergeQueue& queue) {
     int32_t keep = top.a, gone = top.b;
     if (nbrs[gone].size() > nbrs[keep].size()) std::swap(keep, gone);
@@ -213,24 +231,35 @@ struct GreedyMerging {
     ++version[keep];
     alive[gone] = 0;
 
-    Neighbours& kept = nbrs[keep];
-    kept.erase(lower(kept, gone));
+    const Neighbours& kept = nbrs[keep];
+    Neighbours& next = merged_nbrs;
+    next.clear();
+    next.reserve(kept.size() + nbrs[gone].size());
+    auto k = kept.begin();
+    auto copy_kept_below = [&](int32_t slot) {
+      for (; k != kept.end() && k->slot < slot; ++k)
+        if (k->slot != gone) next.push_back(*k);
+    };
     for (const Neighbour& x : nbrs[gone]) {
       if (x.slot == keep) continue;
+      copy_kept_below(x.slot);
       Neighbours& theirs = nbrs[x.slot];
-      theirs.erase(lower(theirs, gone));
-      auto it = lower(kept, x.slot);
-      if (it != kept.end() && it->slot == x.slot) {
+      if (k != kept.end() && k->slot == x.slot) {
         // Already a neighbour: its queue entry is now stale and will be refitted.
-        it->error_m = std::max(it->error_m, x.error_m);
-        find(theirs, keep)->error_m = it->error_m;
+        const double error_m = std::max(k->error_m, x.error_m);
+        next.push_back({x.slot, error_m});
+        ++k;
+        theirs.erase(lower(theirs, gone));
+        find(theirs, keep)->error_m = error_m;
         continue;
       }
       const double estimate = std::max(x.error_m, top.error_m);
-      kept.insert(it, {x.slot, estimate});
-      theirs.insert(lower(theirs, keep), {keep, estimate});
-      queue.push({estimate, keep, x.slot, version[keep], version[x.slot], false});
+      next.push_back({x.slot, estimate});
+      rename(theirs, gone, {keep, estimate});
+      queue.push({estimate, keep, x.slot, version[keep] - kEstimate, version[x.slot]});
     }
+    copy_kept_below(std::numeric_limits<int32_t>::max());
+    nbrs[keep].swap(next);
     Neighbours().swap(nbrs[gone]);
   }
 };
