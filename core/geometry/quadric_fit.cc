@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/geometry/symmetric_eigen3.h"
+
 namespace quadgrasp {
 namespace {
 
@@ -76,11 +78,12 @@ PlaneFit fit_plane(const QuadricMoments& moments) {
   Eigen::Matrix3d cov;
   mean_moments(moments, fit.centroid, cov);
   cov -= fit.centroid * fit.centroid.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-  // Eigen sorts ascending; report by decreasing spread, normal last.
+  // Eigen's iterative solver to the bit (computeDirect would change the plans).
+  const SymmetricEigen3 es = symmetric_eigen3(cov);
+  // Ascending; report by decreasing spread, normal last.
   for (int k = 0; k < 3; ++k) {
-    fit.R_NF.col(k) = es.eigenvectors().col(2 - k);
-    fit.variances[k] = std::max(0.0, es.eigenvalues()[2 - k]);
+    fit.R_NF.col(k) = es.vectors.col(2 - k);
+    fit.variances[k] = std::max(0.0, es.values[2 - k]);
   }
   if (fit.R_NF.determinant() < 0) fit.R_NF.col(1) = -fit.R_NF.col(1);
   fit.mean_sq_distance = fit.variances[2];
