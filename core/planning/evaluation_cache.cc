@@ -2,6 +2,8 @@
 
 #include <iterator>
 
+#include "core/mechanics/stability.h"
+
 namespace quadgrasp {
 namespace {
 
@@ -10,13 +12,20 @@ void put(std::string& key, const T& v) {
   key.append(reinterpret_cast<const char*>(&v), sizeof v);
 }
 
-std::string gripper_key(const GripperParams& g) {
+// The fields evaluate_grasp() reads but the friction, which only scales the index.
+std::string pads_key(const GripperParams& g) {
   std::string key;
-  for (const GripperField& f : gripper_fields()) {
-    const double* v = f.values(g);
-    for (int i = 0; i < f.count(); ++i) put(key, v[i]);
-  }
+  for (double v : {g.max_opening, g.min_opening, g.pad_width, g.pad_length, g.closing_depth})
+    put(key, v);
   return key;
+}
+
+// An evaluation made with another friction, as evaluate_grasp() makes it with g's: the
+// same contacts, the index from the same function of them.
+GraspEvaluation with_friction(GraspEvaluation e, const GripperParams& g) {
+  if (e.reject == RejectReason::none)
+    e.stability_index = stability_index(g.friction, e.contacts[0].e_n, e.contacts[1].e_n);
+  return e;
 }
 
 std::string pose_key(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s, int level,
@@ -46,14 +55,14 @@ size_t entry_bytes(const std::string& key) {
 GraspEvaluation EvaluationCache::evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
                                           int level, const GripperParams& gripper,
                                           const PadSampling& sampling) {
-  std::string g = gripper_key(gripper);
+  std::string g = pads_key(gripper);
   std::string key = pose_key(X_OG, s, level, sampling);
   {
     std::lock_guard lock(mutex_);
     for (const Table& t : tables_) {
       if (t.gripper_key != g) continue;
       const auto it = t.entries.find(key);
-      if (it != t.entries.end()) return it->second;
+      if (it != t.entries.end()) return with_friction(it->second, gripper);
       break;
     }
   }
@@ -62,7 +71,7 @@ GraspEvaluation EvaluationCache::evaluate(const Eigen::Isometry3d& X_OG, const G
   auto table = tables_.begin();
   while (table != tables_.end() && table->gripper_key != g) ++table;
   if (table == tables_.end()) {
-    if (tables_.size() == kGrippers) bytes_ -= tables_.back().bytes, tables_.pop_back();
+    if (tables_.size() == kTables) bytes_ -= tables_.back().bytes, tables_.pop_back();
     tables_.push_front(Table{std::move(g), {}, 0});
     table = tables_.begin();
     table->bytes = sizeof(Table) + table->gripper_key.capacity();

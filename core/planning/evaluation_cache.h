@@ -8,10 +8,15 @@
 // gripper, surfaces and sampling from memory, bit for bit what computing it again
 // gives, so a plan through the cache is byte-identical to one without it.
 //
-// The key is exact bytes: every gripper field (a table per gripper), the pose's 12
+// The key is exact bytes: the pads (max and min opening, pad width and length, closing
+// depth: the gripper fields evaluate_grasp() reads; a table per pads), the pose's 12
 // numbers, the contact model, the sampling, the target (level, clusters, cutting
-// plane). Bounded: the tables of the 2 most recently used grippers, each growing to at
-// most 1 MiB (a plan on the shipped 19k-face bottle fills ~0.4 MiB); bytes() is
+// plane). The friction only scales the index, μ·(e_n,1 + e_n,2): a remembered
+// evaluation gets its index again from the request's friction, by the same function.
+// So a hand with other fingers, palm, clearance or friction but the same pads shares
+// the evaluations too (evaluation_cache_test.cc checks that evaluate_grasp() reads no
+// other field). Bounded: the tables of the 2 most recently used pads, each growing to at
+// most 1 MiB (a plan on the shipped 19k-face bottle fills ~0.5 MiB); bytes() is
 // charged to the server's mesh cache with the plan memo. Thread-safe: the evaluation
 // runs outside the lock, so two workers may compute one pose at once (the same answer).
 #pragma once
@@ -28,7 +33,7 @@ namespace quadgrasp {
 
 class EvaluationCache {
  public:
-  static constexpr size_t kGrippers = 2;
+  static constexpr size_t kTables = 2;
   static constexpr size_t kTableBytes = size_t(1) << 20;
 
   // evaluate_grasp(X_OG, s, gripper, sampling); `level` is the segmentation level whose

@@ -5,6 +5,8 @@
 #   1. warm: plans of one mesh by mesh_id, CONNECTIONS connections for DURATION (the
 #      same request again and again: core's plan memo answers most of them);
 #   2. warm, every request a different gripper friction: each one planned;
+#   2b. warm, every request a table at a different height (the same gripper: each one
+#      planned, the contacts from the mesh's evaluation cache, the collisions computed);
 #   3. cold: segment+plan of meshes the server has never seen (raw STL, each request a
 #      different copy of the bottle), COLD_CONNECTIONS connections for DURATION;
 # and prints requests/s, latencies and errors of each. Run it by hand; the figures go
@@ -97,6 +99,19 @@ function request()
                     '{"mesh_id":"$mesh_id","gripper":{"friction":' .. string.format("%.6f", friction) .. '}}')
 end
 LUA
+cat > "$work/tables.lua" << LUA
+-- A table at a different height each request (a tenth of a millimetre apart).
+local threads = 0
+function setup(thread) thread:set("first", threads * 100000); threads = threads + 1 end
+function init(args) counter = first or 0 end
+function request()
+  counter = counter + 1
+  local z = -0.0001 * (counter % 200000)
+  return wrk.format("POST", "/v1/plan", {["Content-Type"] = "application/json"},
+                    '{"mesh_id":"$mesh_id","obstacles":[{"type":"plane","point":[0,0,' ..
+                    string.format("%.4f", z) .. '],"normal":[0,0,1]}]}')
+end
+LUA
 cat > "$work/cold.lua" << LUA
 -- Each request a mesh the server has not seen: copies 1..127, the threads 64 apart.
 local threads = 0
@@ -129,6 +144,9 @@ echo "$warm"
 echo "-- warm plans by mesh_id, a new gripper each request, $connections connections, $duration"
 varied=$(wrk -t2 -c"$connections" -d"$duration" --timeout 10s --latency -s "$work/varied.lua" "$url/v1/plan")
 echo "$varied"
+echo "-- warm plans by mesh_id, a new table height each request, $connections connections, $duration"
+tables=$(wrk -t2 -c"$connections" -d"$duration" --timeout 10s --latency -s "$work/tables.lua" "$url/v1/plan")
+echo "$tables"
 echo "-- cold segment+plan (raw STL, new meshes), $cold_connections connections, $duration"
 cold=$(wrk -t2 -c"$cold_connections" -d"$duration" --timeout 30s --latency -s "$work/cold.lua" "$url/v1/plan")
 echo "$cold"
@@ -138,6 +156,7 @@ health=$(wrk -t2 -c"$connections" -d5s --latency "$url/healthz")
 echo
 report "warm plans (the same request)" "$warm"
 report "warm plans (a new gripper each)" "$varied"
+report "warm plans (a new table height each)" "$tables"
 report "cold segment+plan" "$cold"
 report "GET /healthz" "$health"
 curl -s "$url/metrics" | grep -E '^quadgrasp_(segmentations_total|cache_hits_total|cache_misses_total|cache_bytes|cache_evictions) '

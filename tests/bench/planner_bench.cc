@@ -103,14 +103,17 @@ BENCHMARK(BM_PlanSegmentedBottle)
 
 // What a fleet sends: plan() with the memo and the evaluation cache in force, every
 // request a question not asked before. Argument 0: workers; 1: what changes from one
-// request to the next: the table's height (the same gripper: the contacts come from
-// the evaluation cache, the collision checks and figures are computed) or the gripper
-// (its friction: nothing is shared, the cost of a plan plus filling the cache).
+// request to the next:
+//   0  the table's height: the contacts come from the evaluation cache, the collision
+//      checks and figures are computed;
+//   1  the gripper's friction (a hand with other pad material): the same, the index
+//      rescaled;
+//   2  the pads' width: nothing is shared, a whole plan plus filling the cache.
 void BM_PlanNewQuestion(benchmark::State& state) {
   const auto& b = bottle();
   PlanningContext context = make_planning_context(b.mesh, b.segmentation);
   ThreadPool pool(int(state.range(0)));
-  const bool new_gripper = state.range(1) == 1;
+  const long change = state.range(1);
   PlanOptions options;
   options.scene = table();
   run_in_pool(pool, [&] { return plan(context, options, &pool); });  // the first request
@@ -118,24 +121,24 @@ void BM_PlanNewQuestion(benchmark::State& state) {
   const std::clock_t cpu_start = std::clock();
   for (auto _ : state) {
     ++i;
-    if (new_gripper)
+    if (change == 0)
+      std::get<ObstaclePlane>(options.scene.obstacles[0]).point_W.z() = -1e-5 * double(i % 2000);
+    else if (change == 1)
       options.gripper.friction = 0.5 + 1e-6 * double(i);
     else
-      std::get<ObstaclePlane>(options.scene.obstacles[0]).point_W.z() = -1e-5 * double(i % 2000);
+      options.gripper.pad_width = 0.022 + 1e-7 * double(i);
     const PlanResult r = run_in_pool(pool, [&] { return plan(context, options, &pool); });
     benchmark::DoNotOptimize(r.grasps.data());
   }
   state.counters["cpu_ms"] =
       1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
   state.counters["cache_KiB"] = double(plan_memo_bytes(context)) / 1024;
-  state.SetLabel(std::to_string(state.range(0)) + " workers, a new " +
-                 (new_gripper ? "gripper" : "table height") + " each request");
+  const char* what[] = {"table height", "friction", "pad width"};
+  state.SetLabel(std::to_string(state.range(0)) + " workers, a new " + what[change] +
+                 " each request");
 }
 BENCHMARK(BM_PlanNewQuestion)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({1, 1})
-    ->Args({2, 1})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -1,11 +1,15 @@
 // The plan's evaluation cache (core/planning/evaluation_cache.h): a plan with the same
 // gripper and another scene reuses the contact evaluations and answers exactly what a
-// plan computing everything again answers; another gripper shares nothing; the cache
-// stays within its bound.
+// plan computing everything again answers; other pads share nothing, another hand with
+// the same pads shares them; the cache stays within its bound.
 #include "core/planning/evaluation_cache.h"
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+
+#include "core/planning/grasp_figures.h"
 #include "core/planning/planner.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/segmented_mesh.h"
@@ -60,23 +64,63 @@ TEST(EvaluationCache, AnotherTableReusesTheContactsAndAnswersExactlyAsAFullPlan)
   }
   // The same poses on the same surfaces: a higher table adds only backed-off poses.
   EXPECT_LT(context.evaluations->bytes(), 3 * filled);
-  EXPECT_LE(context.evaluations->bytes(),
-            EvaluationCache::kGrippers * EvaluationCache::kTableBytes);
+  EXPECT_LE(context.evaluations->bytes(), EvaluationCache::kTables * EvaluationCache::kTableBytes);
   EXPECT_LE(context.evaluations->bytes(), plan_memo_bytes(context));
 }
 
-TEST(EvaluationCache, AnotherGripperGetsItsOwnEvaluations) {
+TEST(EvaluationCache, OtherPadsGetTheirOwnEvaluations) {
   const SegmentedMesh& b = bottle();
   PlanningContext context = make_planning_context(b.mesh, b.segmentation);
   PlanOptions narrow = on_table(0.0);
   plan(context, narrow);
   narrow.gripper.pad_width = 0.015;  // other pads: other contacts at the same poses
   expect_identical(plan(context, narrow), plan_uncached(context, narrow), "narrower pads");
-  narrow.gripper.friction = 0.8;
-  expect_identical(plan(context, narrow), plan_uncached(context, narrow), "more friction");
-  // Three grippers seen, two tables kept.
-  EXPECT_LE(context.evaluations->bytes(),
-            EvaluationCache::kGrippers * EvaluationCache::kTableBytes);
+  narrow.gripper.closing_depth = 0.0015;
+  expect_identical(plan(context, narrow), plan_uncached(context, narrow), "a shallower press");
+  // Three pads seen, two tables kept.
+  EXPECT_LE(context.evaluations->bytes(), EvaluationCache::kTables * EvaluationCache::kTableBytes);
+}
+
+TEST(EvaluationCache, EvaluateGraspReadsNoGripperFieldButThePadsAndTheFriction) {
+  // The cache's key leaves every other field out: each one changed (a new field too,
+  // through the field table) must leave every evaluation bit for bit as it was.
+  const SegmentedMesh& b = bottle();
+  const GripperParams base;
+  const CandidateSet set = generate_candidates(b.mesh, b.segmentation, base);
+  ASSERT_GE(set.candidates.size(), 20u);
+  const std::set<std::string> pads = {"max_opening", "min_opening",   "pad_width",
+                                      "pad_length",  "closing_depth", "friction"};
+  for (const GripperField& f : gripper_fields()) {
+    if (pads.count(f.name)) continue;
+    GripperParams other = base;
+    double* v = f.values(other);
+    for (int i = 0; i < f.count(); ++i) v[i] = f.is_optional() ? 10.0 : v[i] * 1.25;
+    for (size_t c = 0; c < set.candidates.size(); c += 5) {
+      const GraspSurfaces s =
+          surfaces_for(b.context, set.candidates[c].source, ContactModelKind::quadric);
+      const GraspEvaluation e0 = evaluate_grasp(set.candidates[c].X_OG, s, base);
+      const GraspEvaluation e1 = evaluate_grasp(set.candidates[c].X_OG, s, other);
+      EXPECT_EQ(e0.reject, e1.reject) << f.name;
+      EXPECT_EQ(e0.stability_index, e1.stability_index) << f.name;
+      EXPECT_EQ(e0.X_OG.matrix(), e1.X_OG.matrix()) << f.name;
+      EXPECT_EQ(e0.contacts[0].e_n, e1.contacts[0].e_n) << f.name;
+    }
+  }
+}
+
+TEST(EvaluationCache, AHandWithOtherFingersPalmOrFrictionSharesThePadsEvaluations) {
+  const SegmentedMesh& b = bottle();
+  PlanningContext context = make_planning_context(b.mesh, b.segmentation);
+  PlanOptions o = on_table(0.0);
+  plan(context, o);
+  const size_t filled = context.evaluations->bytes();
+  o.gripper.friction = 0.7;
+  o.gripper.palm_size = {0.07, 0.05, 0.04};
+  o.gripper.finger_length = 0.07;
+  o.gripper.clearance = 0.003;
+  expect_identical(plan(context, o), plan_uncached(context, o), "another hand, the same pads");
+  // Other collisions back other seeds off: a few new poses, not a second table.
+  EXPECT_LT(context.evaluations->bytes(), filled + filled / 2);
 }
 
 TEST(EvaluationCache, RemembersWhatItComputed) {
