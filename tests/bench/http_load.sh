@@ -4,7 +4,7 @@
 # port, then
 #   1. warm: plans of one mesh by mesh_id, CONNECTIONS connections for DURATION (the
 #      same request again and again: core's plan memo answers most of them);
-#   2. warm, every request a different gripper friction: each one planned;
+#   2. warm, every request pads of a different width: each one planned from scratch;
 #   2b. warm, every request a table at a different height (the same gripper: each one
 #      planned, the contacts from the mesh's evaluation cache, the collisions computed);
 #   3. cold: segment+plan of meshes the server has never seen (raw STL, each request a
@@ -88,15 +88,16 @@ wrk.body = '{"mesh_id":"$mesh_id"}'
 wrk.headers["Content-Type"] = "application/json"
 LUA
 cat > "$work/varied.lua" << LUA
--- A different friction each request (more than the plan memo's 32 entries apart).
+-- Pads of a different width each request (a tenth of a micrometre apart): nothing of
+-- one plan (memo, evaluation cache) serves the next.
 local threads = 0
 function setup(thread) thread:set("first", threads * 100000); threads = threads + 1 end
 function init(args) counter = first or 0 end
 function request()
   counter = counter + 1
-  local friction = 0.3 + (counter % 200000) * 0.000001
+  local width = 0.02 + (counter % 200000) * 0.0000001
   return wrk.format("POST", "/v1/plan", {["Content-Type"] = "application/json"},
-                    '{"mesh_id":"$mesh_id","gripper":{"friction":' .. string.format("%.6f", friction) .. '}}')
+                    '{"mesh_id":"$mesh_id","gripper":{"pad_width":' .. string.format("%.7f", width) .. '}}')
 end
 LUA
 cat > "$work/tables.lua" << LUA
@@ -141,7 +142,7 @@ report() {  # $1: label, $2: wrk output
 echo "-- warm plans by mesh_id, $connections connections, $duration"
 warm=$(wrk -t2 -c"$connections" -d"$duration" --timeout 10s --latency -s "$work/warm.lua" "$url/v1/plan")
 echo "$warm"
-echo "-- warm plans by mesh_id, a new gripper each request, $connections connections, $duration"
+echo "-- warm plans by mesh_id, new pads each request, $connections connections, $duration"
 varied=$(wrk -t2 -c"$connections" -d"$duration" --timeout 10s --latency -s "$work/varied.lua" "$url/v1/plan")
 echo "$varied"
 echo "-- warm plans by mesh_id, a new table height each request, $connections connections, $duration"
@@ -155,7 +156,7 @@ health=$(wrk -t2 -c"$connections" -d5s --latency "$url/healthz")
 
 echo
 report "warm plans (the same request)" "$warm"
-report "warm plans (a new gripper each)" "$varied"
+report "warm plans (new pads each)" "$varied"
 report "warm plans (a new table height each)" "$tables"
 report "cold segment+plan" "$cold"
 report "GET /healthz" "$health"
