@@ -2,11 +2,9 @@
 // import_worker_protocol.h.
 #include "core/import/import_worker_client.h"
 
-#include <fcntl.h>
 #include <limits.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
 #include <string.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
@@ -22,46 +20,19 @@
 #include <utility>
 
 #include "core/common/errors.h"
+#include "core/import/import_worker_pool.h"
+#include "core/import/import_worker_process.h"
 #include "core/import/import_worker_protocol.h"
 
 namespace quadgrasp {
 namespace {
 
 namespace iw = import_worker;
-using Clock = std::chrono::steady_clock;
-
-class Fd {
- public:
-  Fd() = default;
-  explicit Fd(int fd) : fd_(fd) {}
-  Fd(Fd&& o) noexcept : fd_(std::exchange(o.fd_, -1)) {}
-  Fd& operator=(Fd&& o) noexcept {
-    reset();
-    fd_ = std::exchange(o.fd_, -1);
-    return *this;
-  }
-  ~Fd() { reset(); }
-  int get() const { return fd_; }
-  void reset() {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = -1;
-  }
-
- private:
-  int fd_ = -1;
-};
+using iw::Clock;
+using iw::WorkerProcess;
 
 [[noreturn]] void fail_system(const std::string& what) {
   throw std::runtime_error(what + ": " + strerror(errno));
-}
-
-// The child's ends must not sit on 0-2: with a server whose standard streams are
-// closed, dup2 onto 0 and 1 could otherwise overwrite one end with the other.
-Fd above_stdio(Fd fd) {
-  if (fd.get() > 2) return fd;
-  const int moved = fcntl(fd.get(), F_DUPFD_CLOEXEC, 3);
-  if (moved < 0) fail_system("fcntl");
-  return Fd(moved);
 }
 
 std::string upper(std::string_view s) {
@@ -82,11 +53,17 @@ std::string describe_seconds(double s) {
   return buf;
 }
 
-// Reads the reply straight into its final buffers, phase by phase.
+// Reads the reply straight into its final buffers, phase by phase; first the worker's
+// ReadyNotice unless the pool read it already.
 class ReplyReader {
  public:
-  explicit ReplyReader(size_t max_triangles) : max_triangles_(max_triangles) {
-    expect(&header_, sizeof header_);
+  ReplyReader(size_t max_triangles, bool ready_notice_read) : max_triangles_(max_triangles) {
+    if (ready_notice_read) {
+      phase_ = Phase::header;
+      expect(&header_, sizeof header_);
+    } else {
+      expect(&ready_, sizeof ready_);
+    }
   }
   // It points into its own buffers while it reads: a copy would write into the original's.
   ReplyReader(const ReplyReader&) = delete;
@@ -120,7 +97,7 @@ class ReplyReader {
   const std::string& message() const { return message_; }
 
  private:
-  enum class Phase { header, body, trailer, done };
+  enum class Phase { ready, header, body, trailer, done };
 
   void expect(void* dst, size_t n) {
     dst_ = static_cast<char*>(dst);
@@ -128,6 +105,14 @@ class ReplyReader {
   }
   void advance() {
     switch (phase_) {
+      case Phase::ready:
+        if (ready_.magic != iw::kReadyMagic || ready_.version != iw::kVersion) {
+          fail("a worker of another protocol version");
+        } else {
+          phase_ = Phase::header;
+          expect(&header_, sizeof header_);
+        }
+        break;
       case Phase::header:
         start_body();
         break;
@@ -171,97 +156,16 @@ class ReplyReader {
   }
 
   size_t max_triangles_;
-  Phase phase_ = Phase::header;
+  Phase phase_ = Phase::ready;
   char* dst_ = nullptr;
   size_t remaining_ = 0;
   std::string broken_;
+  iw::ReadyNotice ready_;
   iw::ReplyHeader header_;
   iw::ReplyTrailer trailer_;
   std::vector<Eigen::Vector3d> corners_;
   std::string message_;
 };
-
-// Kills and reaps the child on every way out, so no exception leaves a zombie.
-class Child {
- public:
-  explicit Child(pid_t pid) : pid_(pid) {}
-  // One owner per child: a copy would kill and reap it a second time (or another
-  // process that got its pid).
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  ~Child() {
-    if (!reaped_) {
-      ::kill(pid_, SIGKILL);
-      int status;
-      while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-      }
-    }
-  }
-  void kill() { ::kill(pid_, SIGKILL); }
-  // Waits for the child to exit until `deadline`; false if it is still running.
-  bool wait_until(Clock::time_point deadline) {
-    for (int sleep_ms = 1;; sleep_ms = std::min(2 * sleep_ms, 20)) {
-      const pid_t r = ::wait4(pid_, &status_, WNOHANG, &usage_);
-      if (r == pid_) return reaped_ = true;
-      if (r < 0 && errno != EINTR) fail_system("waiting for the import worker");
-      if (Clock::now() >= deadline) return false;
-      ::poll(nullptr, 0, sleep_ms);
-    }
-  }
-  void wait() {
-    while (::wait4(pid_, &status_, 0, &usage_) < 0)
-      if (errno != EINTR) fail_system("waiting for the import worker");
-    reaped_ = true;
-  }
-  int status() const { return status_; }
-  const rusage& usage() const { return usage_; }
-
- private:
-  pid_t pid_;
-  bool reaped_ = false;
-  int status_ = 0;
-  rusage usage_{};
-};
-
-pid_t spawn_worker(const std::string& path, const std::vector<std::string>& args, int child_stdin,
-                   int child_stdout) {
-  posix_spawn_file_actions_t actions;
-  posix_spawnattr_t attr;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawnattr_init(&attr);
-  posix_spawn_file_actions_adddup2(&actions, child_stdin, STDIN_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, child_stdout, STDOUT_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  // Descriptors another thread opened without O_CLOEXEC must not leak either.
-  posix_spawn_file_actions_addclosefrom_np(&actions, 3);
-  // The server may block or ignore signals; the worker starts with defaults.
-  sigset_t none, all;
-  sigemptyset(&none);
-  sigfillset(&all);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &all);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(path.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  std::string library_path;
-  std::vector<char*> envp;
-  if (const char* lp = std::getenv("LD_LIBRARY_PATH")) {
-    library_path = std::string("LD_LIBRARY_PATH=") + lp;
-    envp.push_back(library_path.data());
-  }
-  envp.push_back(nullptr);
-
-  pid_t pid = -1;
-  const int err = posix_spawn(&pid, path.c_str(), &actions, &attr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
-  if (err != 0)
-    throw std::runtime_error("cannot start the import worker " + path + ": " + strerror(err));
-  return pid;
-}
 
 double cpu_seconds(const rusage& u) {
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
@@ -270,45 +174,14 @@ double cpu_seconds(const rusage& u) {
 
 // The steps of run_import_worker(), in the order it takes them.
 
-// Input on a socket (send() takes MSG_NOSIGNAL; write() on a pipe would raise SIGPIPE
-// in the whole server when the worker exits early), reply on a pipe. The child's ends
-// are moved off 0-2; ours read without blocking.
-struct WorkerChannels {
-  Fd to_worker, from_worker;  // ours
-  Fd child_in, child_out;     // the child's standard input and output, closed once spawned
-};
-WorkerChannels open_worker_channels() {
-  int sv[2], out[2];
-  if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) fail_system("socketpair");
-  WorkerChannels c;
-  c.to_worker = Fd(sv[0]);
-  c.child_in = Fd(sv[1]);
-  if (::pipe2(out, O_CLOEXEC) != 0) fail_system("pipe2");
-  c.from_worker = Fd(out[0]);
-  c.child_out = Fd(out[1]);
-  c.child_in = above_stdio(std::move(c.child_in));
-  c.child_out = above_stdio(std::move(c.child_out));
-  if (::fcntl(c.from_worker.get(), F_SETFL, O_NONBLOCK) != 0) fail_system("fcntl");
-  ::fcntl(c.from_worker.get(), F_SETPIPE_SZ, 1 << 20);  // fewer wake-ups for big replies
-  return c;
-}
-
-std::vector<std::string> worker_arguments(MeshFormat format, size_t input_bytes,
-                                          const ImportLimits& limits, size_t cpu_limit_s) {
-  return {"--format=" + std::string(to_string(format)),
-          "--input-bytes=" + std::to_string(input_bytes),
-          "--max-faces=" + std::to_string(limits.max_faces),
-          "--memory-bytes=" + std::to_string(limits.worker_memory_bytes),
-          "--cpu-seconds=" + std::to_string(cpu_limit_s)};
-}
-
-// Feeds `bytes` to the worker while reading its reply, in one poll loop, until the
-// reply ends, turns out broken, or the deadline passes (returns true then). Closes
-// both of our ends.
-bool exchange_with_worker(std::string_view bytes, WorkerChannels& c, ReplyReader& reply,
-                          Clock::time_point deadline) {
-  size_t sent = 0;
-  if (bytes.empty()) c.to_worker.reset();
+// Feeds the request (header, then `bytes`) to the worker while reading its reply, in
+// one poll loop, until the reply ends, turns out broken, or the deadline passes
+// (returns true then). Closes both of our ends.
+bool exchange_with_worker(const iw::RequestHeader& header, std::string_view bytes,
+                          WorkerProcess& worker, ReplyReader& reply, Clock::time_point deadline) {
+  const std::string_view head(reinterpret_cast<const char*>(&header), sizeof header);
+  const size_t total = head.size() + bytes.size();
+  size_t sent = 0;  // of head, then of bytes
   bool timed_out = false;
   for (bool open = true; open;) {
     const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
@@ -316,32 +189,33 @@ bool exchange_with_worker(std::string_view bytes, WorkerChannels& c, ReplyReader
       timed_out = true;
       break;
     }
-    pollfd fds[2] = {{c.from_worker.get(), POLLIN, 0}, {c.to_worker.get(), POLLOUT, 0}};
+    pollfd fds[2] = {{worker.from_worker(), POLLIN, 0}, {worker.to_worker(), POLLOUT, 0}};
     const int n = ::poll(fds, 2, static_cast<int>(std::min<int64_t>(left.count(), 1000)));
     if (n < 0 && errno != EINTR) fail_system("poll");
     if (n <= 0) continue;
     if (fds[1].revents) {
-      const size_t chunk = std::min<size_t>(bytes.size() - sent, size_t{1} << 20);
-      const ssize_t w =
-          ::send(c.to_worker.get(), bytes.data() + sent, chunk, MSG_NOSIGNAL | MSG_DONTWAIT);
+      const std::string_view part =
+          sent < head.size() ? head.substr(sent) : bytes.substr(sent - head.size());
+      const size_t chunk = std::min<size_t>(part.size(), size_t{1} << 20);
+      const ssize_t w = ::send(worker.to_worker(), part.data(), chunk, MSG_NOSIGNAL | MSG_DONTWAIT);
       if (w > 0) sent += static_cast<size_t>(w);
       // The worker stopped reading (it failed or died): its reply tells why.
-      if (w < 0 && errno != EAGAIN && errno != EINTR) c.to_worker.reset();
-      if (sent == bytes.size()) c.to_worker.reset();  // EOF for the worker
+      if (w < 0 && errno != EAGAIN && errno != EINTR) worker.close_to_worker();
+      if (sent == total) worker.close_to_worker();  // EOF for the worker
     }
     if (fds[0].revents) {
-      open = reply.read_some(c.from_worker.get());
+      open = reply.read_some(worker.from_worker());
       if (!reply.broken().empty()) break;
     }
   }
-  c.to_worker.reset();
-  c.from_worker.reset();
+  worker.close_to_worker();
+  worker.close_from_worker();
   return timed_out;
 }
 
 // Reaps the worker (killed first when it timed out or broke the protocol, or when it
 // does not exit by the deadline: *timed_out then) and records its time and peak memory.
-void reap_worker(Child& child, const ReplyReader& reply, Clock::time_point start,
+void reap_worker(WorkerProcess& child, const ReplyReader& reply, Clock::time_point start,
                  Clock::time_point deadline, bool* timed_out, ImportStats& st) {
   if (*timed_out || !reply.broken().empty()) child.kill();
   if (!child.wait_until(deadline)) {
@@ -380,7 +254,7 @@ void reap_worker(Child& child, const ReplyReader& reply, Clock::time_point start
 
 // The triangles of a worker that answered and exited cleanly; otherwise the one error
 // that says how it ended.
-std::vector<Eigen::Vector3d> corners_or_error(ReplyReader& reply, const Child& child,
+std::vector<Eigen::Vector3d> corners_or_error(ReplyReader& reply, const WorkerProcess& child,
                                               bool timed_out, const ImportLimits& limits,
                                               size_t cpu_limit_s, const std::string& what,
                                               const std::string& worker_path) {
@@ -430,30 +304,42 @@ std::string find_import_worker(const std::string& configured_path) {
   return path.substr(0, path.rfind('/') + 1) + "quadgrasp-import";
 }
 
+iw::WorkerLimits import_worker_limits(const ImportLimits& limits, const std::string& worker_path) {
+  return {worker_path, limits.worker_memory_bytes,
+          static_cast<size_t>(std::max(1.0, std::ceil(limits.worker_seconds)))};
+}
+
 std::vector<Eigen::Vector3d> run_import_worker(std::string_view bytes, MeshFormat format,
                                                const ImportLimits& limits,
-                                               const std::string& worker_path, ImportStats* stats) {
+                                               const std::string& worker_path,
+                                               ImportWorkerPool* pool, ImportStats* stats) {
   ImportStats ignored;
   ImportStats& st = stats ? *stats : ignored;
   if (!(limits.worker_seconds > 0 && limits.worker_seconds < 1e6))
     throw std::invalid_argument("worker_seconds must be positive");
   const std::string what = "this " + upper(to_string(format)) + " file";
-  const auto cpu_limit_s = static_cast<size_t>(std::max(1.0, std::ceil(limits.worker_seconds)));
+  const iw::WorkerLimits worker_limits = import_worker_limits(limits, worker_path);
+  const size_t cpu_limit_s = worker_limits.cpu_seconds;
 
-  WorkerChannels channels = open_worker_channels();
-  const auto start = Clock::now();
+  // A pooled worker's clock starts now, when it gets the request; a worker of its own
+  // counts its start too, as it always did.
+  std::unique_ptr<WorkerProcess> child = pool ? pool->take(worker_limits) : nullptr;
+  const bool pooled = child != nullptr;
+  if (!pooled) child = std::make_unique<WorkerProcess>(worker_limits);
+  const auto start = pooled ? Clock::now() : child->started();
   const auto deadline = start + std::chrono::duration_cast<Clock::duration>(
                                     std::chrono::duration<double>(limits.worker_seconds));
-  Child child(spawn_worker(worker_path, worker_arguments(format, bytes.size(), limits, cpu_limit_s),
-                           channels.child_in.get(), channels.child_out.get()));
   st.worker_started = true;
-  channels.child_in.reset();
-  channels.child_out.reset();
+  st.worker_pooled = pooled;
 
-  ReplyReader reply(limits.max_faces);
-  bool timed_out = exchange_with_worker(bytes, channels, reply, deadline);
-  reap_worker(child, reply, start, deadline, &timed_out, st);
-  return corners_or_error(reply, child, timed_out, limits, cpu_limit_s, what, worker_path);
+  iw::RequestHeader header;
+  header.format = static_cast<uint32_t>(format);
+  header.input_bytes = bytes.size();
+  header.max_faces = limits.max_faces;
+  ReplyReader reply(limits.max_faces, /*ready_notice_read=*/pooled);
+  bool timed_out = exchange_with_worker(header, bytes, *child, reply, deadline);
+  reap_worker(*child, reply, start, deadline, &timed_out, st);
+  return corners_or_error(reply, *child, timed_out, limits, cpu_limit_s, what, worker_path);
 }
 
 }  // namespace quadgrasp

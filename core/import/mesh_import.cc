@@ -118,8 +118,9 @@ ImportedMesh import_mesh(std::string_view bytes, const ImportOptions& options, I
   if (options.prechecks) precheck_mesh_bytes(bytes, options.format, limits, &fix);
   st.precheck_seconds = seconds_since(t);
 
-  std::vector<Eigen::Vector3d> corners = run_import_worker(
-      bytes, options.format, limits, find_import_worker(options.worker_path), &st);
+  std::vector<Eigen::Vector3d> corners =
+      run_import_worker(bytes, options.format, limits, find_import_worker(options.worker_path),
+                        options.worker_pool, &st);
 
   t = std::chrono::steady_clock::now();
   fix.apply(corners);

@@ -1,8 +1,9 @@
 // Import: untrusted bytes -> welded, validated, float64 triangle mesh in metres.
 //
 // Formats: binary and ASCII STL, OBJ, PLY, OFF, GLB, read by assimp from memory.
-// The bytes are parsed in a separate worker process (bin/quadgrasp-import) under
-// memory, CPU and wall-clock limits, because assimp 5.2 can abort(), segfault or
+// The bytes are parsed in a separate worker process (bin/quadgrasp-import, one process
+// per file, started for it or ahead of it by an ImportWorkerPool) under memory, CPU
+// and wall-clock limits, because assimp 5.2 can abort(), segfault or
 // allocate gigabytes on hostile input (DESIGN §1.1). The worker reads nothing but its
 // standard input: an OBJ naming `mtllib /etc/passwd` or a glTF naming an external
 // buffer gets no file. Cheap structural pre-checks (declared counts against the byte
@@ -21,6 +22,8 @@
 #include "core/common/mesh.h"
 
 namespace quadgrasp {
+
+class ImportWorkerPool;  // import_worker_pool.h
 
 enum class MeshFormat { stl, obj, ply, off, glb };
 enum class LengthUnit { m, cm, mm, in };
@@ -50,6 +53,9 @@ struct ImportOptions {
   // Path of the quadgrasp-import worker. Empty: $QUADGRASP_IMPORT_WORKER, else the
   // quadgrasp-import beside the running executable.
   std::string worker_path;
+  // Workers started ahead (not owned; it must outlive the imports). Null, or a pool with
+  // other limits: each import starts its own worker, as the command line does.
+  ImportWorkerPool* worker_pool = nullptr;
   // The in-process structural checks (import_prechecks.h). Only tests and fuzzers turn
   // them off, to put the worker's own defences under fire.
   bool prechecks = true;
@@ -60,7 +66,8 @@ struct ImportOptions {
 struct ImportStats {
   double precheck_seconds = 0;
   bool worker_started = false;
-  double worker_seconds = 0;  // spawn to reaped, wall clock
+  bool worker_pooled = false;  // the worker came from the ImportWorkerPool, started ahead
+  double worker_seconds = 0;   // spawn (pooled: hand-over) to reaped, wall clock
   // The worker's peak resident memory. Exact (its VmHWM since exec) when it replied;
   // when it died, wait4()'s ru_maxrss, which after posix_spawn also counts the
   // caller's own peak, so only an upper bound.

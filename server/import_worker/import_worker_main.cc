@@ -1,10 +1,13 @@
 // quadgrasp-import: parses one untrusted mesh file with assimp and exits.
 //
-// import_mesh() starts one of these per file (protocol: core/import_worker_protocol.h).
-// Before it reads a byte it limits itself: address space (a hostile header that makes
-// assimp reserve gigabytes gets std::bad_alloc instead), CPU time, no file writes, no
-// core dumps, no new file descriptors. If assimp still crashes, only this process dies
-// and the caller turns the signal into a clear error.
+// import_mesh() uses one of these per file (core/import/import_worker_protocol.h),
+// started for it or ahead of it (core/import/import_worker_pool.h): by the time it
+// says it is ready, the dynamic loader has mapped and relocated assimp and its
+// libraries, so a request waits only for its own parse. Before it reads a byte it
+// limits itself: address space (a hostile header that makes assimp reserve gigabytes
+// gets std::bad_alloc instead), CPU time, no file writes, no core dumps, no new file
+// descriptors. If assimp still crashes, only this process dies and the caller turns
+// the signal into a clear error.
 #include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -14,6 +17,7 @@
 #include <cerrno>
 #include <charconv>
 #include <csignal>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <new>
@@ -51,11 +55,14 @@ namespace iw = quadgrasp::import_worker;
 bool g_ok_header_written = false;
 
 struct Arguments {
+  size_t memory_bytes = 0;
+  size_t cpu_seconds = 0;
+};
+
+struct Request {
   quadgrasp::MeshFormat format = quadgrasp::MeshFormat::stl;
   size_t input_bytes = 0;
   size_t max_faces = 0;
-  size_t memory_bytes = 0;
-  size_t cpu_seconds = 0;
 };
 
 std::optional<size_t> number_after(std::string_view arg, std::string_view key) {
@@ -69,19 +76,9 @@ std::optional<size_t> number_after(std::string_view arg, std::string_view key) {
 
 std::optional<Arguments> parse_arguments(int argc, char** argv) {
   Arguments a;
-  bool have_format = false;
   for (int i = 1; i < argc; ++i) {
     std::string_view arg = argv[i];
-    if (arg.substr(0, 9) == "--format=") {
-      auto f = quadgrasp::parse_mesh_format(arg.substr(9));
-      if (!f) return std::nullopt;
-      a.format = *f;
-      have_format = true;
-    } else if (auto v = number_after(arg, "--input-bytes=")) {
-      a.input_bytes = *v;
-    } else if (auto v = number_after(arg, "--max-faces=")) {
-      a.max_faces = *v;
-    } else if (auto v = number_after(arg, "--memory-bytes=")) {
+    if (auto v = number_after(arg, "--memory-bytes=")) {
       a.memory_bytes = *v;
     } else if (auto v = number_after(arg, "--cpu-seconds=")) {
       a.cpu_seconds = *v;
@@ -89,8 +86,31 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
       return std::nullopt;
     }
   }
-  if (!have_format || !a.memory_bytes || !a.cpu_seconds) return std::nullopt;
+  if (!a.memory_bytes || !a.cpu_seconds) return std::nullopt;
   return a;
+}
+
+enum class HeaderRead { ok, none, bad };
+
+// The request header from standard input. `none`: it ended before a header began (the
+// client let this worker go unused).
+HeaderRead read_request(Request* request) {
+  iw::RequestHeader h;
+  char* dst = reinterpret_cast<char*>(&h);
+  size_t have = 0;
+  while (have < sizeof h) {
+    const ssize_t r = read(STDIN_FILENO, dst + have, sizeof h - have);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return have == 0 && r == 0 ? HeaderRead::none : HeaderRead::bad;
+    have += static_cast<size_t>(r);
+  }
+  if (h.magic != iw::kRequestMagic || h.version != iw::kVersion ||
+      h.format > static_cast<uint32_t>(quadgrasp::MeshFormat::glb) || h.input_bytes > SIZE_MAX - 1)
+    return HeaderRead::bad;
+  request->format = static_cast<quadgrasp::MeshFormat>(h.format);
+  request->input_bytes = static_cast<size_t>(h.input_bytes);
+  request->max_faces = static_cast<size_t>(h.max_faces);
+  return HeaderRead::ok;
 }
 
 // Lowers a limit; never above the hard limit this process already has (raising it
@@ -151,7 +171,7 @@ int reply_error(iw::Status status, std::string message, int status_fd) {
   return iw::kErrorExitStatus;
 }
 
-int run(const Arguments& args, int status_fd) {
+int run(const Request& args, int status_fd) {
   std::vector<char> input(args.input_bytes + 1);  // one spare byte detects excess input
   size_t have = 0;
   for (;;) {
@@ -189,12 +209,14 @@ int main(int argc, char** argv) {
   const std::optional<Arguments> args = parse_arguments(argc, argv);
   if (!args) {
     static constexpr char kUsage[] =
-        "usage: quadgrasp-import --format=stl|obj|ply|off|glb --input-bytes=N "
-        "--max-faces=N --memory-bytes=N --cpu-seconds=N < mesh > reply\n";
+        "usage: quadgrasp-import --memory-bytes=N --cpu-seconds=N < request > reply\n"
+        "(the request and reply: core/import/import_worker_protocol.h)\n";
     (void)!write(STDERR_FILENO, kUsage, sizeof kUsage - 1);
-    return 64;
+    return iw::kUsageExitStatus;
   }
-  // Die with the server rather than linger.
+  // Die with the server rather than linger. The kernel sends it when the thread that
+  // started this process exits, not only the whole server: the pool starts its workers
+  // from a thread that lives as long as the pool.
   prctl(PR_SET_PDEATHSIG, SIGKILL);
 
   const int status_fd = open("/proc/self/status", O_RDONLY | O_CLOEXEC);
@@ -210,8 +232,22 @@ int main(int argc, char** argv) {
     return 70;
   }
 
+  // Ready: the client (or the pool) learns that the start worked and the libraries are
+  // in; from here on a request costs only its parse.
+  const iw::ReadyNotice ready;
+  if (!write_all(&ready, sizeof ready)) return 1;
+  Request request;
+  switch (read_request(&request)) {
+    case HeaderRead::ok:
+      break;
+    case HeaderRead::none:
+      return 0;
+    case HeaderRead::bad:
+      return iw::kUsageExitStatus;
+  }
+
   try {
-    return run(*args, status_fd);
+    return run(request, status_fd);
   } catch (const std::bad_alloc&) {
     return reply_error(iw::Status::out_of_memory, "out of memory", status_fd);
   } catch (const quadgrasp::InputError& e) {
