@@ -83,6 +83,7 @@ int run_serve(server::ServeConfig& config) {
             {"queue", config.queue},
             {"http_threads", config.http_threads},
             {"cache_bytes", config.cache_bytes},
+            {"import_pool", config.import_pool},
             {"max_body_bytes", config.max_body_bytes},
             {"api_key", !config.api_key_file.empty()},
             {"version", QUADGRASP_VERSION}});

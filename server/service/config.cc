@@ -43,6 +43,10 @@ void add_serve_options(CLI::App& app, ServeConfig& c) {
   flag(app, "--cache-bytes", c.cache_bytes, "QUADGRASP_CACHE_BYTES",
        "Memory for cached meshes and segmentations (LRU); 0 caches nothing")
       ->transform(bytes);
+  flag(app, "--import-pool", c.import_pool, "QUADGRASP_IMPORT_POOL",
+       "Import worker processes kept started ahead, so that a new mesh does not wait for one to "
+       "start (each still parses one mesh and exits); 0 starts one per mesh")
+      ->check(CLI::Range(size_t{0}, size_t{64}));
   flag(app, "--api-key-file", c.api_key_file, "QUADGRASP_API_KEY_FILE",
        "File holding the API key: every /v1 route then needs 'Authorization: Bearer <key>'")
       ->check(CLI::ExistingFile);

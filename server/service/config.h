@@ -7,7 +7,8 @@
 //   the decoded mesh file) + http_threads × ~64 KB.
 // The defaults (256 MiB cache, 2 workers, 250k faces, 128 MiB of bodies) keep that near
 // 1 GB even under hostile load; the import worker processes are limited separately
-// (ImportLimits::worker_memory_bytes each, at most `workers` at a time).
+// (ImportLimits::worker_memory_bytes each, at most `workers` parsing at a time, plus
+// `import_pool` idle ones started ahead, ~8 MB resident each).
 #pragma once
 
 #include <cstddef>
@@ -30,6 +31,7 @@ struct ServeConfig {
   size_t max_faces = 250'000;   // and as many vertices
   double timeout_seconds = 30;  // per request, from its first byte; 504 past it
   size_t cache_bytes = 256u << 20;
+  size_t import_pool = 2;    // import workers started ahead (each still parses one mesh)
   std::string api_key_file;  // empty: no key needed
 
   double keep_alive_seconds = 5;      // an idle connection is closed after this

@@ -49,6 +49,10 @@ Service::Service(const ServeConfig& config, Metrics& metrics)
   import_options_.limits.max_faces = config.max_faces;
   import_options_.limits.max_vertices = config.max_faces;
   import_options_.limits.max_input_bytes = config.max_body_bytes;
+  if (config.import_pool > 0) {
+    import_pool_ = std::make_unique<ImportWorkerPool>(config.import_pool, import_options_);
+    import_options_.worker_pool = import_pool_.get();
+  }
 }
 
 StepRunner Service::on_queue(const Deadline& deadline) {
@@ -265,7 +269,10 @@ std::vector<Gauge> Service::gauges() const {
       {"quadgrasp_queue_capacity", "Compute jobs that may wait (--queue)",
        double(compute_.capacity())},
       {"quadgrasp_jobs_running", "Compute jobs running", double(compute_.running())},
-      {"quadgrasp_workers", "Compute worker threads (--workers)", double(compute_.workers())}};
+      {"quadgrasp_workers", "Compute worker threads (--workers)", double(compute_.workers())},
+      {"quadgrasp_import_workers_idle",
+       "Import worker processes started ahead and waiting for a mesh (--import-pool)",
+       double(import_pool_ ? import_pool_->idle() : 0)}};
 }
 
 }  // namespace quadgrasp::server

@@ -14,11 +14,13 @@
 #pragma once
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "api/service_request.h"
+#include "core/import/import_worker_pool.h"
 #include "core/import/mesh_import.h"
 #include "core/planning/scene.h"
 #include "server/service/compute_queue.h"
@@ -84,6 +86,9 @@ class Service {
   Scene scene(const api::SceneRequest& request, const Deadline& deadline);
 
   ImportOptions import_options_;
+  // Before compute_, so destroyed after it: the imports on its threads hold the pool's
+  // workers, which die with the pool's thread.
+  std::unique_ptr<ImportWorkerPool> import_pool_;
   Metrics& metrics_;
   ComputeQueue compute_;
   MeshCache cache_;

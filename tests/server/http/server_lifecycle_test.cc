@@ -1,9 +1,14 @@
 // `quadgrasp serve` under more work than it takes, and when it is told to stop: a full
 // compute queue answers 503 with Retry-After (never anything else), a request past its
-// deadline 504, and SIGTERM lets the request in flight finish before the process exits 0.
+// deadline 504, SIGTERM lets the request in flight finish before the process exits 0,
+// and the import workers it started ahead are replaced as they are used and do not
+// outlive it.
 #include <signal.h>
 
+#include <filesystem>
+#include <fstream>
 #include <future>
+#include <map>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -23,6 +28,19 @@ using Clock = std::chrono::steady_clock;
 std::string moved_bottle(int i, double resolution = 1.0) {
   return to_binary_stl(transformed(make_pet_bottle(resolution),
                                    Eigen::Isometry3d(Eigen::Translation3d(0.001 * i, 0, 0))));
+}
+
+// Whether process `pid` is gone, not even a zombie, within a few seconds. (Once the
+// server is gone its leftovers are init's: a killed worker it did not reap may be reaped
+// there, so ImportWorkerPool.DestroyingItKillsAndReapsEveryIdleWorker checks the reaping
+// itself; this checks that no worker outlives the server.)
+bool eventually_gone(pid_t pid) {
+  const auto until = Clock::now() + std::chrono::seconds(5);
+  while (Clock::now() < until) {
+    if (!std::filesystem::exists("/proc/" + std::to_string(pid))) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
 }
 
 TEST(ServerQueue, AFullQueueAnswers503WithRetryAfterAndNothingElse) {
@@ -114,6 +132,69 @@ TEST(ServerLifecycle, SigintOnAnIdleServerExitsZeroAtOnce) {
   ASSERT_TRUE(exit_status.has_value());
   EXPECT_EQ(*exit_status, 0);
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t).count(), 2.0);
+}
+
+// The children of process `pid` (every thread's list), with their executables' names.
+std::map<pid_t, std::string> children_of(pid_t pid) {
+  std::map<pid_t, std::string> out;
+  const std::string proc = "/proc/" + std::to_string(pid);
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator(proc + "/task", ec)) {
+    std::ifstream in(task.path() / "children");
+    for (pid_t child; in >> child;)
+      out[child] = std::filesystem::read_symlink("/proc/" + std::to_string(child) + "/exe", ec)
+                       .filename()
+                       .string();
+  }
+  return out;
+}
+
+bool idle_import_workers_are(const ServerProcess& server, double n) {
+  const auto until = Clock::now() + std::chrono::seconds(20);
+  while (Clock::now() < until) {
+    const auto r = server.client()->Get("/metrics");
+    if (r && testing::metric(r->body, "quadgrasp_import_workers_idle") == n) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+TEST(ServerLifecycle, ImportWorkersStartedAheadAreReplacedAndDieWithTheServer) {
+  ServerProcess server({"--import-pool", "2"});
+  ASSERT_TRUE(idle_import_workers_are(server, 2));
+  const auto before = children_of(server.pid());
+  ASSERT_EQ(before.size(), 2u);
+  for (const auto& [pid, exe] : before) EXPECT_EQ(exe, "quadgrasp-import");
+
+  auto r = server.client()->Post("/v1/segment", moved_bottle(0, 3.0), "model/stl");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body.substr(0, 300);
+  ASSERT_TRUE(idle_import_workers_are(server, 2));
+  const auto after = children_of(server.pid());
+  EXPECT_EQ(after.size(), 2u);  // the one that served exited and was reaped
+  size_t kept = 0;
+  for (const auto& [pid, exe] : after) kept += before.count(pid);
+  EXPECT_EQ(kept, 1u);
+
+  server.signal(SIGTERM);
+  const auto exit_status = server.wait_exit(20);
+  ASSERT_TRUE(exit_status.has_value());
+  EXPECT_EQ(*exit_status, 0);
+  for (const auto& [pid, exe] : after) {
+    const bool gone = eventually_gone(pid);
+    EXPECT_TRUE(gone) << "import worker " << pid << " outlived the server";
+  }
+}
+
+TEST(ServerLifecycle, ImportPoolZeroStartsNoWorkerAhead) {
+  ServerProcess server({"--import-pool", "0"});
+  auto r = server.client()->Post("/v1/segment", moved_bottle(1, 3.0), "model/stl");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200) << r->body.substr(0, 300);
+  EXPECT_TRUE(children_of(server.pid()).empty());
+  const auto metrics = server.client()->Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_EQ(testing::metric(metrics->body, "quadgrasp_import_workers_idle"), 0);
 }
 
 TEST(ServerLifecycle, BadFlagsAndABusyPortFailToStart) {
