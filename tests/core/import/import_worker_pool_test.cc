@@ -20,6 +20,7 @@
 #include "core/import/import_worker_client.h"
 #include "core/import/import_worker_pool.h"
 #include "core/import/mesh_import.h"
+#include "tests/support/child_processes.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"
 
@@ -27,31 +28,6 @@ namespace quadgrasp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// This process's children, zombies included, from every thread's list (a child belongs
-// to the thread that started it).
-std::set<pid_t> children() {
-  std::set<pid_t> pids;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
-    std::ifstream in(task.path() / "children");
-    for (pid_t pid; in >> pid;) pids.insert(pid);
-  }
-  return pids;
-}
-
-size_t open_descriptors() {
-  size_t n = 0;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
-    (void)entry;
-    ++n;
-  }
-  return n;
-}
-
-bool has_children() {  // of this process, reaped or not
-  errno = 0;
-  return ::waitpid(-1, nullptr, WNOHANG) != -1 || errno != ECHILD;
-}
 
 char process_state(pid_t pid) {  // 'S' sleeping, 'Z' zombie, ...; 0 if gone
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
@@ -114,16 +90,16 @@ TEST(ImportWorkerPool, EachWorkerServesOneImportAndThePoolRefills) {
   ImportWorkerPool pool(2, o);
   o.worker_pool = &pool;
   ASSERT_TRUE(pool.wait_until_full(10));
-  std::set<pid_t> seen = children();
+  std::set<pid_t> seen = testing::children();
   ASSERT_EQ(seen.size(), 2u);
   const std::string stl = testing::binary_stl(testing::tiny_box());
   for (int i = 0; i < 4; ++i) {
-    const std::set<pid_t> before = children();
+    const std::set<pid_t> before = testing::children();
     ImportStats st;
     EXPECT_EQ(import_mesh(stl, o, &st).mesh.faces.size(), 12u);
     EXPECT_TRUE(st.worker_pooled);
     ASSERT_TRUE(pool.wait_until_full(10));
-    const std::set<pid_t> after = children();
+    const std::set<pid_t> after = testing::children();
     // One of the two went (exited and reaped), one new one came.
     EXPECT_EQ(after.size(), 2u);
     size_t kept = 0, fresh = 0;
@@ -143,7 +119,7 @@ TEST(ImportWorkerPool, AWorkerKilledWhileIdleIsReplacedAndTheImportStillSucceeds
   ImportWorkerPool pool(2, o);
   o.worker_pool = &pool;
   ASSERT_TRUE(pool.wait_until_full(10));
-  const std::set<pid_t> idle = children();
+  const std::set<pid_t> idle = testing::children();
   ASSERT_EQ(idle.size(), 2u);
   // One by a person, one as the OOM killer would: both SIGKILL, both dead before the
   // import asks (a worker killed during the hand-over is the import's error).
@@ -156,7 +132,7 @@ TEST(ImportWorkerPool, AWorkerKilledWhileIdleIsReplacedAndTheImportStillSucceeds
   EXPECT_FALSE(st.worker_pooled);  // both dead: it started its own
   EXPECT_EQ(pool.found_dead(), 2u);
   ASSERT_TRUE(pool.wait_until_full(10));
-  const std::set<pid_t> now = children();
+  const std::set<pid_t> now = testing::children();
   EXPECT_EQ(now.size(), 2u);
   for (pid_t pid : idle) EXPECT_EQ(now.count(pid), 0u) << "a dead worker was not reaped";
 
@@ -204,7 +180,7 @@ TEST(ImportWorkerPool, AHangingPooledWorkerIsKilledAtTheLimitWithTheSameError) {
     EXPECT_GE(waited, 0.5);
     EXPECT_LT(waited, 1.5);
   }
-  EXPECT_FALSE(has_children());
+  EXPECT_FALSE(testing::has_children());
 }
 
 TEST(ImportWorkerPool, TheMemoryLimitOfAPooledWorkerTurnsIntoTooLarge) {
@@ -252,13 +228,13 @@ TEST(ImportWorkerPool, DestroyingItKillsAndReapsEveryIdleWorker) {
   {
     ImportWorkerPool pool(3, ImportOptions{});
     ASSERT_TRUE(pool.wait_until_full(10));
-    EXPECT_EQ(children().size(), 3u);
+    EXPECT_EQ(testing::children().size(), 3u);
   }
-  EXPECT_FALSE(has_children());
+  EXPECT_FALSE(testing::has_children());
   {
     ImportWorkerPool pool(2, ImportOptions{});  // destroyed while it is still starting them
   }
-  EXPECT_FALSE(has_children());
+  EXPECT_FALSE(testing::has_children());
 }
 
 TEST(ImportWorkerPool, AWorkerThatCannotStartIsTriedOncePerImportNotInALoop) {
@@ -288,7 +264,7 @@ TEST(ImportWorkerPool, ConcurrentImportsThroughThePoolAgreeAndLeaveNothingBehind
   const std::string obj = testing::obj(testing::tiny_sphere(12, 16));
   ImportOptions stl_options;
   const std::string id = import_mesh(stl, stl_options).info.mesh_id;
-  const size_t fds_before = open_descriptors();
+  const size_t fds_before = testing::open_descriptors();
   std::atomic<int> agreed{0}, pooled{0};
   {
     ImportWorkerPool pool(2, stl_options);
@@ -310,8 +286,8 @@ TEST(ImportWorkerPool, ConcurrentImportsThroughThePoolAgreeAndLeaveNothingBehind
   }
   EXPECT_EQ(agreed, 20);
   EXPECT_GT(pooled, 0);
-  EXPECT_EQ(open_descriptors(), fds_before);
-  EXPECT_FALSE(has_children());
+  EXPECT_EQ(testing::open_descriptors(), fds_before);
+  EXPECT_FALSE(testing::has_children());
 }
 
 }  // namespace quadgrasp

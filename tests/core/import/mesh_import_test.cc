@@ -19,6 +19,7 @@
 #include "core/common/errors.h"
 #include "core/import/mesh_canonical.h"
 #include "core/import/mesh_import.h"
+#include "tests/support/child_processes.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"
 
@@ -320,11 +321,6 @@ std::string script(const std::string& name, const std::string& body) {
   return path;
 }
 
-bool has_children() {  // of this process, reaped or not
-  errno = 0;
-  return ::waitpid(-1, nullptr, WNOHANG) != -1 || errno != ECHILD;
-}
-
 TEST(ImportWorker, AHangingWorkerIsKilledAtTheWallClockLimitAndReaped) {
   ImportOptions o = options_for(MeshFormat::stl);
   // It never ends by itself: a limit that is not enforced hangs this test (ctest's timeout).
@@ -337,7 +333,7 @@ TEST(ImportWorker, AHangingWorkerIsKilledAtTheWallClockLimitAndReaped) {
     EXPECT_EQ(e.kind(), InputErrorKind::too_large);
     EXPECT_NE(std::string(e.what()).find("took longer than 0.5 s"), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(has_children());
+  EXPECT_FALSE(testing::has_children());
 }
 
 TEST(ImportWorker, ACrashIsReportedWithItsSignal) {
@@ -352,7 +348,7 @@ TEST(ImportWorker, ACrashIsReportedWithItsSignal) {
               std::string::npos)
         << e.what();
   }
-  EXPECT_FALSE(has_children());
+  EXPECT_FALSE(testing::has_children());
 }
 
 TEST(ImportWorker, AWorkerThatExitsWithoutReadingCostsNoSigpipe) {
@@ -363,7 +359,7 @@ TEST(ImportWorker, AWorkerThatExitsWithoutReadingCostsNoSigpipe) {
   const std::string bytes = testing::binary_stl(testing::tiny_box()) + std::string(64 << 20, 'x');
   o.prechecks = false;
   EXPECT_THROW(import_mesh(bytes, o), std::runtime_error);
-  EXPECT_FALSE(has_children());
+  EXPECT_FALSE(testing::has_children());
 }
 
 TEST(ImportWorker, AGarbageReplyIsRefused) {
@@ -405,20 +401,11 @@ TEST(ImportWorker, TheMemoryLimitTurnsIntoTooLarge) {
   }
 }
 
-size_t open_descriptors() {
-  size_t n = 0;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
-    (void)entry;
-    ++n;
-  }
-  return n;
-}
-
 TEST(ImportWorker, ConcurrentImportsAgreeAndLeakNothing) {
   const std::string stl = testing::binary_stl(testing::tiny_sphere(12, 16));
   const std::string obj = testing::obj(testing::tiny_sphere(12, 16));
   const std::string id = import_mesh(stl, options_for(MeshFormat::stl)).info.mesh_id;
-  const size_t fds_before = open_descriptors();
+  const size_t fds_before = testing::open_descriptors();
   std::atomic<int> agreed{0};
   std::vector<std::thread> threads;
   for (int t = 0; t < 6; ++t)
@@ -432,8 +419,8 @@ TEST(ImportWorker, ConcurrentImportsAgreeAndLeakNothing) {
     });
   for (std::thread& t : threads) t.join();
   EXPECT_EQ(agreed, 30);
-  EXPECT_EQ(open_descriptors(), fds_before);
-  EXPECT_FALSE(has_children());
+  EXPECT_EQ(testing::open_descriptors(), fds_before);
+  EXPECT_FALSE(testing::has_children());
 }
 
 // ---- ../shared/meshes, when it is there. ----

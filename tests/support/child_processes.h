@@ -1,0 +1,41 @@
+// What a test that starts worker processes checks afterwards: this process's children
+// (zombies included) and its open descriptors, read from /proc.
+#pragma once
+
+#include <sys/types.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstddef>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace quadgrasp::testing {
+
+// This process's children, zombies included, from every thread's list (a child belongs
+// to the thread that started it).
+inline std::set<pid_t> children() {
+  std::set<pid_t> pids;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream in(task.path() / "children");
+    for (pid_t pid; in >> pid;) pids.insert(pid);
+  }
+  return pids;
+}
+
+inline bool has_children() {  // of this process, reaped or not
+  errno = 0;
+  return ::waitpid(-1, nullptr, WNOHANG) != -1 || errno != ECHILD;
+}
+
+inline size_t open_descriptors() {
+  size_t n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    (void)entry;
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace quadgrasp::testing
