@@ -1,7 +1,9 @@
-// What a test that starts worker processes checks afterwards: this process's children
-// (zombies included) and its open descriptors, read from /proc.
+// For tests that start worker processes: stand-in workers (shell scripts), and what is
+// checked afterwards: this process's children (zombies included) and its open
+// descriptors, read from /proc.
 #pragma once
 
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 
@@ -10,8 +12,18 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <string>
+
+#include "tests/support/test_meshes.h"
 
 namespace quadgrasp::testing {
+
+// An executable /bin/sh script with this body in the test's temp directory; its path.
+inline std::string shell_script(const std::string& name, const std::string& body) {
+  const std::string path = write_temp_file(name, "#!/bin/sh\n" + body + "\n");
+  ::chmod(path.c_str(), 0755);
+  return path;
+}
 
 // This process's children, zombies included, from every thread's list (a child belongs
 // to the thread that started it).

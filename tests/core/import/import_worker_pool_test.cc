@@ -47,12 +47,6 @@ bool eventually(Pred pred, double seconds = 10) {
   return true;
 }
 
-std::string script(const std::string& name, const std::string& body) {
-  const std::string path = testing::write_temp_file(name, "#!/bin/sh\n" + body + "\n");
-  ::chmod(path.c_str(), 0755);
-  return path;
-}
-
 // A stand-in that says it is ready (the ReadyNotice of import_worker_protocol.h:
 // "QRDY", version 2) and then never answers.
 const char kReadyThenHang[] = "printf 'QRDY\\002\\000\\000\\000'; exec /bin/sleep infinity";
@@ -158,7 +152,7 @@ TEST(ImportWorkerPool, TheWallClockLimitCountsFromTheHandOverNotTheStart) {
 
 TEST(ImportWorkerPool, AHangingPooledWorkerIsKilledAtTheLimitWithTheSameError) {
   ImportOptions o;
-  o.worker_path = script("ready_then_hang.sh", kReadyThenHang);
+  o.worker_path = testing::shell_script("ready_then_hang.sh", kReadyThenHang);
   o.limits.worker_seconds = 0.5;
   {
     ImportWorkerPool pool(1, o);

@@ -315,16 +315,10 @@ TEST(MeshImport, LimitsAreEnforcedAsTooLarge) {
 
 // ---- The worker machinery, with stand-in workers that misbehave on purpose. ----
 
-std::string script(const std::string& name, const std::string& body) {
-  const std::string path = testing::write_temp_file(name, "#!/bin/sh\n" + body + "\n");
-  ::chmod(path.c_str(), 0755);
-  return path;
-}
-
 TEST(ImportWorker, AHangingWorkerIsKilledAtTheWallClockLimitAndReaped) {
   ImportOptions o = options_for(MeshFormat::stl);
   // It never ends by itself: a limit that is not enforced hangs this test (ctest's timeout).
-  o.worker_path = script("hang.sh", "exec /bin/sleep infinity");
+  o.worker_path = testing::shell_script("hang.sh", "exec /bin/sleep infinity");
   o.limits.worker_seconds = 0.5;
   try {
     import_mesh(testing::binary_stl(testing::tiny_box()), o);
@@ -338,7 +332,7 @@ TEST(ImportWorker, AHangingWorkerIsKilledAtTheWallClockLimitAndReaped) {
 
 TEST(ImportWorker, ACrashIsReportedWithItsSignal) {
   ImportOptions o = options_for(MeshFormat::obj);
-  o.worker_path = script("crash.sh", "kill -SEGV $$");
+  o.worker_path = testing::shell_script("crash.sh", "kill -SEGV $$");
   try {
     import_mesh(testing::obj(testing::tiny_box()), o);
     FAIL();
@@ -355,7 +349,7 @@ TEST(ImportWorker, AWorkerThatExitsWithoutReadingCostsNoSigpipe) {
   // 64 MB does not fit in a socket buffer: the writes fail once the worker is gone.
   // Were SIGPIPE raised, this test process would die here.
   ImportOptions o = options_for(MeshFormat::stl);
-  o.worker_path = script("quit.sh", "exit 0");
+  o.worker_path = testing::shell_script("quit.sh", "exit 0");
   const std::string bytes = testing::binary_stl(testing::tiny_box()) + std::string(64 << 20, 'x');
   o.prechecks = false;
   EXPECT_THROW(import_mesh(bytes, o), std::runtime_error);
@@ -364,7 +358,8 @@ TEST(ImportWorker, AWorkerThatExitsWithoutReadingCostsNoSigpipe) {
 
 TEST(ImportWorker, AGarbageReplyIsRefused) {
   ImportOptions o = options_for(MeshFormat::stl);
-  o.worker_path = script("garbage.sh", "/bin/cat > /dev/null; /usr/bin/head -c 1000 /dev/urandom");
+  o.worker_path = testing::shell_script("garbage.sh",
+                                        "/bin/cat > /dev/null; /usr/bin/head -c 1000 /dev/urandom");
   try {
     import_mesh(testing::binary_stl(testing::tiny_box()), o);
     FAIL();
