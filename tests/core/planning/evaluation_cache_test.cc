@@ -12,12 +12,13 @@
 #include "core/planning/grasp_figures.h"
 #include "core/planning/planner.h"
 #include "core/shapes/mesh_generators.h"
+#include "tests/support/identical_plans.h"
 #include "tests/support/segmented_mesh.h"
 
 namespace quadgrasp {
 namespace {
 
-const SegmentedMesh& bottle() {
+const SegmentedMesh& segmented_bottle() {
   static const auto b = segment_for_planning(make_pet_bottle());
   return *b;
 }
@@ -26,31 +27,12 @@ PlanOptions on_table(double height_m) {
   PlanOptions o;
   o.scene.obstacles.push_back(
       ObstaclePlane{Eigen::Vector3d(0, 0, height_m), Eigen::Vector3d::UnitZ()});
-  o.figures.load = ObjectLoad{0.3, bottle().context.mass.p_OOcm, {0, 0, -9.81}};
+  o.figures.load = ObjectLoad{0.3, segmented_bottle().context.mass.p_OOcm, {0, 0, -9.81}};
   return o;
 }
 
-// Every figure of every grasp, compared exactly.
-void expect_identical(const PlanResult& a, const PlanResult& b, const std::string& what) {
-  ASSERT_EQ(a.grasps.size(), b.grasps.size()) << what;
-  EXPECT_EQ(a.stats.candidates, b.stats.candidates) << what;
-  EXPECT_EQ(a.stats.rejected, b.stats.rejected) << what;
-  for (size_t i = 0; i < a.grasps.size(); ++i) {
-    const Grasp &x = a.grasps[i], &y = b.grasps[i];
-    EXPECT_EQ(x.X_OG.matrix(), y.X_OG.matrix()) << what << " grasp " << i;
-    EXPECT_EQ(x.stability_index, y.stability_index) << what << " grasp " << i;
-    EXPECT_EQ(x.robust_index, y.robust_index) << what << " grasp " << i;
-    EXPECT_EQ(x.epsilon, y.epsilon) << what << " grasp " << i;
-    EXPECT_EQ(x.required_grip_force_N, y.required_grip_force_N) << what << " grasp " << i;
-    for (int k = 0; k < 2; ++k) {
-      EXPECT_EQ(x.contacts[k].e_n, y.contacts[k].e_n) << what << " grasp " << i;
-      EXPECT_EQ(x.contacts[k].p_OC, y.contacts[k].p_OC) << what << " grasp " << i;
-    }
-  }
-}
-
 TEST(EvaluationCache, AnotherTableReusesTheContactsAndAnswersExactlyAsAFullPlan) {
-  const SegmentedMesh& b = bottle();
+  const SegmentedMesh& b = segmented_bottle();
   PlanningContext context = make_planning_context(b.mesh, b.segmentation);
   ThreadPool pool(2);
   const PlanResult first = plan(context, on_table(0.0), &pool);
@@ -60,7 +42,7 @@ TEST(EvaluationCache, AnotherTableReusesTheContactsAndAnswersExactlyAsAFullPlan)
   for (double height : {0.01, 0.04, 0.08}) {
     const PlanResult again = plan(context, on_table(height), &pool);
     const PlanResult full = plan_uncached(context, on_table(height), &pool);
-    expect_identical(again, full, "table at " + std::to_string(height) + " m");
+    testing::expect_identical_plans(again, full, "table at " + std::to_string(height) + " m");
   }
   // The same poses on the same surfaces: a higher table adds only backed-off poses.
   EXPECT_LT(context.evaluations->bytes(), 3 * filled);
@@ -69,14 +51,16 @@ TEST(EvaluationCache, AnotherTableReusesTheContactsAndAnswersExactlyAsAFullPlan)
 }
 
 TEST(EvaluationCache, OtherPadsGetTheirOwnEvaluations) {
-  const SegmentedMesh& b = bottle();
+  const SegmentedMesh& b = segmented_bottle();
   PlanningContext context = make_planning_context(b.mesh, b.segmentation);
   PlanOptions narrow = on_table(0.0);
   plan(context, narrow);
   narrow.gripper.pad_width = 0.015;  // other pads: other contacts at the same poses
-  expect_identical(plan(context, narrow), plan_uncached(context, narrow), "narrower pads");
+  testing::expect_identical_plans(plan(context, narrow), plan_uncached(context, narrow),
+                                  "narrower pads");
   narrow.gripper.closing_depth = 0.0015;
-  expect_identical(plan(context, narrow), plan_uncached(context, narrow), "a shallower press");
+  testing::expect_identical_plans(plan(context, narrow), plan_uncached(context, narrow),
+                                  "a shallower press");
   // Three pads seen, two tables kept.
   EXPECT_LE(context.evaluations->bytes(), EvaluationCache::kTables * EvaluationCache::kTableBytes);
 }
@@ -84,7 +68,7 @@ TEST(EvaluationCache, OtherPadsGetTheirOwnEvaluations) {
 TEST(EvaluationCache, EvaluateGraspReadsNoGripperFieldButThePadsAndTheFriction) {
   // The cache's key leaves every other field out: each one changed (a new field too,
   // through the field table) must leave every evaluation bit for bit as it was.
-  const SegmentedMesh& b = bottle();
+  const SegmentedMesh& b = segmented_bottle();
   const GripperParams base;
   const CandidateSet set = generate_candidates(b.mesh, b.segmentation, base);
   ASSERT_GE(set.candidates.size(), 20u);
@@ -109,7 +93,7 @@ TEST(EvaluationCache, EvaluateGraspReadsNoGripperFieldButThePadsAndTheFriction) 
 }
 
 TEST(EvaluationCache, AHandWithOtherFingersPalmOrFrictionSharesThePadsEvaluations) {
-  const SegmentedMesh& b = bottle();
+  const SegmentedMesh& b = segmented_bottle();
   PlanningContext context = make_planning_context(b.mesh, b.segmentation);
   PlanOptions o = on_table(0.0);
   plan(context, o);
@@ -118,13 +102,14 @@ TEST(EvaluationCache, AHandWithOtherFingersPalmOrFrictionSharesThePadsEvaluation
   o.gripper.palm_size = {0.07, 0.05, 0.04};
   o.gripper.finger_length = 0.07;
   o.gripper.clearance = 0.003;
-  expect_identical(plan(context, o), plan_uncached(context, o), "another hand, the same pads");
+  testing::expect_identical_plans(plan(context, o), plan_uncached(context, o),
+                                  "another hand, the same pads");
   // Other collisions back other seeds off: a few new poses, not a second table.
   EXPECT_LT(context.evaluations->bytes(), filled + filled / 2);
 }
 
 TEST(EvaluationCache, RemembersWhatItComputed) {
-  const SegmentedMesh& b = bottle();
+  const SegmentedMesh& b = segmented_bottle();
   EvaluationCache cache;
   GraspSurfaces s;
   s.mesh = &b.mesh;

@@ -14,6 +14,7 @@
 #include "core/planning/planner.h"
 #include "core/planning/ranking.h"
 #include "core/shapes/mesh_generators.h"
+#include "tests/support/identical_plans.h"
 #include "tests/support/segmented_mesh.h"
 #include "tests/support/test_meshes.h"
 
@@ -352,38 +353,6 @@ TEST(PlannerRanking, OnTheBottleOnATableRobustIndexTurnsTheWinnerFromTheWaistToT
   EXPECT_LT(body.stability_index, waist.stability_index);
 }
 
-// Every number of two answers the same, bit for bit.
-void expect_identical(const PlanResult& a, const PlanResult& b, const std::string& what) {
-  ASSERT_EQ(a.grasps.size(), b.grasps.size()) << what;
-  EXPECT_EQ(a.stats.duplicates, b.stats.duplicates) << what;
-  EXPECT_EQ(a.stats.rejected, b.stats.rejected) << what;
-  for (size_t i = 0; i < a.grasps.size(); ++i) {
-    const Grasp &x = a.grasps[i], &y = b.grasps[i];
-    const std::string at = what + " rank " + std::to_string(i);
-    EXPECT_EQ(x.X_OG.matrix(), y.X_OG.matrix()) << at;
-    EXPECT_EQ(x.width_m, y.width_m) << at;
-    EXPECT_EQ(x.stability_index, y.stability_index) << at;
-    EXPECT_EQ(x.epsilon, y.epsilon) << at;
-    EXPECT_EQ(x.robust_index, y.robust_index) << at;
-    EXPECT_EQ(x.required_grip_force_N, y.required_grip_force_N) << at;
-    EXPECT_EQ(x.robust_required_grip_force_N, y.robust_required_grip_force_N) << at;
-    ASSERT_EQ(x.source.has_value(), y.source.has_value()) << at;
-    if (x.source) {
-      EXPECT_EQ(x.source->type, y.source->type) << at;
-      EXPECT_EQ(x.source->clusters, y.source->clusters) << at;
-    }
-    for (int k = 0; k < 2; ++k) {
-      const PadContact &c = x.contacts[k], &d = y.contacts[k];
-      EXPECT_EQ(c.e_n, d.e_n) << at;
-      EXPECT_EQ(c.area, d.area) << at;
-      EXPECT_EQ(c.force_integral_m3, d.force_integral_m3) << at;
-      EXPECT_EQ(c.p_OC, d.p_OC) << at;
-      EXPECT_EQ(c.n_O, d.n_O) << at;
-      EXPECT_EQ(c.regions, d.regions) << at;
-    }
-  }
-}
-
 TEST(PlannerRanking, TheSameRequestGivesIdenticalGraspsOnOneAndTwoWorkersRunAfterRun) {
   for (const char* name : {"pet_bottle", "snowman", "box"}) {
     Mesh mesh;
@@ -400,8 +369,8 @@ TEST(PlannerRanking, TheSameRequestGivesIdenticalGraspsOnOneAndTwoWorkersRunAfte
       };
       const PlanResult first = run(2), again = run(2), one = run(1);
       ASSERT_FALSE(first.grasps.empty()) << what;
-      expect_identical(first, again, what + ", run after run");
-      expect_identical(first, one, what + ", 2 workers against 1");
+      testing::expect_identical_plans(first, again, what + ", run after run");
+      testing::expect_identical_plans(first, one, what + ", 2 workers against 1");
       expect_separated(first, options.min_separation, what);
     }
   }
