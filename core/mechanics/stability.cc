@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 
@@ -92,19 +93,26 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
 namespace {
 
 // Every directed edge used once, and its reverse once: each undirected edge has exactly
-// two faces, traversing it in opposite directions.
+// two faces, traversing it in opposite directions. So the sorted directed edges, with
+// no repeat, are exactly the sorted reversed ones (each edge a 64-bit key: two sorts of
+// integers instead of a binary search per edge).
 bool is_closed(const Mesh& mesh) {
   if (mesh.faces.empty()) return false;
-  std::vector<std::pair<int64_t, int64_t>> directed;
+  std::vector<uint64_t> directed, reversed;
   directed.reserve(3 * mesh.faces.size());
+  reversed.reserve(3 * mesh.faces.size());
+  auto key = [](int32_t from, int32_t to) {
+    return uint64_t(uint32_t(from)) << 32 | uint64_t(uint32_t(to));
+  };
   for (const Face& f : mesh.faces)
-    for (int i = 0; i < 3; ++i) directed.emplace_back(f[i], f[(i + 1) % 3]);
+    for (int i = 0; i < 3; ++i) {
+      directed.push_back(key(f[i], f[(i + 1) % 3]));
+      reversed.push_back(key(f[(i + 1) % 3], f[i]));
+    }
   std::sort(directed.begin(), directed.end());
   if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
-  for (const auto& [a, b] : directed)
-    if (!std::binary_search(directed.begin(), directed.end(), std::pair<int64_t, int64_t>(b, a)))
-      return false;
-  return true;
+  std::sort(reversed.begin(), reversed.end());
+  return directed == reversed;
 }
 
 }  // namespace

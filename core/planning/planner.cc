@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <future>
 #include <mutex>
 #include <string>
 
@@ -53,10 +54,14 @@ std::string_view to_string(RankBy rank_by) {
 PlanningContext make_mesh_structures(const Mesh& mesh) {
   PlanningContext c;
   c.mesh = &mesh;
+  // FCL's tree is most of the cost (~80 of ~120 ms for 19k faces): built on a thread of
+  // its own while this one builds the rest. The future's destructor joins if one throws.
+  auto collision =
+      std::async(std::launch::async, [&mesh] { return make_object_collision_model(mesh); });
   c.mesh_surface = make_mesh_ray_surface(mesh);
   c.face_moments = face_moments(mesh);
-  c.collision = make_object_collision_model(mesh);
   c.mass = mass_properties(mesh);
+  c.collision = collision.get();
   c.memo = std::make_shared<PlanMemo>();
   return c;
 }
