@@ -51,7 +51,7 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
   p->levels = levels;
   SegmentationOptions options;
   options.levels_m = levels;
-  // The mesh's planning structures (BVHs, FCL model: ~100 ms for 19k faces) on a thread
+  // The mesh's planning structures (BVHs, FCL model: ~70 ms for 19k faces) on a thread
   // of their own while this one segments (~65 ms): a cold request waits for the longer
   // of the two, not their sum. The future's destructor joins if segment() throws.
   const Mesh& mesh = p->imported->mesh;
