@@ -98,44 +98,77 @@ std::shared_ptr<const SceneCollisionModel> make_scene_collision_model(const Scen
   return model;
 }
 
-CollisionPart first_collision(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
-                              const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
-                              const Eigen::Isometry3d& X_OG, double width, const GripperParams& g) {
+namespace {
+
+// The gripper's boxes for a grasp of width W: at the grasp (the fingers' rigid faces
+// behind the pads' soft layer) and on the approach (open at W + 2·clearance, at most
+// the stroke, swept back to pregrasp).
+struct GraspBoxes {
+  std::array<GripperBox, 3> at_grasp, approach;
+};
+GraspBoxes grasp_boxes(double width, const GripperParams& g) {
   // The pads' soft layer is pressed closing_depth into the object; the rigid finger
   // starts a little behind the pad face.
   constexpr double kSoftLayer = 0.0005;
-  const auto at_grasp = gripper_boxes(g, width, kSoftLayer, 0);
   const double open = std::min(width + 2 * g.clearance, g.max_opening);
-  const auto approach = gripper_boxes(g, open, 0, g.pregrasp_distance);
+  return {gripper_boxes(g, width, kSoftLayer, 0), gripper_boxes(g, open, 0, g.pregrasp_distance)};
+}
 
-  auto box_geometry = [](const GripperBox& b) {
-    return fcl::Boxd(b.size.x(), b.size.y(), b.size.z());
-  };
-  if (scene) {
-    const Eigen::Isometry3d X_WG = X_WO * X_OG;
-    for (const auto* set : {&at_grasp, &approach})
-      for (const GripperBox& b : *set) {
-        const fcl::Boxd box = box_geometry(b);
-        const fcl::Transform3d X_WB = X_WG * b.X_GB;
-        for (const auto& e : scene->obstacles)
-          if (collide(&box, X_WB, e.geometry.get(), e.X_WE)) return CollisionPart::obstacle;
-      }
-  }
+fcl::Boxd box_geometry(const GripperBox& b) {
+  return fcl::Boxd(b.size.x(), b.size.y(), b.size.z());
+}
+
+CollisionPart object_part(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
+                          const Eigen::Isometry3d& X_OG, const GraspBoxes& boxes) {
   const fcl::Transform3d identity = fcl::Transform3d::Identity();
   for (int i = 0; i < 3; ++i) {
-    const fcl::Boxd box = box_geometry(at_grasp[i]);
-    if (collide(&box, X_OG * at_grasp[i].X_GB, object.bvh.get(), identity))
+    const fcl::Boxd box = box_geometry(boxes.at_grasp[i]);
+    if (collide(&box, X_OG * boxes.at_grasp[i].X_GB, object.bvh.get(), identity))
       return i < 2 ? CollisionPart::finger_at_grasp : CollisionPart::palm_at_grasp;
   }
-  for (const GripperBox& b : at_grasp) {
+  for (const GripperBox& b : boxes.at_grasp) {
     const Eigen::Vector3d center = X_OG * b.X_GB.translation();
     if (inside_mesh(object_bvh, center, X_OG.linear().col(2))) return CollisionPart::contained;
   }
-  for (const GripperBox& b : approach) {
+  for (const GripperBox& b : boxes.approach) {
     const fcl::Boxd box = box_geometry(b);
     if (collide(&box, X_OG * b.X_GB, object.bvh.get(), identity)) return CollisionPart::approach;
   }
   return CollisionPart::none;
+}
+
+bool obstacle_part(const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
+                   const Eigen::Isometry3d& X_OG, const GraspBoxes& boxes) {
+  if (!scene) return false;
+  const Eigen::Isometry3d X_WG = X_WO * X_OG;
+  for (const auto* set : {&boxes.at_grasp, &boxes.approach})
+    for (const GripperBox& b : *set) {
+      const fcl::Boxd box = box_geometry(b);
+      const fcl::Transform3d X_WB = X_WG * b.X_GB;
+      for (const auto& e : scene->obstacles)
+        if (collide(&box, X_WB, e.geometry.get(), e.X_WE)) return true;
+    }
+  return false;
+}
+
+}  // namespace
+
+bool meets_obstacle(const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
+                    const Eigen::Isometry3d& X_OG, double width, const GripperParams& g) {
+  return obstacle_part(scene, X_WO, X_OG, grasp_boxes(width, g));
+}
+
+bool meets_object(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
+                  const Eigen::Isometry3d& X_OG, double width, const GripperParams& g) {
+  return object_part(object, object_bvh, X_OG, grasp_boxes(width, g)) != CollisionPart::none;
+}
+
+CollisionPart first_collision(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
+                              const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
+                              const Eigen::Isometry3d& X_OG, double width, const GripperParams& g) {
+  const GraspBoxes boxes = grasp_boxes(width, g);
+  if (obstacle_part(scene, X_WO, X_OG, boxes)) return CollisionPart::obstacle;
+  return object_part(object, object_bvh, X_OG, boxes);
 }
 
 RejectReason check_collisions(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,

@@ -49,6 +49,16 @@ RejectReason check_collisions(const ObjectCollisionModel& object, const Triangle
                               const Eigen::Isometry3d& X_OG, double width_m,
                               const GripperParams& gripper);
 
+// The two halves of check_collisions(), which is obstacle when the first holds, else
+// collision when the second does: a box (at the grasp or on the approach) meets an
+// obstacle of the scene (none without one); the gripper meets the object (a box at the
+// grasp or on the approach, or one lying inside it). The second does not depend on
+// the scene: the planner remembers it per mesh (evaluation_cache.h).
+bool meets_obstacle(const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
+                    const Eigen::Isometry3d& X_OG, double width_m, const GripperParams& gripper);
+bool meets_object(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
+                  const Eigen::Isometry3d& X_OG, double width_m, const GripperParams& gripper);
+
 // Which part failed, for tests and diagnostics.
 enum class CollisionPart { none, finger_at_grasp, palm_at_grasp, contained, approach, obstacle };
 CollisionPart first_collision(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,

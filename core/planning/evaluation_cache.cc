@@ -45,49 +45,84 @@ std::string pose_key(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s, int 
   return key;
 }
 
-// What one entry holds: its key, its value and the hash map's node and bucket.
-size_t entry_bytes(const std::string& key) {
-  return key.capacity() + sizeof(std::pair<const std::string, GraspEvaluation>) + 4 * sizeof(void*);
+std::string gripper_key(const GripperParams& g) {
+  std::string key;
+  for (const GripperField& f : gripper_fields()) {
+    const double* v = f.values(g);
+    for (int i = 0; i < f.count(); ++i) put(key, v[i]);
+  }
+  return key;
 }
 
 }  // namespace
 
-GraspEvaluation EvaluationCache::evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
-                                          int level, const GripperParams& gripper,
-                                          const PadSampling& sampling) {
-  std::string g = pads_key(gripper);
-  std::string key = pose_key(X_OG, s, level, sampling);
-  {
-    std::lock_guard lock(mutex_);
-    for (const Table& t : tables_) {
-      if (t.gripper_key != g) continue;
-      const auto it = t.entries.find(key);
-      if (it != t.entries.end()) return with_friction(it->second, gripper);
-      break;
-    }
+template <class V>
+const V* EvaluationCache::Tables<V>::find(const std::string& outer,
+                                          const std::string& inner) const {
+  for (const Table& t : tables_) {
+    if (t.key != outer) continue;
+    const auto it = t.entries.find(inner);
+    return it == t.entries.end() ? nullptr : &it->second;
   }
-  GraspEvaluation e = evaluate_grasp(X_OG, s, gripper, sampling);
-  std::lock_guard lock(mutex_);
+  return nullptr;
+}
+
+template <class V>
+size_t EvaluationCache::Tables<V>::insert(std::string outer, std::string inner, const V& value) {
+  const size_t before = bytes_;
   auto table = tables_.begin();
-  while (table != tables_.end() && table->gripper_key != g) ++table;
+  while (table != tables_.end() && table->key != outer) ++table;
   if (table == tables_.end()) {
     if (tables_.size() == kTables) bytes_ -= tables_.back().bytes, tables_.pop_back();
-    tables_.push_front(Table{std::move(g), {}, 0});
+    tables_.push_front(Table{std::move(outer), {}, 0});
     table = tables_.begin();
-    table->bytes = sizeof(Table) + table->gripper_key.capacity();
+    table->bytes = sizeof(Table) + table->key.capacity();
     bytes_ += table->bytes;
   } else if (table != tables_.begin()) {
     tables_.splice(tables_.begin(), tables_, table);
   }
-  const size_t more = entry_bytes(key);
-  if (table->bytes + more <= kTableBytes && table->entries.emplace(std::move(key), e).second)
+  // The entry: its key, its value and the hash map's node and bucket.
+  const size_t more =
+      inner.capacity() + sizeof(std::pair<const std::string, V>) + 4 * sizeof(void*);
+  if (table->bytes + more <= kTableBytes && table->entries.emplace(std::move(inner), value).second)
     table->bytes += more, bytes_ += more;
+  return bytes_ - before;
+}
+
+GraspEvaluation EvaluationCache::evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
+                                          int level, const GripperParams& gripper,
+                                          const PadSampling& sampling) {
+  std::string outer = pads_key(gripper), inner = pose_key(X_OG, s, level, sampling);
+  {
+    std::lock_guard lock(mutex_);
+    if (const GraspEvaluation* e = contacts_.find(outer, inner)) return with_friction(*e, gripper);
+  }
+  const GraspEvaluation e = evaluate_grasp(X_OG, s, gripper, sampling);
+  std::lock_guard lock(mutex_);
+  contacts_.insert(std::move(outer), std::move(inner), e);
   return e;
+}
+
+bool EvaluationCache::object_collision(const Eigen::Isometry3d& X_OG, double width_m,
+                                       const GripperParams& gripper,
+                                       const std::function<bool()>& object_collides) {
+  std::string outer = gripper_key(gripper), inner;
+  const Eigen::Matrix<double, 3, 4> X = X_OG.matrix().topRows<3>();
+  for (int i = 0; i < 12; ++i) put(inner, X(i));
+  put(inner, width_m);
+  {
+    std::lock_guard lock(mutex_);
+    if (const bool* hit = collisions_.find(outer, inner)) return *hit;
+  }
+  const bool hit = object_collides();
+  std::lock_guard lock(mutex_);
+  collisions_.insert(std::move(outer), std::move(inner), hit);
+  return hit;
 }
 
 size_t EvaluationCache::bytes() const {
   std::lock_guard lock(mutex_);
-  return bytes_;
+  return contacts_.bytes() + collisions_.bytes();
 }
 
 }  // namespace quadgrasp

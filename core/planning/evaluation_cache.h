@@ -6,7 +6,9 @@
 // only the collision checks (and the figures that depend on the world: grip force)
 // differ. evaluate() answers evaluate_grasp() for a pose it has seen with the same
 // gripper, surfaces and sampling from memory, bit for bit what computing it again
-// gives, so a plan through the cache is byte-identical to one without it.
+// gives, so a plan through the cache is byte-identical to one without it. With them it
+// remembers whether the gripper meets the object at a pose (FCL's tree, the costliest
+// part of a plan whose contacts are remembered); the obstacles are checked every time.
 //
 // The key is exact bytes: the pads (max and min opening, pad width and length, closing
 // depth: the gripper fields evaluate_grasp() reads; a table per pads), the pose's 12
@@ -15,12 +17,14 @@
 // evaluation gets its index again from the request's friction, by the same function.
 // So a hand with other fingers, palm, clearance or friction but the same pads shares
 // the evaluations too (evaluation_cache_test.cc checks that evaluate_grasp() reads no
-// other field). Bounded: the tables of the 2 most recently used pads, each growing to at
-// most 1 MiB (a plan on the shipped 19k-face bottle fills ~0.5 MiB); bytes() is
+// other field). Bounded: the tables of the 2 most recently used pads (and for the
+// collisions, grippers), each growing to at most 1 MiB (a plan on the shipped 19k-face
+// bottle fills ~0.5 MiB of contacts); bytes() is
 // charged to the server's mesh cache with the plan memo. Thread-safe: the evaluation
 // runs outside the lock, so two workers may compute one pose at once (the same answer).
 #pragma once
 
+#include <functional>
 #include <list>
 #include <mutex>
 #include <string>
@@ -40,17 +44,37 @@ class EvaluationCache {
   // cluster ids s.target_clusters name (any number when there is no target).
   GraspEvaluation evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s, int level,
                            const GripperParams& gripper, const PadSampling& sampling = {});
+  // Whether the gripper at X_OG, closed to width_m, meets the object (no obstacle: that
+  // part depends on the scene), as object_collides() computes it when it is not known.
+  // Keyed by every gripper field, the pose and the width.
+  bool object_collision(const Eigen::Isometry3d& X_OG, double width_m, const GripperParams& gripper,
+                        const std::function<bool()>& object_collides);
   size_t bytes() const;
 
  private:
-  struct Table {
-    std::string gripper_key;
-    std::unordered_map<std::string, GraspEvaluation> entries;
-    size_t bytes = 0;
+  // Values by an outer key (the gripper's part that matters) and an inner one (the
+  // pose's), the kTables most recently used outer keys kept, each table at most
+  // kTableBytes. Not locked itself.
+  template <class V>
+  class Tables {
+   public:
+    const V* find(const std::string& outer, const std::string& inner) const;
+    // Stores the value unless its table is full; returns the bytes it added.
+    size_t insert(std::string outer, std::string inner, const V& value);
+    size_t bytes() const { return bytes_; }
+
+   private:
+    struct Table {
+      std::string key;
+      std::unordered_map<std::string, V> entries;
+      size_t bytes = 0;
+    };
+    std::list<Table> tables_;  // the most recently used first
+    size_t bytes_ = 0;
   };
   mutable std::mutex mutex_;
-  std::list<Table> tables_;  // the most recently used first
-  size_t bytes_ = 0;
+  Tables<GraspEvaluation> contacts_;
+  Tables<bool> collisions_;
 };
 
 }  // namespace quadgrasp

@@ -98,12 +98,22 @@ struct Checker {
     return evaluate_contact(context, cache, X_OG, s, gripper);
   }
 
+  // check_collisions(), with the object's half through the cache when there is one.
+  RejectReason collisions(const GraspEvaluation& e) const {
+    const ObjectCollisionModel& object = *context.collision;
+    const TriangleBvh& bvh = context.mesh_surface.bvh;
+    if (!cache) return check_collisions(object, bvh, scene, X_WO, e.X_OG, e.width_m, gripper);
+    if (meets_obstacle(scene, X_WO, e.X_OG, e.width_m, gripper)) return RejectReason::obstacle;
+    const bool hit = cache->object_collision(e.X_OG, e.width_m, gripper, [&] {
+      return meets_object(object, bvh, e.X_OG, e.width_m, gripper);
+    });
+    return hit ? RejectReason::collision : RejectReason::none;
+  }
+
   // Contact, then collision: the cheap rejections first.
   GraspEvaluation evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s) const {
     GraspEvaluation e = contact(X_OG, s);
-    if (e.reject == RejectReason::none)
-      e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG,
-                                  e.width_m, gripper);
+    if (e.reject == RejectReason::none) e.reject = collisions(e);
     return e;
   }
 
@@ -152,8 +162,7 @@ struct Checker {
       X.translation() += dy * from.linear().col(1);
       GraspEvaluation e = contact(X, s);
       if (e.reject != RejectReason::none || !(e.stability_index > best.stability_index)) return;
-      e.reject = check_collisions(*context.collision, context.mesh_surface.bvh, scene, X_WO, e.X_OG,
-                                  e.width_m, gripper);
+      e.reject = collisions(e);
       if (e.reject == RejectReason::none) best = e;
     };
     const Eigen::Isometry3d origin = seed.X_OG;

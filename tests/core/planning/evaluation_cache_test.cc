@@ -6,9 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 #include <string>
 
+#include "core/planning/collision_filter.h"
 #include "core/planning/grasp_figures.h"
 #include "core/planning/planner.h"
 #include "core/shapes/mesh_generators.h"
@@ -106,6 +108,38 @@ TEST(EvaluationCache, AHandWithOtherFingersPalmOrFrictionSharesThePadsEvaluation
                                   "another hand, the same pads");
   // Other collisions back other seeds off: a few new poses, not a second table.
   EXPECT_LT(context.evaluations->bytes(), filled + filled / 2);
+}
+
+TEST(EvaluationCache, TheCollisionCheckIsItsObstacleHalfThenItsObjectHalf) {
+  // The cache remembers only the object's half: the two halves must be the whole check,
+  // over poses that hit the table, the object, both and neither.
+  const SegmentedMesh& b = segmented_bottle();
+  const GripperParams g;
+  const CandidateSet set = generate_candidates(b.mesh, b.segmentation, g);
+  std::map<RejectReason, int> seen;
+  for (double height : {0.0, 0.05}) {
+    const PlanOptions o = on_table(height);
+    const auto scene = make_scene_collision_model(o.scene);
+    for (const auto& c : set.candidates) {
+      const GraspEvaluation e =
+          evaluate_grasp(c.X_OG, surfaces_for(b.context, c.source, ContactModelKind::quadric), g);
+      if (e.reject != RejectReason::none) continue;
+      const auto& object = *b.context.collision;
+      const auto& bvh = b.context.mesh_surface.bvh;
+      const RejectReason whole =
+          check_collisions(object, bvh, scene.get(), o.scene.object_pose(), e.X_OG, e.width_m, g);
+      const RejectReason halves =
+          meets_obstacle(scene.get(), o.scene.object_pose(), e.X_OG, e.width_m, g)
+              ? RejectReason::obstacle
+              : (meets_object(object, bvh, e.X_OG, e.width_m, g) ? RejectReason::collision
+                                                                 : RejectReason::none);
+      EXPECT_EQ(whole, halves);
+      ++seen[whole];
+    }
+  }
+  EXPECT_GT(seen[RejectReason::none], 0);
+  EXPECT_GT(seen[RejectReason::collision], 0);
+  EXPECT_GT(seen[RejectReason::obstacle], 0);
 }
 
 TEST(EvaluationCache, RemembersWhatItComputed) {
