@@ -92,7 +92,7 @@ struct Checker {
   const SceneCollisionModel* scene;
   Eigen::Isometry3d X_WO;
   const GripperParams& gripper;
-  EvaluationCache* cache;  // null: every contact computed
+  EvaluationCache* cache;  // null: every contact and collision computed
 
   GraspEvaluation contact(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s) const {
     return evaluate_contact(context, cache, X_OG, s, gripper);
@@ -323,7 +323,8 @@ std::optional<std::string> memo_key(const PlanOptions& o) {
 }  // namespace
 
 namespace {
-// plan_uncached() with the contact evaluations through `cache` (null: none).
+// plan_uncached() with the contact evaluations and object collisions through `cache`
+// (null: none).
 PlanResult plan_with(const PlanningContext& c, const PlanOptions& options, ThreadPool* pool,
                      EvaluationCache* cache);
 }  // namespace

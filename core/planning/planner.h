@@ -92,10 +92,11 @@ struct PlanningContext {
   // are kept, so a fleet asking the same question again gets it answered at once.
   // Thread-safe; shared by copies of the context. Its size: plan_memo_bytes().
   std::shared_ptr<PlanMemo> memo;
-  // plan() also remembers its contact evaluations, so that a plan with the same gripper
-  // and another scene, object pose, load or ranking recomputes only its collision checks
-  // and figures (evaluation_cache.h). Made by attach_segmentation() (the key names its
-  // cluster ids); shared by copies; counted in plan_memo_bytes().
+  // plan() also remembers its contact evaluations and whether the gripper meets the
+  // object, so that a plan with the same gripper and another scene, object pose, load or
+  // ranking recomputes only its obstacle checks and figures (evaluation_cache.h). Made by
+  // attach_segmentation() (the key names its cluster ids); shared by copies; counted in
+  // plan_memo_bytes().
   std::shared_ptr<EvaluationCache> evaluations;
 };
 // Keeps pointers to mesh and segmentation: they must outlive the context.
