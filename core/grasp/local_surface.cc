@@ -66,13 +66,8 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
 
 std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& faces) {
   if (faces.empty()) return std::nullopt;
-  // Summed face by face in the given order, the 35 moments side by side (Eigen's packets:
-  // the same sums, faster than QuadricMoments::operator+=, which the compiler leaves scalar).
   QuadricMoments m;
-  Eigen::Map<Eigen::Matrix<double, QuadricMoments::kCount, 1>> sum(m.m.data());
-  for (int32_t f : faces)
-    sum += Eigen::Map<const Eigen::Matrix<double, QuadricMoments::kCount, 1>>(
-        moments.faces[f].m.data());
+  for (int32_t f : faces) m += moments.faces[f];
   // A flat patch must be a plane: Taubin's answer for it is the squared plane, which
   // never changes sign and so is never entered. Same rule as the segmentation's.
   const PlaneFit plane = fit_plane(m);

@@ -28,11 +28,16 @@ GraspEvaluation with_friction(GraspEvaluation e, const GripperParams& g) {
   return e;
 }
 
+// The pose's 12 numbers: R_OG and p_OG.
+void put_pose(std::string& key, const Eigen::Isometry3d& X_OG) {
+  const Eigen::Matrix<double, 3, 4> X = X_OG.matrix().topRows<3>();
+  for (int i = 0; i < 12; ++i) put(key, X(i));
+}
+
 std::string pose_key(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s, int level,
                      const PadSampling& sampling) {
   std::string key;
-  const Eigen::Matrix<double, 3, 4> X = X_OG.matrix().topRows<3>();
-  for (int i = 0; i < 12; ++i) put(key, X(i));
+  put_pose(key, X_OG);
   put(key, int32_t(s.model)), put(key, int32_t(sampling.coarse_spans));
   put(key, int32_t(sampling.fine_cells));
   put(key, int32_t(s.target_clusters.empty() ? -1 : level));
@@ -107,8 +112,7 @@ bool EvaluationCache::object_collision(const Eigen::Isometry3d& X_OG, double wid
                                        const GripperParams& gripper,
                                        const std::function<bool()>& object_collides) {
   std::string outer = gripper_key(gripper), inner;
-  const Eigen::Matrix<double, 3, 4> X = X_OG.matrix().topRows<3>();
-  for (int i = 0; i < 12; ++i) put(inner, X(i));
+  put_pose(inner, X_OG);
   put(inner, width_m);
   {
     std::lock_guard lock(mutex_);

@@ -2,26 +2,27 @@
 //
 // A fleet asks the same object again with another scene: a table at another height,
 // another object pose, another load or ranking. The gripper is the same, so the plan
-// generates the same candidates and evaluates the same poses on the same surfaces;
-// only the collision checks (and the figures that depend on the world: grip force)
-// differ. evaluate() answers evaluate_grasp() for a pose it has seen with the same
-// gripper, surfaces and sampling from memory, bit for bit what computing it again
-// gives, so a plan through the cache is byte-identical to one without it. With them it
-// remembers whether the gripper meets the object at a pose (FCL's tree, the costliest
-// part of a plan whose contacts are remembered); the obstacles are checked every time.
+// generates the same candidates and evaluates the same poses (X_OG, metres) on the
+// same surfaces; only the obstacle checks and the figures that depend on the world
+// (grip force) differ. evaluate() answers evaluate_grasp() for a pose it has seen with
+// the same pads, surfaces and sampling from memory, bit for bit what computing it again
+// gives; object_collision() likewise remembers whether the gripper meets the object at
+// a pose and width (FCL's tree: the costliest part of a plan whose contacts are
+// remembered). So a plan through the cache is byte-identical to one without it.
 //
-// The key is exact bytes: the pads (max and min opening, pad width and length, closing
-// depth: the gripper fields evaluate_grasp() reads; a table per pads), the pose's 12
-// numbers, the contact model, the sampling, the target (level, clusters, cutting
-// plane). The friction only scales the index, μ·(e_n,1 + e_n,2): a remembered
-// evaluation gets its index again from the request's friction, by the same function.
-// So a hand with other fingers, palm, clearance or friction but the same pads shares
-// the evaluations too (evaluation_cache_test.cc checks that evaluate_grasp() reads no
-// other field). Bounded: the tables of the 2 most recently used pads (and for the
-// collisions, grippers), each growing to at most 1 MiB (a plan on the shipped 19k-face
-// bottle fills ~0.5 MiB of contacts); bytes() is
-// charged to the server's mesh cache with the plan memo. Thread-safe: the evaluation
-// runs outside the lock, so two workers may compute one pose at once (the same answer).
+// The keys are exact bytes. Contacts: the pads (max and min opening, pad width and
+// length, closing depth: the gripper fields evaluate_grasp() reads; a table per pads),
+// the pose's 12 numbers, the contact model, the sampling, the target (level, clusters,
+// cutting plane). The friction only scales the index, μ·(e_n,1 + e_n,2): a remembered
+// evaluation gets its index again from the request's friction, by the same function,
+// so a hand with other fingers, palm, clearance or friction but the same pads shares
+// them (evaluation_cache_test.cc checks that evaluate_grasp() reads no other field).
+// Collisions: every gripper field (a table per gripper), the pose, the width.
+// Bounded: per kind, the tables of the 2 most recently used pads or grippers, each
+// growing to at most 1 MiB (a plan on the shipped 19k-face bottle fills ~0.5 MiB of
+// contacts); bytes() is charged to the server's mesh cache with the plan memo.
+// Thread-safe: a value is computed outside the lock, so two workers may compute one
+// pose at once (the same answer).
 #pragma once
 
 #include <functional>
