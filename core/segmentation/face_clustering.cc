@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <queue>
@@ -112,6 +113,15 @@ void rename(Neighbours& list, int32_t from, Neighbour to) {
   }
 }
 
+// step(i) for every i in [0, n) on the pool (or here without one), in blocks of 1024:
+// the per-face steps are a microsecond each, too short to be a pool job one by one.
+void in_blocks(ThreadPool* pool, size_t n, const std::function<void(size_t)>& step) {
+  constexpr size_t kBlock = 1024;
+  parallel_for(pool, (n + kBlock - 1) / kBlock, [&](size_t block) {
+    for (size_t i = block * kBlock, end = std::min(n, i + kBlock); i < end; ++i) step(i);
+  });
+}
+
 using MergeQueue = std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>>;
 
 // The state of build_merge_tree()'s greedy merging, over cluster slots (below), with
@@ -143,18 +153,18 @@ struct GreedyMerging {
   }
 
   // One slot per face: its moments, a one-face tree node; returns the faces' normals.
-  std::vector<Eigen::Vector3d> start_from_faces(const Mesh& mesh) {
+  std::vector<Eigen::Vector3d> start_from_faces(const Mesh& mesh, ThreadPool* pool) {
     tree.node_faces.reserve(size_t(2) * n);
+    tree.node_faces.assign(size_t(n), 1);
     std::vector<Eigen::Vector3d> normals(n);
-    for (int32_t f = 0; f < n; ++f) {
+    in_blocks(pool, size_t(n), [&](size_t f) {
       const auto& F = mesh.faces[f];
       const Eigen::Vector3d a = tree.frame.to_normalized(mesh.vertices[F[0]]),
                             b = tree.frame.to_normalized(mesh.vertices[F[1]]),
                             c = tree.frame.to_normalized(mesh.vertices[F[2]]);
       moments[f] = triangle_moments(a, b, c);
-      tree.node_faces.push_back(1);
       normals[f] = (b - a).cross(c - a).normalized();
-    }
+    });
     return normals;
   }
 
@@ -165,8 +175,9 @@ struct GreedyMerging {
   }
 
   // Faces joined by an edge that is no crease are neighbours; every such pair, fitted,
-  // is a first queue entry.
-  std::vector<Candidate> join_neighbours(const std::vector<Eigen::Vector3d>& normals) {
+  // is a first queue entry (the fits, most of the fits of a whole run, on the pool).
+  std::vector<Candidate> join_neighbours(const std::vector<Eigen::Vector3d>& normals,
+                                         ThreadPool* pool) {
     const double cos_crease = std::cos(options.crease_angle_deg * std::numbers::pi / 180.0);
     for (const auto& e : tree.edges) {
       if (e.f1 < 0 || e.f0 == e.f1) continue;
@@ -184,8 +195,13 @@ struct GreedyMerging {
                           [](const Neighbour& x, const Neighbour& y) { return x.slot == y.slot; }),
               v.end());
       for (auto& g : v)
-        if (g.slot > f) initial.push_back({merged_error(f, g.slot), f, g.slot, 0, 0});
+        if (g.slot > f) initial.push_back({0, f, g.slot, 0, 0});
     }
+    in_blocks(pool, initial.size(), [&](size_t i) {
+      Candidate& c = initial[i];
+      c.error_m = merge_error_m(moments[c.a], 1, moments[c.b], 1, options, scale);
+    });
+    tree.fits += initial.size();
     for (const auto& c : initial)
       find(nbrs[c.a], c.b)->error_m = find(nbrs[c.b], c.a)->error_m = c.error_m;
     return initial;
@@ -280,15 +296,15 @@ struct GreedyMerging {
 // neighbour (a merged patch rarely fits better than its parts). The order stays
 // independent of any threshold, so the levels are prefixes of one merge sequence.
 MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options,
-                           const Deadline& deadline) {
+                           const Deadline& deadline, ThreadPool* pool) {
   MergeTree tree;
   tree.face_count = int32_t(mesh.faces.size());
   tree.frame = normalized_frame(mesh);
   tree.edges = mesh_edges(mesh);
   GreedyMerging merging(options, tree);
-  const std::vector<Eigen::Vector3d> normals = merging.start_from_faces(mesh);
+  const std::vector<Eigen::Vector3d> normals = merging.start_from_faces(mesh, pool);
   deadline.check();
-  MergeQueue queue(std::greater<>{}, merging.join_neighbours(normals));
+  MergeQueue queue(std::greater<>{}, merging.join_neighbours(normals, pool));
   while (!queue.empty()) {
     Candidate top = queue.top();
     queue.pop();

@@ -24,6 +24,7 @@
 
 #include "core/common/deadline.h"
 #include "core/common/mesh.h"
+#include "core/common/thread_pool.h"
 #include "core/geometry/quadric_moments.h"
 
 namespace quadgrasp {
@@ -82,7 +83,10 @@ NormalizedFrame normalized_frame(const Mesh& mesh);
 double merge_error_m(const QuadricMoments& a, int32_t faces_a, const QuadricMoments& b,
                      int32_t faces_b, const ClusteringOptions& options, double frame_scale);
 
+// With a pool, the faces' moments and the first fit of every pair of neighbours (about
+// 60 % of the fits) are spread over it; the merging itself is sequential. The same tree
+// on any number of workers.
 MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options,
-                           const Deadline& deadline = {});
+                           const Deadline& deadline = {}, ThreadPool* pool = nullptr);
 
 }  // namespace quadgrasp

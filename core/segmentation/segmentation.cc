@@ -178,8 +178,8 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
   return level;
 }
 
-Segmentation segment(const Mesh& mesh, const SegmentationOptions& options,
-                     const Deadline& deadline) {
+Segmentation segment(const Mesh& mesh, const SegmentationOptions& options, const Deadline& deadline,
+                     ThreadPool* pool) {
   if (options.levels_m.empty())
     throw InputError(InputErrorKind::invalid_argument,
                      "levels: at least one error threshold is needed");
@@ -194,7 +194,7 @@ Segmentation segment(const Mesh& mesh, const SegmentationOptions& options,
   ClusteringOptions clustering = options.clustering;
   clustering.max_error_m = levels.back();
   clustering.level_errors_m = levels;
-  const MergeTree tree = build_merge_tree(mesh, clustering, deadline);
+  const MergeTree tree = build_merge_tree(mesh, clustering, deadline, pool);
   Segmentation result;
   result.merges = tree.merges.size();
   result.fits = tree.fits;

@@ -56,8 +56,10 @@ struct Segmentation {
 };
 
 // Throws InputError (invalid_argument) for levels that are not positive and finite.
+// With a pool, part of the work is spread over it (build_merge_tree()): the same
+// segmentation on any number of workers.
 Segmentation segment(const Mesh& mesh, const SegmentationOptions& options,
-                     const Deadline& deadline = {});
+                     const Deadline& deadline = {}, ThreadPool* pool = nullptr);
 
 // The level at threshold t from an existing merge tree, which must have been built with
 // t among ClusteringOptions::level_errors_m.

@@ -44,7 +44,7 @@ size_t estimate_bytes(const ImportedMesh& m) {
 
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
-                                           const Deadline& deadline) {
+                                           const Deadline& deadline, ThreadPool* pool) {
   const auto start = std::chrono::steady_clock::now();
   auto p = std::make_shared<PreparedMesh>();
   p->imported = std::move(imported);
@@ -56,7 +56,7 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
   // of the two, not their sum. The future's destructor joins if segment() throws.
   const Mesh& mesh = p->imported->mesh;
   auto structures = std::async(std::launch::async, [&mesh] { return make_mesh_structures(mesh); });
-  p->segmentation = segment(mesh, options, deadline);
+  p->segmentation = segment(mesh, options, deadline, pool);
   deadline.check();
   p->context = structures.get();
   attach_segmentation(p->context, p->segmentation);

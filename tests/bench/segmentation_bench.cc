@@ -5,6 +5,10 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <optional>
+#include <string>
+
+#include "core/common/thread_pool.h"
 #include "core/geometry/quadric_fit.h"
 #include "core/segmentation/face_clustering.h"
 #include "core/segmentation/segmentation.h"
@@ -48,11 +52,18 @@ void BM_MergeCost(benchmark::State& state) {
 }
 BENCHMARK(BM_MergeCost);
 
+// Args: faces, workers (1: no pool, as before; 2: the faces' moments and first fits
+// spread over a pool of 2, as the server runs it).
 void BM_Segment(benchmark::State& state) {
   const Mesh mesh = bottle_with_faces(int(state.range(0)));
+  const int workers = int(state.range(1));
+  std::optional<ThreadPool> pool;
+  if (workers > 1) pool.emplace(workers);
   size_t fits = 0;
   for (auto _ : state) {
-    const Segmentation s = segment(mesh, SegmentationOptions{});
+    const Segmentation s =
+        pool ? run_in_pool(*pool, [&] { return segment(mesh, SegmentationOptions{}, {}, &*pool); })
+             : segment(mesh, SegmentationOptions{});
     fits = s.fits;
     benchmark::DoNotOptimize(s.levels.data());
   }
@@ -65,13 +76,11 @@ void BM_Segment(benchmark::State& state) {
   getrusage(RUSAGE_SELF, &usage);
   // Peak resident size of the whole process (mesh, benchmark harness and all) per face.
   state.counters["peak_rss_bytes_per_face"] = double(usage.ru_maxrss) * 1024.0 / faces;
+  state.SetLabel(std::to_string(workers) + " workers");
 }
 BENCHMARK(BM_Segment)
-    ->Arg(10000)
-    ->Arg(19000)
-    ->Arg(30000)
-    ->Arg(67000)
-    ->Arg(100000)
+    ->ArgsProduct({{10000, 19000, 30000, 67000, 100000}, {1, 2}})
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

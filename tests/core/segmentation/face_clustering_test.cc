@@ -12,7 +12,9 @@
 #include <set>
 #include <vector>
 
+#include "core/common/thread_pool.h"
 #include "core/segmentation/face_clustering.h"
+#include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
 namespace {
@@ -213,6 +215,35 @@ TEST(FaceClustering, TheTreeRecordsEveryMergesNodeAndFaceCount) {
     used[m.a] = used[m.b] = 1;
     EXPECT_EQ(tree.node_faces[n + k], tree.node_faces[m.a] + tree.node_faces[m.b]);
     EXPECT_LE(m.error_m, ClusteringOptions{}.max_error_m);
+  }
+}
+
+// The pool takes the faces' moments and the first fits (in blocks of 1024: the bottle
+// has a few blocks of faces and more of neighbour pairs); the merging is the same.
+TEST(FaceClustering, ThePoolBuildsTheSameTreeBitForBit) {
+  const Mesh bottle = make_pet_bottle(0.25);
+  ASSERT_GT(bottle.faces.size(), 3000u);
+  ClusteringOptions options;
+  options.level_errors_m = {0.001, 0.004};
+  ThreadPool pool(2);
+  const MergeTree alone = build_merge_tree(bottle, options);
+  const MergeTree pooled =
+      run_in_pool(pool, [&] { return build_merge_tree(bottle, options, {}, &pool); });
+  ASSERT_GT(alone.merges.size(), 1000u);
+  ASSERT_EQ(pooled.merges.size(), alone.merges.size());
+  for (size_t k = 0; k < alone.merges.size(); ++k) {
+    ASSERT_EQ(pooled.merges[k].a, alone.merges[k].a) << "merge " << k;
+    ASSERT_EQ(pooled.merges[k].b, alone.merges[k].b) << "merge " << k;
+    ASSERT_EQ(pooled.merges[k].error_m, alone.merges[k].error_m) << "merge " << k;
+  }
+  EXPECT_EQ(pooled.fits, alone.fits);
+  EXPECT_EQ(pooled.node_faces, alone.node_faces);
+  ASSERT_EQ(pooled.cuts.size(), alone.cuts.size());
+  for (size_t c = 0; c < alone.cuts.size(); ++c) {
+    EXPECT_EQ(pooled.cuts[c].merges, alone.cuts[c].merges);
+    ASSERT_EQ(pooled.cuts[c].moments.size(), alone.cuts[c].moments.size());
+    for (const auto& [node, m] : alone.cuts[c].moments)
+      EXPECT_TRUE(pooled.cuts[c].moments.at(node).m == m.m) << "node " << node;
   }
 }
 
