@@ -8,11 +8,12 @@
 #include <numbers>
 #include <queue>
 
+#include "core/common/scratch_array.h"
 #include "core/geometry/quadric_fit.h"
 
 namespace quadgrasp {
 
-std::vector<MeshEdge> mesh_edges(const Mesh& mesh) {
+std::vector<MeshEdge> mesh_edges(const Mesh& mesh, ThreadPool* pool) {
   struct HalfEdge {
     uint64_t key;
     int32_t face;
@@ -24,9 +25,19 @@ std::vector<MeshEdge> mesh_edges(const Mesh& mesh) {
       if (v > w) std::swap(v, w);
       half[3 * f + k] = {(uint64_t(v) << 32) | w, int32_t(f)};
     }
-  std::sort(half.begin(), half.end(), [](const HalfEdge& x, const HalfEdge& y) {
+  // A total order (no two half-edges are equal), so the two sorted halves merge into
+  // exactly what one sort gives.
+  const auto before = [](const HalfEdge& x, const HalfEdge& y) {
     return x.key != y.key ? x.key < y.key : x.face < y.face;
+  };
+  const auto middle = half.begin() + std::ptrdiff_t(half.size() / 2);
+  parallel_for(pool, 2, [&](size_t i) {
+    if (i == 0)
+      std::sort(half.begin(), middle, before);
+    else
+      std::sort(middle, half.end(), before);
   });
+  std::inplace_merge(half.begin(), middle, half.end(), before);
   std::vector<MeshEdge> edges;
   edges.reserve(half.size() / 2 + 16);
   for (size_t i = 0; i < half.size();) {
@@ -129,10 +140,10 @@ using MergeQueue = std::priority_queue<Candidate, std::vector<Candidate>, std::g
 struct GreedyMerging {
   const ClusteringOptions& options;
   MergeTree& tree;
-  int32_t n;     // faces: the first n slots and tree nodes
-  double scale;  // of the tree's normalized frame
-  std::vector<QuadricMoments> moments;
-  std::vector<int32_t> node_of;  // slot -> tree node
+  int32_t n;                             // faces: the first n slots and tree nodes
+  double scale;                          // of the tree's normalized frame
+  ScratchArray<QuadricMoments> moments;  // each slot written by start_from_faces()
+  std::vector<int32_t> node_of;          // slot -> tree node
   std::vector<uint32_t> version;
   std::vector<char> alive;
   std::vector<Neighbours> nbrs;
@@ -144,7 +155,7 @@ struct GreedyMerging {
         tree(t),
         n(t.face_count),
         scale(t.frame.scale),
-        moments(n),
+        moments(size_t(n)),
         node_of(n),
         version(n, 0),
         alive(n, 1),
@@ -300,7 +311,7 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options,
   MergeTree tree;
   tree.face_count = int32_t(mesh.faces.size());
   tree.frame = normalized_frame(mesh);
-  tree.edges = mesh_edges(mesh);
+  tree.edges = mesh_edges(mesh, pool);
   GreedyMerging merging(options, tree);
   const std::vector<Eigen::Vector3d> normals = merging.start_from_faces(mesh, pool);
   deadline.check();

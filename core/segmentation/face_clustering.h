@@ -44,11 +44,11 @@ struct ClusteringOptions {
 };
 
 // A mesh edge and the faces on either side (f1 = -1 on a border edge). Non-manifold
-// edges appear once per pair of their faces.
+// edges appear once per pair of their faces. Sorted by (v0, v1); the same on a pool.
 struct MeshEdge {
   int32_t v0, v1, f0, f1;
 };
-std::vector<MeshEdge> mesh_edges(const Mesh& mesh);
+std::vector<MeshEdge> mesh_edges(const Mesh& mesh, ThreadPool* pool = nullptr);
 
 struct Merge {
   int32_t a, b;    // the merged nodes; the new node's id is face_count + merge index
