@@ -51,17 +51,20 @@ std::string_view to_string(RankBy rank_by) {
   return "?";
 }
 
-PlanningContext make_mesh_structures(const Mesh& mesh) {
+PlanningContext make_mesh_structures(const Mesh& mesh, StructureThreads threads) {
   PlanningContext c;
   c.mesh = &mesh;
-  // FCL's tree is most of the cost (~80 of ~120 ms for 19k faces): built on a thread of
-  // its own while this one builds the rest. The future's destructor joins if one throws.
-  auto collision =
-      std::async(std::launch::async, [&mesh] { return make_object_collision_model(mesh); });
+  // FCL's tree is most of the cost (~45 of ~60 ms for 19k faces): with two threads,
+  // built on one of its own while this one builds the rest. The future's destructor
+  // joins if one throws.
+  std::future<std::shared_ptr<const ObjectCollisionModel>> collision;
+  if (threads == StructureThreads::two)
+    collision =
+        std::async(std::launch::async, [&mesh] { return make_object_collision_model(mesh); });
   c.mesh_surface = make_mesh_ray_surface(mesh);
   c.face_moments = face_moments(mesh);
   c.mass = mass_properties(mesh);
-  c.collision = collision.get();
+  c.collision = collision.valid() ? collision.get() : make_object_collision_model(mesh);
   c.memo = std::make_shared<PlanMemo>();
   return c;
 }

@@ -104,7 +104,12 @@ PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segm
 // The same in two steps, so that the structures of the mesh alone (its BVH, face moments,
 // FCL model and mass: most of the cost) can be built while segment() runs: the first
 // leaves segmentation and cluster_of_face unset, the second sets them.
-PlanningContext make_mesh_structures(const Mesh& mesh);
+// On two threads by default (FCL's tree on one, the rest on the caller's); on one when
+// the caller runs other work beside it (the server segments the mesh meanwhile: two
+// threads on two cores are faster than three).
+enum class StructureThreads { one, two };
+PlanningContext make_mesh_structures(const Mesh& mesh,
+                                     StructureThreads threads = StructureThreads::two);
 void attach_segmentation(PlanningContext& context, const Segmentation& segmentation);
 
 // The object's weight as a load on the grasp (issue 11): mass and centre of mass in the

@@ -44,19 +44,23 @@ size_t estimate_bytes(const ImportedMesh& m) {
 
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
-                                           const Deadline& deadline, ThreadPool* pool) {
+                                           const Deadline& deadline) {
   const auto start = std::chrono::steady_clock::now();
   auto p = std::make_shared<PreparedMesh>();
   p->imported = std::move(imported);
   p->levels = levels;
   SegmentationOptions options;
   options.levels_m = levels;
-  // The mesh's planning structures (BVHs, FCL model: ~70 ms for 19k faces) on a thread
-  // of their own while this one segments (~65 ms): a cold request waits for the longer
-  // of the two, not their sum. The future's destructor joins if segment() throws.
+  // The mesh's planning structures (BVHs, FCL model: ~60 ms for 19k faces) on one thread
+  // of their own while this one segments (~70 ms): a cold request waits for the longer
+  // of the two, not their sum. Two threads on two cores: the structures' own second
+  // thread, or the pool's help for the segmentation, made the cold 19k-face plan
+  // 10-15 ms slower (143 vs 133 ms median; 100k faces: the same). The future's
+  // destructor joins if segment() throws.
   const Mesh& mesh = p->imported->mesh;
-  auto structures = std::async(std::launch::async, [&mesh] { return make_mesh_structures(mesh); });
-  p->segmentation = segment(mesh, options, deadline, pool);
+  auto structures = std::async(
+      std::launch::async, [&mesh] { return make_mesh_structures(mesh, StructureThreads::one); });
+  p->segmentation = segment(mesh, options, deadline);
   deadline.check();
   p->context = structures.get();
   attach_segmentation(p->context, p->segmentation);

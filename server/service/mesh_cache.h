@@ -52,11 +52,10 @@ struct PreparedMesh {
   double segment_ms = 0;    // what building it took
 };
 
-// Builds the entry in place (PlanningContext holds pointers into it). With a pool, the
-// segmentation spreads part of its work over it (segment()): the same entry.
+// Builds the entry in place (PlanningContext holds pointers into it).
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
-                                           const Deadline& deadline, ThreadPool* pool = nullptr);
+                                           const Deadline& deadline);
 
 size_t estimate_bytes(const ImportedMesh& mesh);
 

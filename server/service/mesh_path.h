@@ -36,7 +36,7 @@ std::shared_ptr<const ImportedMesh> import_step(const api::MeshPayload& payload,
 std::shared_ptr<PreparedMesh> segment_step(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
                                            const Deadline& deadline, const StepRunner& run,
-                                           double* ms, ThreadPool* pool = nullptr);
+                                           double* ms);
 
 // timing_ms {import, segment, [step: step_ms], total (since timing.start)}, milliseconds.
 api::Json timing_json(const PathTiming& timing, const char* step = nullptr, double step_ms = 0);

@@ -82,8 +82,7 @@ Service::Resolved Service::prepared(const std::string& mesh_id, const std::strin
         if (!mesh) mesh = cache_.find_mesh(mesh_id);
         if (!mesh && ref.payload) mesh = import(*ref.payload, ref.unit, clock.deadline);
         if (!mesh) throw MeshNotFound(mesh_id);
-        auto made = segment_step(mesh, levels, clock.deadline, on_queue(clock.deadline), nullptr,
-                                 &compute_.pool());
+        auto made = segment_step(mesh, levels, clock.deadline, on_queue(clock.deadline), nullptr);
         metrics_.count_segmentation();
         return made;
       },
