@@ -1,6 +1,7 @@
 #include "api/segment_answer.h"
 
 #include "api/json_geometry.h"
+#include "api/mesh_geometry_json.h"
 #include "api/warnings.h"
 
 namespace quadgrasp::api {
@@ -39,7 +40,7 @@ Json segment_answer(const ImportedMesh& imported, const Segmentation& segmentati
   }
   const MeshInfo& info = imported.info;
   const std::string unit = options.unit.empty() ? info.unit : options.unit;
-  return {
+  Json answer = {
       {"mesh_id", info.mesh_id},
       {"cached", cached},
       {"mesh",
@@ -53,6 +54,8 @@ Json segment_answer(const ImportedMesh& imported, const Segmentation& segmentati
       {"warnings", answer_warnings({.info = &info, .unit = unit})},
       {"timing_ms", timing_ms},
   };
+  if (options.geometry) answer["mesh"]["geometry"] = mesh_geometry_json(imported.mesh);
+  return answer;
 }
 
 }  // namespace quadgrasp::api

@@ -1,7 +1,8 @@
 // The segment answer of DESIGN §3, shared by `quadgrasp segment` and POST /v1/segment.
 //
 //   mesh_id, cached,
-//   mesh {vertices, faces, unit, bbox_min, bbox_max, degenerate_faces_dropped},
+//   mesh {vertices, faces, unit, bbox_min, bbox_max, degenerate_faces_dropped,
+//         geometry (on request: api/mesh_geometry_json.h)},
 //   levels[] {max_error, clusters[] {id, type, face_count, rms_error, coefficients[10],
 //             center[3], axes[3][3] (rows), q[3], radii[3] (null where q ≈ 0),
 //             extent_min[3], extent_max[3], area, face_ids[] (on request)},
@@ -21,6 +22,7 @@ namespace quadgrasp::api {
 
 struct SegmentAnswerOptions {
   bool face_ids = false;
+  bool geometry = false;
   // The unit this request read the mesh in (a cached mesh remembers the unit it was
   // first sent in); empty: MeshInfo::unit.
   std::string unit = {};

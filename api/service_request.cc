@@ -42,6 +42,20 @@ std::set<std::string> with_figures(std::set<std::string> base, bool ranking) {
   return base;
 }
 
+// "include": what an answer carries besides its defaults, as an array of names, each one
+// of `known` (repeats allowed). An empty array or none: nothing more.
+std::set<std::string> includes_from_json(const Json& j, const std::set<std::string>& known) {
+  std::set<std::string> out;
+  if (j.is_null()) return out;
+  if (!j.is_array()) bad("include: must be an array of names (known: " + joined(known) + ")");
+  for (size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_string() || !known.count(j[i].get<std::string>()))
+      bad("include[" + std::to_string(i) + "]: must be one of " + joined(known));
+    out.insert(j[i].get<std::string>());
+  }
+  return out;
+}
+
 std::vector<double> normalized_levels(std::vector<double> levels) {
   std::sort(levels.begin(), levels.end());
   levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
@@ -161,6 +175,23 @@ std::vector<double> levels_from_query(const Query& q) {
                                            : SegmentationOptions{}.levels_m);
 }
 
+// include=a,b as a query parameter: the names of includes_from_json().
+std::set<std::string> includes_from_query(const Query& q, const std::set<std::string>& known) {
+  std::set<std::string> out;
+  const auto v = q.get("include");
+  if (!v) return out;
+  size_t start = 0;
+  while (start <= v->size()) {
+    const size_t end = std::min(v->find(',', start), v->size());
+    const std::string name = v->substr(start, end - start);
+    if (!known.count(name))
+      bad("include: '" + name + "' is not one of " + joined(known) + " (comma separated)");
+    out.insert(name);
+    start = end + 1;
+  }
+  return out;
+}
+
 bool bool_from(const std::string& key, const std::string& v) {
   if (v == "true" || v == "1") return true;
   if (v == "false" || v == "0") return false;
@@ -187,10 +218,12 @@ std::string levels_key(const std::vector<double>& levels) {
 
 SegmentRequest parse_segment_request(const Json& body) {
   require_object(body);
-  refuse_unknown(body, {"mesh", "mesh_id", "unit", "levels", "face_ids"}, "a segment request");
+  refuse_unknown(body, {"mesh", "mesh_id", "unit", "levels", "face_ids", "include"},
+                 "a segment request");
   SegmentRequest r;
   r.mesh = mesh_ref_from_json(body);
   r.levels = levels_from_json(field(body, "levels"));
+  r.geometry = includes_from_json(field(body, "include"), {"geometry"}).count("geometry") > 0;
   const Json& face_ids = field(body, "face_ids");
   if (!face_ids.is_null() && !face_ids.is_boolean()) bad("face_ids: must be true or false");
   r.face_ids = face_ids.is_boolean() && face_ids.get<bool>();
@@ -245,10 +278,11 @@ ScoreRequest parse_score_request(const Json& body) {
 
 SegmentRequest segment_request_from_query(std::string bytes, std::optional<MeshFormat> format,
                                           const QueryParams& params) {
-  const Query q(params, {"unit", "format", "levels", "face_ids"});
+  const Query q(params, {"unit", "format", "levels", "face_ids", "include"});
   SegmentRequest r;
   r.mesh = mesh_ref_from_query(std::move(bytes), format, q);
   r.levels = levels_from_query(q);
+  r.geometry = includes_from_query(q, {"geometry"}).count("geometry") > 0;
   if (const auto v = q.get("face_ids")) r.face_ids = bool_from("face_ids", *v);
   return r;
 }

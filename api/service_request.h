@@ -3,7 +3,7 @@
 //
 // JSON body (parse_request_json()): exactly one of `mesh` (see mesh_request.h) or
 // `mesh_id`, plus
-//   segment: unit, levels, face_ids
+//   segment: unit, levels, face_ids, include ["geometry"]
 //   plan:    unit, levels, gripper, obstacles, object_pose, max_grasps, contact_model,
 //            allow_non_force_closure, object, gravity, pose_tolerance, support,
 //            rank_by, min_separation (api/figures_json.h)
@@ -12,7 +12,8 @@
 //            pose_tolerance, support (one grasp: no rank_by, no min_separation)
 // Raw mesh body: the file itself; its format from the content type or `format`, and
 // the options above that are plain values as query parameters (unit, format, levels
-// "0.001,0.002", max_grasps, contact_model, allow_non_force_closure, face_ids; a
+// "0.001,0.002", max_grasps, contact_model, allow_non_force_closure, face_ids, include
+// "geometry"; a
 // boolean as true/false or 1/0; mass, density, center_of_mass and gravity "x,y,z",
 // support, rank_by). Score needs a JSON body.
 // Unknown fields and parameters are refused, not ignored: a misspelt "max_grasp" must
@@ -53,6 +54,7 @@ struct SegmentRequest {
   MeshRef mesh;
   std::vector<double> levels;  // metres, sorted, no repeats
   bool face_ids = false;
+  bool geometry = false;  // "include": ["geometry"]: the canonical mesh (mesh_geometry_json.h)
 };
 
 struct PlanRequest {

@@ -1,4 +1,4 @@
-// quadgrasp segment MESH [--unit U] [--format F] [--levels a,b,...] [--faces]
+// quadgrasp segment MESH [--unit U] [--format F] [--levels a,b,...] [--faces] [--geometry]
 #include "server/cli/cli_segment.h"
 
 #include <CLI/CLI.hpp>
@@ -15,13 +15,16 @@ void add_segment_command(CLI::App& root, SegmentArgs& args) {
   app->add_option("--levels", args.levels, "Error thresholds in metres, comma separated")
       ->capture_default_str();
   app->add_flag("--faces", args.face_ids, "Include each cluster's face_ids");
+  app->add_flag("--geometry", args.geometry,
+                "Include the canonical mesh the face_ids index (mesh.geometry: base64 float32 "
+                "positions and uint32 triangles)");
 }
 
 int run_segment(const SegmentArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const PreparedRun p = prepare(args.mesh, api::parse_levels(args.levels), start);
   print_json(api::segment_answer(*p.prepared->imported, p.prepared->segmentation, false,
-                                 {args.face_ids}, server::timing_json(p.timing)),
+                                 {args.face_ids, args.geometry}, server::timing_json(p.timing)),
              args.mesh.pretty);
   return kExitOk;
 }

@@ -163,7 +163,7 @@ api::Json Service::segment(const api::SegmentRequest& request, const RequestCloc
   // The cached mesh remembers the unit it was first sent in; this request's is the one to report.
   const std::string unit = request.mesh.payload ? std::string(to_string(request.mesh.unit)) : "";
   api::Json answer = api::segment_answer(*r.entry->imported, r.entry->segmentation, r.cached,
-                                         {request.face_ids, unit}, timing);
+                                         {request.face_ids, request.geometry, unit}, timing);
   answer["timing_ms"]["total"] = ms_since(clock.start);
   return answer;
 }

@@ -283,6 +283,78 @@ TEST(ServerAnswers, MeshesAsArraysObjOffAndObstacles) {
   EXPECT_LE(json_of(in_mm)["grasps"].size(), 2u);
 }
 
+// issue 13: the canonical mesh on request (JSON body or query), so a client can draw the
+// clusters. A box sent in millimetres with its vertices in another order: every face a
+// cluster names lies on that cluster's plane (|f| at its corners, with f of unit norm in
+// metres), and the six clusters together name every triangle once.
+TEST(ServerAnswers, TheSegmentAnswerCarriesTheGeometryItsFaceIdsIndex) {
+  ServerProcess server;
+  auto c = server.client();
+  const Mesh box = make_box({0.06, 0.04, 0.1});
+  Json vertices = Json::array(), faces = Json::array();
+  const int n = int(box.vertices.size());
+  for (int k = n - 1; k >= 0; --k) {
+    const auto& v = box.vertices[k];
+    vertices.push_back({1000 * v.x() + 500, 1000 * v.y(), 1000 * v.z()});
+  }
+  for (const auto& f : box.faces) faces.push_back({n - 1 - f[0], n - 1 - f[1], n - 1 - f[2]});
+  const auto r = post_json(*c, "/v1/segment",
+                           {{"mesh", {{"vertices", vertices}, {"faces", faces}}},
+                            {"unit", "mm"},
+                            {"face_ids", true},
+                            {"include", {"geometry"}}});
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const Json a = json_of(r);
+  const Json& g = a["mesh"]["geometry"];
+  ASSERT_EQ(g["triangle_count"], a["mesh"]["faces"]);
+  ASSERT_EQ(g["vertex_count"], a["mesh"]["vertices"]);
+  auto words = [](const Json& text) {
+    const std::string bytes = *api::decode_base64(text.get<std::string>());
+    std::vector<uint32_t> out(bytes.size() / 4);
+    for (size_t i = 0; i < out.size(); ++i)
+      for (int k = 0; k < 4; ++k) out[i] |= uint32_t(uint8_t(bytes[4 * i + k])) << (8 * k);
+    return out;
+  };
+  const std::vector<uint32_t> p = words(g["positions"]), t = words(g["triangles"]);
+  ASSERT_EQ(t.size(), 3 * g["triangle_count"].get<size_t>());
+  auto corner = [&](uint32_t v) {
+    Eigen::Vector3d x;
+    for (int i = 0; i < 3; ++i) {
+      float f;
+      std::memcpy(&f, &p[3 * v + i], 4);
+      x[i] = g["origin"][i].get<double>() + f;
+    }
+    return x;
+  };
+  EXPECT_NEAR(corner(t[0]).x(), 0.5, 0.031);  // metres, where it was sent (500 mm)
+  const Json& clusters = a["levels"][0]["clusters"];
+  ASSERT_EQ(clusters.size(), 6u);
+  std::vector<int> named(t.size() / 3, 0);
+  for (const Json& cl : clusters) {
+    const Json& q = cl["coefficients"];
+    for (int f : cl["face_ids"]) {
+      ++named[f];
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d x = corner(t[3 * f + k]);
+        const double value = q[6].get<double>() * x.x() + q[7].get<double>() * x.y() +
+                             q[8].get<double>() * x.z() + q[9].get<double>();
+        EXPECT_LT(std::abs(value), 1e-6) << "face " << f << " of cluster " << cl["id"];
+      }
+    }
+  }
+  for (size_t f = 0; f < named.size(); ++f) EXPECT_EQ(named[f], 1) << "face " << f;
+  const auto wrong =
+      post_json(*c, "/v1/segment", {{"mesh_id", a["mesh_id"]}, {"include", {"faces"}}});
+  ASSERT_TRUE(wrong);
+  EXPECT_EQ(wrong->status, 400);
+  EXPECT_NE(wrong->body.find("include[0]: must be one of geometry"), std::string::npos)
+      << wrong->body;
+  const auto plain = post_json(*c, "/v1/segment", {{"mesh_id", a["mesh_id"]}});
+  ASSERT_TRUE(plain);
+  EXPECT_FALSE(json_of(plain)["mesh"].contains("geometry"));
+}
+
 TEST(ServerCache, EightConcurrentRequestsForOneNewMeshRunOneSegmentation) {
   ServerProcess server;
   const std::string stl = to_binary_stl(make_tokkuri());
@@ -507,7 +579,8 @@ TEST(ServerOpenApi, EveryFieldTheServerEmitsIsInTheDocument) {
     errors.insert(errors.end(), e.begin(), e.end());
   };
   // Meshes whose plans have every kind of source (constriction with ccp, plane pairs, ...).
-  const auto bottle = c->Post("/v1/segment?face_ids=true", bottle_stl(), "model/stl");
+  const auto bottle =
+      c->Post("/v1/segment?face_ids=true&include=geometry", bottle_stl(), "model/stl");
   expect_documented("/v1/segment", "post", bottle);
   const std::string id = json_of(bottle)["mesh_id"];
   const auto plan = post_json(
