@@ -1,6 +1,5 @@
 #include "api/mesh_geometry_json.h"
 
-#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <string>

@@ -9,9 +9,9 @@
 //
 // Little-endian on any host. origin is the bounding box's centre (in float64), so that
 // float32 keeps ~0.1 µm on a 1 m object wherever it stands (a mesh 1 km from its
-// frame's origin keeps the same precision as one at it). 24 bytes a face before
-// base64 (12 per vertex, about half a vertex a face, and 12 per triangle), 32 after: a
-// 250k-face mesh is ~8 MB of answer.
+// frame's origin keeps the same precision as one at it). About 18 bytes a face before
+// base64 (12 per triangle, 12 per vertex and about half a vertex a face), 24 after: the
+// 100k-face bottle's answer is 2.4 MB, a 250k-face mesh's about 6 MB.
 #pragma once
 
 #include "api/json_geometry.h"

@@ -237,6 +237,11 @@ TEST(FaceClustering, ThePoolBuildsTheSameTreeBitForBit) {
     ASSERT_EQ(pooled.merges[k].error_m, alone.merges[k].error_m) << "merge " << k;
   }
   EXPECT_EQ(pooled.fits, alone.fits);
+  ASSERT_EQ(pooled.edges.size(), alone.edges.size());
+  for (size_t e = 0; e < alone.edges.size(); ++e) {
+    const MeshEdge &x = pooled.edges[e], &y = alone.edges[e];
+    ASSERT_TRUE(x.v0 == y.v0 && x.v1 == y.v1 && x.f0 == y.f0 && x.f1 == y.f1) << "edge " << e;
+  }
   EXPECT_EQ(pooled.node_faces, alone.node_faces);
   ASSERT_EQ(pooled.cuts.size(), alone.cuts.size());
   for (size_t c = 0; c < alone.cuts.size(); ++c) {
