@@ -297,7 +297,7 @@ PressureStats resample_small_region(const Cast& cast, double w, double l, double
 // seed of the two, with that grid's spacing as the first step.
 template <class Cast>
 PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, double l, double depth,
-                 const PadSampling& sampling) {
+                 const PadSampling& sampling, PressureGrid* field = nullptr) {
   PadContact out;
   out.n_O = -X_OP.linear().col(0);
 
@@ -338,6 +338,7 @@ PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, doub
   out.p_OC = X_OP * Eigen::Vector3d(t_min, stats.cop_y_m, stats.cop_z_m);
   out.stress_model =
       stats.force > 0 ? classify_stress_model(grid, stats, depth) : StressModel::general;
+  if (field) *field = grid;
   return out;
 }
 
@@ -417,17 +418,20 @@ std::string_view to_string(StressModel model) {
 
 PadContact press_pad(const QuadricRaySurface& surface_O, const Eigen::Isometry3d& X_OP,
                      double width_m, double length_m, double closing_depth_m,
-                     const PadSampling& sampling) {
+                     const PadSampling& sampling, PressureGrid* field) {
   check_arguments(width_m, length_m, closing_depth_m, sampling);
+  if (field) *field = {};
   const QuadricCaster cast{expressed_in(surface_O, X_OP)};
-  return press(cast, X_OP, width_m, length_m, closing_depth_m, sampling);
+  return press(cast, X_OP, width_m, length_m, closing_depth_m, sampling, field);
 }
 
 PadContact press_pad(const MeshRaySurface& surface_O, const Eigen::Isometry3d& X_OP, double width_m,
-                     double length_m, double closing_depth_m, const PadSampling& sampling) {
+                     double length_m, double closing_depth_m, const PadSampling& sampling,
+                     PressureGrid* field) {
   check_arguments(width_m, length_m, closing_depth_m, sampling);
+  if (field) *field = {};
   const MeshCaster cast{surface_O, X_OP.linear(), X_OP.translation()};
-  return press(cast, X_OP, width_m, length_m, closing_depth_m, sampling);
+  return press(cast, X_OP, width_m, length_m, closing_depth_m, sampling, field);
 }
 
 PadContact press_pad(const RayCaster& ray, const Eigen::Isometry3d& X_OP, double width_m,

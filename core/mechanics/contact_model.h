@@ -44,6 +44,8 @@
 
 namespace quadgrasp {
 
+struct PressureGrid;  // pad_pressure.h
+
 struct PadSampling {
   int coarse_spans = 12;  // coarse node spacing = the pad's longer side / coarse_spans
   int fine_cells = 256;   // about this many cells over the pressed region's box
@@ -96,12 +98,16 @@ struct PadContact {
 };
 
 // Throws std::invalid_argument unless width, length and closing depth are positive
-// and finite and the sample counts are at least 1.
+// and finite and the sample counts are at least 1. With `field`, also the pressure field
+// the figures were integrated from: the last fine grid's indentations g = δ − h at its
+// cell centres, in pad coordinates (pad_pressure.h; the pressure is k·max(0, g); left
+// empty when nothing is touched).
 PadContact press_pad(const QuadricRaySurface& surface_O, const Eigen::Isometry3d& X_OP,
                      double width_m, double length_m, double closing_depth_m,
-                     const PadSampling& sampling = {});
+                     const PadSampling& sampling = {}, PressureGrid* field = nullptr);
 PadContact press_pad(const MeshRaySurface& surface_O, const Eigen::Isometry3d& X_OP, double width_m,
-                     double length_m, double closing_depth_m, const PadSampling& sampling = {});
+                     double length_m, double closing_depth_m, const PadSampling& sampling = {},
+                     PressureGrid* field = nullptr);
 
 // Any other surface: cast(p_OS, d_O, t_max) returns the entry distance of the ray
 // from S, p_OS + t·d_O, or anything ≥ t_max (+inf) when it does not enter before t_max.

@@ -108,9 +108,11 @@ int count_patches(const PressureGrid& grid, int min_cells) {
 
 }  // namespace
 
-PressureStats integrate_pressure(const PressureGrid& grid, double min_region_fraction) {
+PressureStats integrate_pressure(const PressureGrid& grid, double min_region_fraction,
+                                 std::vector<double>* cell_means) {
   PressureStats stats;
   const int ny = grid.ny, nz = grid.nz;
+  if (cell_means) cell_means->assign(static_cast<size_t>(ny) * nz, 0.0);
   const double dy_m = grid.dy_m, dz_m = grid.dz_m, cell_area = dy_m * dz_m;
   // The cells that carry pressure (structure of arrays, written by index: no
   // temporaries to copy): mean pressure, the point r is measured to, and the changes
@@ -157,6 +159,7 @@ PressureStats integrate_pressure(const PressureGrid& grid, double min_region_fra
         if (w > 0)
           carry(w, grid.y_at(iy), z, (row[iy + 1] - row[iy - 1]) * 0.5,
                 (above[iy] - below[iy]) * 0.5, true, 1);
+        if (cell_means) (*cell_means)[static_cast<size_t>(iz) * ny + iy] = w;
         continue;
       }
       // On the edge when a 4-neighbour is on the other side of g = 0.
@@ -172,6 +175,7 @@ PressureStats integrate_pressure(const PressureGrid& grid, double min_region_fra
       if (!edge) {  // pressed, neighbours pressed, but at the grid's border
         const double w = std::max(0.0, g + (dy.second + dz.second) * (1.0 / 24));
         if (w > 0) carry(w, y, z, dy.first, dz.first, true, 1);
+        if (cell_means) (*cell_means)[static_cast<size_t>(iz) * ny + iy] = w;
         continue;
       }
       // The edge of the pressed region crosses the cell: max(0, g) has a kink, which
@@ -197,6 +201,7 @@ PressureStats integrate_pressure(const PressureGrid& grid, double min_region_fra
                    wv_sum = (wv[0] + wv[1]) + (wv[2] + wv[3]);
       carry(w_sum / 16, y + dy_m * wu_sum / w_sum, z + dz_m * wv_sum / w_sum, 0, 0, false,
             linear_fraction(g, dy.first / 2, dz.first / 2));
+      if (cell_means) (*cell_means)[static_cast<size_t>(iz) * ny + iy] = w_sum / 16;
     }
   }
   stats.pressed_cells = pressed;

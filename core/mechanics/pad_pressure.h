@@ -50,7 +50,11 @@ struct PressureStats {
                           // under min_region_fraction of the pressed cells
 };
 
-PressureStats integrate_pressure(const PressureGrid& grid, double min_region_fraction = 0.02);
+// With cell_means, also each cell's mean of max(0, g) as the integration takes it (the
+// corrected midpoint value, or the edge cells' sub-point mean; 0 for a cell that carries
+// nothing), index iz·ny + iy: their sum times the cell area is the force.
+PressureStats integrate_pressure(const PressureGrid& grid, double min_region_fraction = 0.02,
+                                 std::vector<double>* cell_means = nullptr);
 
 // g(y, z) sampled at the centres of ny × nz cells over [y_min, y_max] × [z_min, z_max].
 PressureGrid sample_indentation(const std::function<double(double y_m, double z_m)>& g,
