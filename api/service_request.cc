@@ -235,7 +235,7 @@ PlanRequest parse_plan_request(const Json& body) {
   refuse_unknown(
       body,
       with_figures({"mesh", "mesh_id", "unit", "levels", "gripper", "obstacles", "object_pose",
-                    "max_grasps", "contact_model", "allow_non_force_closure"},
+                    "max_grasps", "contact_model", "allow_non_force_closure", "include"},
                    true),
       "a plan request");
   PlanRequest r;
@@ -251,6 +251,7 @@ PlanRequest parse_plan_request(const Json& body) {
   r.scene = parse_scene(field(body, "obstacles"), field(body, "object_pose"));
   r.figures = parse_figures(body);
   r.ranking = parse_ranking(body, r.figures);
+  r.pressure = includes_from_json(field(body, "include"), {"pressure"}).count("pressure") > 0;
   return r;
 }
 
@@ -262,7 +263,7 @@ ScoreRequest parse_score_request(const Json& body) {
           " to /v1/plan)");
   refuse_unknown(body,
                  with_figures({"mesh", "mesh_id", "unit", "levels", "gripper", "obstacles",
-                               "object_pose", "contact_model", "grasp"},
+                               "object_pose", "contact_model", "grasp", "include"},
                               false),
                  "a score request");
   ScoreRequest r;
@@ -273,6 +274,7 @@ ScoreRequest parse_score_request(const Json& body) {
   r.grasp = parse_grasp(field(body, "grasp"));
   r.scene = parse_scene(field(body, "obstacles"), field(body, "object_pose"));
   r.figures = parse_figures(body);
+  r.pressure = includes_from_json(field(body, "include"), {"pressure"}).count("pressure") > 0;
   return r;
 }
 
@@ -290,7 +292,8 @@ SegmentRequest segment_request_from_query(std::string bytes, std::optional<MeshF
 PlanRequest plan_request_from_query(std::string bytes, std::optional<MeshFormat> format,
                                     const QueryParams& params) {
   std::set<std::string> known = {"unit",       "format",        "levels",
-                                 "max_grasps", "contact_model", "allow_non_force_closure"};
+                                 "max_grasps", "contact_model", "allow_non_force_closure",
+                                 "include"};
   for (const char* p : kFigureQueryParameters) known.insert(p);
   const Query q(params, known);
   PlanRequest r;
@@ -314,6 +317,7 @@ PlanRequest plan_request_from_query(std::string bytes, std::optional<MeshFormat>
     if (const auto v = q.get(p)) body[p] = figure_query_value(p, *v);
   r.figures = parse_figures(body);
   r.ranking = parse_ranking(body, r.figures);
+  r.pressure = includes_from_query(q, {"pressure"}).count("pressure") > 0;
   return r;
 }
 

@@ -6,14 +6,15 @@
 //   segment: unit, levels, face_ids, include ["geometry"]
 //   plan:    unit, levels, gripper, obstacles, object_pose, max_grasps, contact_model,
 //            allow_non_force_closure, object, gravity, pose_tolerance, support,
-//            rank_by, min_separation (api/figures_json.h)
+//            rank_by, min_separation (api/figures_json.h), include ["pressure"]
 //   score:   unit, levels, gripper, obstacles, object_pose, contact_model, grasp {pose,
 //            source?} (a grasp of a plan answer is accepted as it is), object, gravity,
-//            pose_tolerance, support (one grasp: no rank_by, no min_separation)
+//            pose_tolerance, support (one grasp: no rank_by, no min_separation),
+//            include ["pressure"]
 // Raw mesh body: the file itself; its format from the content type or `format`, and
 // the options above that are plain values as query parameters (unit, format, levels
 // "0.001,0.002", max_grasps, contact_model, allow_non_force_closure, face_ids, include
-// "geometry"; a
+// "geometry" (segment) or "pressure" (plan); a
 // boolean as true/false or 1/0; mass, density, center_of_mass and gravity "x,y,z",
 // support, rank_by). Score needs a JSON body.
 // Unknown fields and parameters are refused, not ignored: a misspelt "max_grasp" must
@@ -67,6 +68,7 @@ struct PlanRequest {
   SceneRequest scene;                    // obstacles and object_pose
   FigureRequest figures;                 // object, gravity, pose_tolerance, support
   RankingRequest ranking;                // rank_by, min_separation
+  bool pressure = false;  // "include": ["pressure"]: each contact's field (pressure_json.h)
 };
 
 struct ScoreRequest {
@@ -77,6 +79,7 @@ struct ScoreRequest {
   GraspRequest grasp;  // its source's level and clusters: check_source() once segmented
   SceneRequest scene;
   FigureRequest figures;
+  bool pressure = false;  // "include": ["pressure"]
 };
 
 constexpr size_t kMaxGraspsLimit = 1000;

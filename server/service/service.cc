@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "api/plan_answer.h"
+#include "api/pressure_json.h"
 #include "api/request_json.h"
 #include "api/segment_answer.h"
 #include "api/warnings.h"
@@ -197,8 +198,23 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
                                               .gripper = &options.gripper,
                                               .segmentation = &r.entry->segmentation,
                                               .plan = &result});
-  return api::plan_answer(imported.info.mesh_id, r.cached, options.gripper, result,
-                          options.scene.X_WO, timing, warnings, figures, request.ranking);
+  api::Json answer =
+      api::plan_answer(imported.info.mesh_id, r.cached, options.gripper, result, options.scene.X_WO,
+                       timing, warnings, figures, request.ranking);
+  if (request.pressure) {
+    const auto fields = compute_.run(
+        [&] {
+          std::vector<std::array<PadPressureField, 2>> out(result.grasps.size());
+          parallel_for(&compute_.pool(), out.size(), [&](size_t k) {
+            out[k] = pressure_fields(context, result.grasps[k], options.gripper);
+          });
+          return out;
+        },
+        clock.deadline);
+    for (size_t k = 0; k < fields.size(); ++k)
+      api::put_pressure_fields(answer["grasps"][k], fields[k]);
+  }
+  return answer;
 }
 
 api::Json Service::score(const api::ScoreRequest& request, const RequestClock& clock,
@@ -225,8 +241,14 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
                                               .scene = &scene_W,
                                               .gripper = &request.gripper,
                                               .score = &result});
-  return api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result, scene_W.X_WO,
-                           timing, warnings, figures);
+  api::Json answer = api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result,
+                                       scene_W.X_WO, timing, warnings, figures);
+  if (request.pressure && result.reject == RejectReason::none)
+    api::put_pressure_fields(
+        answer["grasp"],
+        compute_.run([&] { return pressure_fields(context, result.grasp, request.gripper); },
+                     clock.deadline));
+  return answer;
 }
 
 api::Json Service::mesh_status(const std::string& mesh_id) {

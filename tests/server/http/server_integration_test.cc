@@ -355,6 +355,59 @@ TEST(ServerAnswers, TheSegmentAnswerCarriesTheGeometryItsFaceIdsIndex) {
   EXPECT_FALSE(json_of(plain)["mesh"].contains("geometry"));
 }
 
+// issue 13: each returned contact's pressure field on request, in a plan (JSON body and
+// query) and a score: the cells' means sum to the contact's force integral, its grid is
+// a few hundred cells, and a score of a plan's grasp gives the plan's field back.
+TEST(ServerAnswers, PlanAndScoreCarryThePadsPressureFieldsOnRequest) {
+  ServerProcess server;
+  auto c = server.client();
+  const auto planned = c->Post("/v1/plan?max_grasps=2&include=pressure", bottle_stl(), "model/stl");
+  ASSERT_TRUE(planned);
+  ASSERT_EQ(planned->status, 200) << planned->body;
+  const Json a = json_of(planned);
+  ASSERT_FALSE(a["grasps"].empty());
+  for (const Json& g : a["grasps"])
+    for (const Json& contact : g["contacts"]) {
+      const Json& p = contact["pressure"];
+      ASSERT_TRUE(p.is_object()) << contact.dump();
+      const int ny = p["ny"], nz = p["nz"];
+      ASSERT_EQ(p["values"].size(), size_t(ny) * nz);
+      EXPECT_GT(ny * nz, 100);
+      EXPECT_LT(ny * nz, 700);
+      double sum = 0;
+      for (double v : p["values"]) {
+        EXPECT_GE(v, 0);
+        sum += v;
+      }
+      const double force = p["force_integral"];
+      EXPECT_GT(force, 0);
+      EXPECT_NEAR(sum * p["dy"].get<double>() * p["dz"].get<double>(), force, 1e-6 * force);
+      EXPECT_EQ(p["regions"], contact["regions"]);
+      // The grid's frame: x_axis is the pad's closing direction, against the normal.
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(p["x_axis"][i].get<double>(), -contact["normal"][i].get<double>(), 1e-12);
+    }
+  const Json grasp = a["grasps"][0];
+  const auto scored = post_json(
+      *c, "/v1/score", {{"mesh_id", a["mesh_id"]}, {"grasp", grasp}, {"include", {"pressure"}}});
+  ASSERT_TRUE(scored);
+  ASSERT_EQ(scored->status, 200) << scored->body;
+  const Json score_answer = json_of(scored);
+  const Json& back = score_answer["grasp"]["contacts"][0]["pressure"];
+  EXPECT_NEAR(back["force_integral"].get<double>(),
+              grasp["contacts"][0]["pressure"]["force_integral"].get<double>(),
+              1e-6 * grasp["contacts"][0]["pressure"]["force_integral"].get<double>());
+  const auto plain = post_json(*c, "/v1/plan", {{"mesh_id", a["mesh_id"]}, {"max_grasps", 1}});
+  ASSERT_TRUE(plain);
+  EXPECT_FALSE(json_of(plain)["grasps"][0]["contacts"][0].contains("pressure"));
+  const auto wrong =
+      post_json(*c, "/v1/plan", {{"mesh_id", a["mesh_id"]}, {"include", {"geometry"}}});
+  ASSERT_TRUE(wrong);
+  EXPECT_EQ(wrong->status, 400);
+  EXPECT_NE(wrong->body.find("include[0]: must be one of pressure"), std::string::npos)
+      << wrong->body;
+}
+
 TEST(ServerCache, EightConcurrentRequestsForOneNewMeshRunOneSegmentation) {
   ServerProcess server;
   const std::string stl = to_binary_stl(make_tokkuri());
@@ -593,6 +646,13 @@ TEST(ServerOpenApi, EveryFieldTheServerEmitsIsInTheDocument) {
   const Json grasp = json_of(plan)["grasps"][0];
   expect_documented("/v1/score", "post",
                     post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", grasp}}));
+  // The pressure fields on request (issue 13), in a plan and a score.
+  const auto with_pressure =
+      post_json(*c, "/v1/plan", {{"mesh_id", id}, {"max_grasps", 3}, {"include", {"pressure"}}});
+  expect_documented("/v1/plan", "post", with_pressure);
+  const auto scored_pressure =
+      post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", grasp}, {"include", {"pressure"}}});
+  expect_documented("/v1/score", "post", scored_pressure);
   Json far = grasp;
   far["pose"] = {{"position", {1, 1, 1}}};
   const auto rejected = post_json(*c, "/v1/score", {{"mesh_id", id}, {"grasp", far}});
