@@ -63,6 +63,19 @@ TEST(ServerRoutes, HealthReadinessMetricsVersionAndOpenApiAnswer) {
   ASSERT_TRUE(openapi);
   EXPECT_EQ(openapi->status, 200);
   EXPECT_EQ(json_of(openapi)["openapi"], "3.0.3");
+  // No object of the document names a key twice (a parser keeps one of the two values:
+  // which one is up to it).
+  std::vector<std::set<std::string>> open_objects;
+  std::vector<std::string> repeated;
+  Json::parse(openapi->body, [&](int, Json::parse_event_t event, Json& parsed) {
+    if (event == Json::parse_event_t::object_start) open_objects.emplace_back();
+    if (event == Json::parse_event_t::object_end) open_objects.pop_back();
+    if (event == Json::parse_event_t::key &&
+        !open_objects.back().insert(parsed.get<std::string>()).second)
+      repeated.push_back(parsed.get<std::string>());
+    return true;
+  });
+  EXPECT_TRUE(repeated.empty()) << "repeated keys, the first: " << repeated.front();
   auto metrics = c->Get("/metrics");
   ASSERT_TRUE(metrics);
   EXPECT_EQ(metrics->status, 200);
