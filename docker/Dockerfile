@@ -1,14 +1,14 @@
 # quadgrasp as a container: `docker compose -f docker/compose.yaml up --build`, or
 #   docker build -f docker/Dockerfile -t quadgrasp . && docker run --rm -p 127.0.0.1:8080:8080 quadgrasp
 # (from the repository root). Both stages install through scripts/install-deps.sh, the
-# script the README and .ci/run use: the build stage its build list, the runtime stage
+# script the README and .ci/run use: the build stage its build list (no test tools), the runtime stage
 # its runtime list (the shared libraries the binaries need; tests/docker_test.sh checks
 # the list against the binaries' NEEDED entries).
 
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN bash scripts/install-deps.sh
+RUN bash scripts/install-deps.sh build
 COPY . .
 RUN bash scripts/configure.sh build \
       -DQUADGRASP_BUILD_TESTS=OFF -DQUADGRASP_BUILD_BENCHMARKS=OFF -DQUADGRASP_BUILD_CLIENTS=OFF \

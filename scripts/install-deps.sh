@@ -2,6 +2,7 @@
 # The one list of what quadgrasp needs from Debian 12. Used by the README's two
 # commands, .ci/run and docker/Dockerfile. Installs only what is missing.
 #   scripts/install-deps.sh          build + test + benchmark dependencies
+#   scripts/install-deps.sh build    only what the build needs (docker/Dockerfile's build stage)
 #   scripts/install-deps.sh runtime  only the shared libraries the binaries need
 set -euo pipefail
 
@@ -9,7 +10,16 @@ build_packages=(
   g++ cmake make ninja-build pkg-config ca-certificates curl python3
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcpp-httplib-dev libfcl-dev
   libssl-dev libqhull-dev libcli11-dev libgtest-dev libbenchmark-dev
-  assimp-testmodels wrk clang-format
+  libjs-three
+)
+# libjs-three: three.js r111 for the web viewer, compiled into the binary
+# (server/http/viewer_assets.h): Debian's, pinned by the release like every other
+# dependency, served from the binary with no network at run time; r111's classic scripts
+# (three.min.js, examples/js/controls/OrbitControls.js) need no bundler. The tests: the
+# assimp models, the load generator, the formatter, and Chromium driven over its DevTools
+# protocol (python3-websocket) for the viewer's browser test.
+test_packages=(
+  assimp-testmodels wrk clang-format chromium python3-websocket
 )
 # What docker/Dockerfile's runtime stage needs: the packages of the libraries that
 # bin/quadgrasp and bin/quadgrasp-import link (readelf NEEDED; libc6, libstdc++6 and
@@ -19,7 +29,11 @@ runtime_packages=(
   libassimp5 libfcl0.7 libcpp-httplib0.11 libqhull-r8.0 libssl3 ca-certificates curl
 )
 
-if [ "${1:-build}" = runtime ]; then wanted=("${runtime_packages[@]}"); else wanted=("${build_packages[@]}"); fi
+case "${1:-all}" in
+  runtime) wanted=("${runtime_packages[@]}") ;;
+  build) wanted=("${build_packages[@]}") ;;
+  *) wanted=("${build_packages[@]}" "${test_packages[@]}") ;;
+esac
 
 missing=()
 for p in "${wanted[@]}"; do

@@ -76,6 +76,16 @@ foreach(mode ${client_modes})
   set_tests_properties(clients_${mode} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77
                        ENVIRONMENT "${client_test_environment}")
 endforeach()
+# The web viewer in Debian's headless Chromium against a real server (issue 13; skipped,
+# exit 77, where Chromium or python3-websocket is missing). Debian's python3: the
+# websocket module is Debian's.
+find_program(QUADGRASP_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(QUADGRASP_DEBIAN_PYTHON)
+  add_test(NAME viewer_in_chromium
+           COMMAND ${QUADGRASP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.py
+                   ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(viewer_in_chromium PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 COST 30)
+endif()
 add_test(NAME docker_files
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/docker_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(docker_files PROPERTIES TIMEOUT 120)

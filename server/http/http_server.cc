@@ -12,6 +12,7 @@
 #include "core/common/parse_number.h"
 #include "server/http/json_log.h"
 #include "server/http/openapi_document.h"
+#include "server/http/viewer_assets.h"
 #include "server/service/problem.h"
 
 namespace quadgrasp::server {
@@ -268,6 +269,8 @@ const std::vector<RouteSpec>& HttpServer::routes() {
       {"GET", "/readyz", &HttpServer::readyz, false, false},
       {"GET", "/metrics", &HttpServer::metrics, false, false},
       {"GET", "/openapi.json", &HttpServer::openapi, false, false},
+      {"GET", "/viewer", &HttpServer::viewer, false, false},
+      {"GET", "/viewer/{id}", &HttpServer::viewer, false, false},
   };
   return table;
 }
@@ -675,6 +678,30 @@ void HttpServer::openapi(RequestContext& context, const Request&, Response& res,
   context.status = 200;
   const std::string_view doc = openapi_document();
   res.set_content(doc.data(), doc.size(), "application/json");
+}
+
+void HttpServer::viewer(RequestContext& context, const Request& req, Response& res,
+                        const httplib::ContentReader*) {
+  const std::string name = req.matches.size() > 1 ? std::string(req.matches[1]) : "";
+  const ViewerAsset* asset = viewer_asset(name);
+  if (!asset)
+    throw HttpError(404, "no viewer file '" + name +
+                             "' (the viewer is GET /viewer: index.html, viewer.js, three.min.js, "
+                             "OrbitControls.js)");
+  if (!viewer_has_three())
+    throw HttpError(503,
+                    "this build of quadgrasp has no three.js: install Debian's libjs-three "
+                    "(scripts/install-deps.sh) and build again");
+  res.status = 200;
+  context.status = 200;
+  // Nothing from anywhere but this server: the page works offline and cannot be made to
+  // load a script from elsewhere.
+  res.set_header(
+      "Content-Security-Policy",
+      "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_header("Cache-Control", "no-cache");
+  res.set_content(asset->body.data(), asset->body.size(), std::string(asset->content_type));
 }
 
 }  // namespace quadgrasp::server

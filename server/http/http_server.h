@@ -3,8 +3,10 @@
 // route computes is Service's business; connections are GuardedServer's.
 //
 // Routes: POST /v1/segment, /v1/plan, /v1/score; GET and DELETE /v1/meshes/{id};
-// GET /v1/version, /healthz, /readyz, /metrics, /openapi.json. Another method on a
-// known path is 405 with Allow; an unknown path 404.
+// GET /v1/version, /healthz, /readyz, /metrics, /openapi.json, /viewer and
+// /viewer/{file} (the web viewer: static files with no data, public like /openapi.json;
+// everything it shows comes through /v1, with the API key when there is one). Another
+// method on a known path is 405 with Allow; an unknown path 404.
 //
 // Before a POST body is read (from the headers alone, also before "100 Continue"):
 // 401 without the API key on /v1 routes; 415 for a Content-Encoding (gzip, br, ...:
@@ -102,6 +104,8 @@ class HttpServer {
                const httplib::ContentReader* body);
   void openapi(RequestContext& context, const httplib::Request& req, httplib::Response& res,
                const httplib::ContentReader* body);
+  void viewer(RequestContext& context, const httplib::Request& req, httplib::Response& res,
+              const httplib::ContentReader* body);
 
   // A POST route: read the body under the limits, parse it, let `answer` compute.
   template <class Answer>

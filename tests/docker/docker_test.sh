@@ -35,7 +35,7 @@ has "$src/scripts/test.sh" '^bash scripts/install-deps\.sh$' "scripts/test.sh mu
 # Both stages through the same script.
 has "$dockerfile" '^FROM debian:bookworm(-slim)? AS build' "the build stage must be Debian 12"
 has "$dockerfile" '^FROM debian:bookworm(-slim)? AS runtime' "the runtime stage must be Debian 12"
-has "$dockerfile" '^RUN bash scripts/install-deps\.sh$' "the build stage must run scripts/install-deps.sh"
+has "$dockerfile" '^RUN bash scripts/install-deps\.sh build$' "the build stage must run scripts/install-deps.sh build"
 has "$dockerfile" '^RUN bash scripts/install-deps\.sh runtime' "the runtime stage must run scripts/install-deps.sh runtime"
 [ "$(grep -c '^COPY scripts/install-deps\.sh scripts/install-deps\.sh$' "$dockerfile")" -eq 2 ] ||
   fail "$dockerfile: each stage must COPY scripts/install-deps.sh"

@@ -98,6 +98,41 @@ TEST(ServerRoutes, HealthReadinessMetricsVersionAndOpenApiAnswer) {
   EXPECT_TRUE(logged);
 }
 
+// issue 13: the viewer's files from the binary, with nothing from elsewhere allowed; an
+// unknown file is a 404 problem; a key on /v1 does not hide the page (it has no data),
+// while what the page asks for through /v1 needs the key.
+TEST(ServerRoutes, TheViewerIsServedFromTheBinaryWithAStrictPolicy) {
+  ServerProcess server;
+  auto c = server.client();
+  const auto page = c->Get("/viewer");
+  ASSERT_TRUE(page);
+  ASSERT_EQ(page->status, 200) << page->body;
+  EXPECT_EQ(page->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_NE(page->body.find("id=\"app\""), std::string::npos);
+  EXPECT_NE(page->body.find("data-status=\"loading\""), std::string::npos);
+  const std::string policy = page->get_header_value("Content-Security-Policy");
+  EXPECT_NE(policy.find("default-src 'self'"), std::string::npos) << policy;
+  for (const char* file : {"viewer.js", "three.min.js", "OrbitControls.js"}) {
+    const auto r = c->Get((std::string("/viewer/") + file).c_str());
+    ASSERT_TRUE(r) << file;
+    EXPECT_EQ(r->status, 200) << file;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "text/javascript; charset=utf-8") << file;
+    EXPECT_GT(r->body.size(), 1000u) << file;
+  }
+  EXPECT_NE(c->Get("/viewer/three.min.js")->body.find("REVISION=\"111\""), std::string::npos);
+  const auto missing = c->Get("/viewer/secrets.txt");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_NE(missing->body.find("no viewer file 'secrets.txt'"), std::string::npos);
+  EXPECT_EQ(c->Get("/viewer/..%2Fopenapi.json")->status, 404);
+
+  const std::string key_file = testing::write_temp_file("viewer_key.txt", "s3cret-viewer-key\n");
+  ServerProcess keyed({"--api-key-file", key_file});
+  auto k = keyed.client();
+  EXPECT_EQ(k->Get("/viewer")->status, 200);
+  EXPECT_EQ(post_json(*k, "/v1/segment", {{"mesh_id", std::string(64, 'a')}})->status, 401);
+}
+
 TEST(ServerRoutes, RequestIdIsEchoedOrMade) {
   ServerProcess server;
   auto c = server.client();
