@@ -27,7 +27,7 @@ void add_serve_command(CLI::App& root, server::ServeConfig& config) {
   server::add_serve_options(*app, config);
 }
 
-int run_serve(server::ServeConfig& config) {
+int run_serve(server::ServeConfig& config, const std::function<void(int port)>& on_listening) {
   using namespace quadgrasp::server;
   try {
     validate(config);
@@ -87,7 +87,10 @@ int run_serve(server::ServeConfig& config) {
             {"max_body_bytes", config.max_body_bytes},
             {"api_key", !config.api_key_file.empty()},
             {"version", QUADGRASP_VERSION}});
+  std::thread hook;
+  if (on_listening) hook = std::thread([&on_listening, port] { on_listening(port); });
   http.serve();
+  if (hook.joinable()) hook.join();
   std::thread watching;
   {
     std::lock_guard lock(mutex);

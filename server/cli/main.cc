@@ -11,6 +11,7 @@
 #include "server/cli/cli_score.h"
 #include "server/cli/cli_segment.h"
 #include "server/cli/cli_serve.h"
+#include "server/cli/cli_view.h"
 
 int main(int argc, char** argv) {
   using namespace quadgrasp::cli;
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
   add_score_command(app, score_args);
   quadgrasp::server::ServeConfig serve_config;
   add_serve_command(app, serve_config);
+  ViewArgs view_args;
+  add_view_command(app, view_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("plan")) return run_plan(plan_args);
     if (app.got_subcommand("score")) return run_score(score_args);
     if (app.got_subcommand("serve")) return run_serve(serve_config);
+    if (app.got_subcommand("view")) return run_view(view_args);
   } catch (const quadgrasp::InputError& e) {
     std::cerr << "quadgrasp: error: " << e.what() << '\n';
     return kExitBadInput;

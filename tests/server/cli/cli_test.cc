@@ -6,7 +6,9 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <tuple>
@@ -238,6 +240,56 @@ TEST(CommandLine, BadInputExitsTwoWithOneLine) {
   EXPECT_EQ(run("segment " + ok + " --unit furlong").status, 2);
   EXPECT_EQ(run("segment /no/such/file.stl").status, 2);
   EXPECT_EQ(run("plan " + ok + " --contact-model magic").status, 2);
+}
+
+// issue 13: `quadgrasp view MESH` serves on loopback with the mesh loaded and prints the
+// viewer's URL (one line on stdout); the page and the mesh by id answer there; SIGTERM
+// ends it cleanly. A bad mesh is bad input: exit 2, one line, no server left behind.
+TEST(CommandLine, ViewServesTheViewerWithTheMeshAndPrintsItsUrl) {
+  const std::string mesh =
+      testing::write_temp_file("view.stl", to_binary_stl(make_sphere(0.04, 0.5)));
+  const std::string err_path = testing::write_temp_file("view_stderr.txt", "");
+  FILE* pipe = popen(("sh -c 'echo $$; exec " + testing::bin_dir() + "/quadgrasp view " + mesh +
+                      " 2> " + err_path + "'")
+                         .c_str(),
+                     "r");
+  ASSERT_NE(pipe, nullptr);
+  char line[512];
+  ASSERT_NE(fgets(line, sizeof line, pipe), nullptr);
+  const int pid = std::atoi(line);
+  ASSERT_GT(pid, 0);
+  ASSERT_NE(fgets(line, sizeof line, pipe), nullptr) << testing::read_file(err_path);
+  std::string url = line;
+  url.erase(url.find_last_not_of("\n") + 1);
+  const std::string prefix = "http://127.0.0.1:";
+  ASSERT_EQ(url.rfind(prefix, 0), 0u) << url;
+  const size_t id_at = url.find("/viewer?mesh_id=");
+  ASSERT_NE(id_at, std::string::npos) << url;
+  const std::string base = url.substr(0, id_at), id = url.substr(id_at + 16);
+  EXPECT_EQ(id.size(), 64u);
+  auto http_status = [](const std::string& curl_args) {
+    FILE* p = popen(("curl -s -o /dev/null -w '%{http_code}' " + curl_args).c_str(), "r");
+    char code[16] = {};
+    if (p) {
+      if (!fgets(code, sizeof code, p)) code[0] = 0;
+      pclose(p);
+    }
+    return std::atoi(code);
+  };
+  EXPECT_EQ(http_status("'" + url + "'"), 200);
+  EXPECT_EQ(http_status(base + "/viewer/viewer.js"), 200);
+  EXPECT_EQ(http_status("-H 'Content-Type: application/json' -d '{\"mesh_id\":\"" + id +
+                        "\",\"include\":[\"geometry\"]}' " + base + "/v1/segment"),
+            200);
+  kill(pid, SIGTERM);
+  const int status = pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << testing::read_file(err_path);
+
+  const CliRun bad = run("view " + testing::write_temp_file("bad_view.stl", "solid x\n"));
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_TRUE(bad.out.empty()) << bad.out;
+  EXPECT_NE(bad.err.find("quadgrasp: error: "), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("truncated"), std::string::npos) << bad.err;
 }
 
 // issue 9: the command line's answers carry the same warnings as the server's.
