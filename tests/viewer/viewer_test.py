@@ -12,7 +12,8 @@ through the page's file input.
 
   tests/viewer/viewer_test.py BIN_DIR SOURCE_DIR [SHOTS_DIR]
 
-SHOTS_DIR keeps the screenshots (the README's). Exits 77 (skipped) with a message when
+SHOTS_DIR keeps the screenshots (the README's: tests/viewer/screenshots). Exits 77
+(skipped) with a message when
 Chromium or python3-websocket is missing.
 """
 import base64
@@ -153,6 +154,11 @@ class Page:
             self.send("Input.dispatchMouseEvent", type=kind, x=box[0], y=box[1], button="left",
                       clickCount=1)
 
+    def open_file(self, path):
+        document = self.send("DOM.getDocument")
+        node = self.send("DOM.querySelector", nodeId=document["root"]["nodeId"], selector="#file")
+        self.send("DOM.setFileInputFiles", nodeId=node["nodeId"], files=[os.path.abspath(path)])
+
     def screenshot(self, path):
         png = base64.b64decode(self.send("Page.captureScreenshot", format="png")["data"])
         if path:
@@ -215,7 +221,7 @@ def main():
 
         chrome = subprocess.Popen(
             [CHROMIUM, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",
-             "--enable-unsafe-swiftshader", "--window-size=1280,800", "--remote-debugging-port=0",
+             "--enable-unsafe-swiftshader", "--window-size=1100,700", "--remote-debugging-port=0",
              "--user-data-dir=" + os.path.join(work, "profile"), "--no-first-run",
              "about:blank"], stderr=subprocess.PIPE, text=True)
         devtools = None
@@ -231,9 +237,14 @@ def main():
         targets = json.load(urllib.request.urlopen(http + "/json/list"))
         page = Page([t for t in targets if t["type"] == "page"][0]["webSocketDebuggerUrl"])
 
-        # 1. The bottle by id: as many clusters and grasps as the API returns.
-        page.send("Page.navigate", url=base + "/viewer?mesh_id=" + mesh_id)
+        # 1. The shipped bottle through the page's file input, as a user opens it: as many
+        # clusters and grasps as the API returns.
+        page.send("Page.navigate", url=base + "/viewer")
+        page.wait(lambda s: s["status"] == "ready", "the empty page")
+        page.open_file(os.path.join(source, "clients/meshes/pet_bottle.stl"))
         s = page.wait(lambda s: s["status"] == "ready" and s["grasps"] != "0", "the bottle")
+        if page.eval("location.search") != "?mesh_id=" + mesh_id:
+            fail("the page did not name the bottle's mesh id: " + page.eval("location.search"))
         if int(s["clusters"]) != clusters:
             fail("the page drew %s clusters, the API has %d" % (s["clusters"], clusters))
         if int(s["grasps"]) != len(plain["grasps"]):
@@ -277,8 +288,22 @@ def main():
         time.sleep(0.5)
         check_not_blank(page.screenshot(shots and os.path.join(shots, "viewer_table.png")),
                         scene_left, "on a table")
+        # ... and a box beside it, typed into the obstacles field: the API's plan with both.
+        beside = {"type": "box", "pose": {"position": [0.06, 0, 0.1]}, "size": [0.03, 0.2, 0.2]}
+        crowded = post(base + "/v1/plan", {"mesh_id": mesh_id, "max_grasps": 10, "obstacles": [
+            beside, {"type": "plane", "point": [0, 0, seg["mesh"]["bbox_min"][2]],
+                     "normal": [0, 0, 1]}]})
+        page.eval("document.getElementById('obstacles').value = %s" % json.dumps(json.dumps([beside])))
+        page.click("#replan")
+        s = page.wait(lambda s: s["status"] == "ready" and s.get("obstacles") == "2", "the box")
+        if int(s["grasps"]) != len(crowded["grasps"]):
+            fail("beside a box the page drew %s grasps, the API returned %d"
+                 % (s["grasps"], len(crowded["grasps"])))
 
-        # 5. A file through the page's input: a 12-triangle box, 6 plane clusters.
+        # 5. By id (a mesh the service holds) and another file: a 12-triangle box, 6 planes.
+        page.send("Page.navigate", url=base + "/viewer?mesh_id=" + mesh_id)
+        page.wait(lambda s: s["status"] == "ready" and s["grasps"] == str(len(plain["grasps"])),
+                  "the bottle by id")
         box = os.path.join(work, "box.obj")
         with open(box, "w") as f:
             f.write("".join("v %g %g %g\n" % (x, y, z) for x in (0, 0.05) for y in (0, 0.04)
@@ -286,9 +311,7 @@ def main():
             for a, b, c in [(1, 3, 7), (1, 7, 5), (2, 6, 8), (2, 8, 4), (1, 5, 6), (1, 6, 2),
                             (3, 4, 8), (3, 8, 7), (1, 2, 4), (1, 4, 3), (5, 7, 8), (5, 8, 6)]:
                 f.write("f %d %d %d\n" % (a, b, c))
-        document = page.send("DOM.getDocument")
-        node = page.send("DOM.querySelector", nodeId=document["root"]["nodeId"], selector="#file")
-        page.send("DOM.setFileInputFiles", nodeId=node["nodeId"], files=[box])
+        page.open_file(box)
         s = page.wait(lambda s: s["status"] == "ready" and s["clusters"] == "6", "the box file")
 
         if page.errors:

@@ -388,7 +388,37 @@ function drawObstacles(list) {
       g.matrix.copy(poseMatrix({ position: o.pose.position,
                                  orientation: o.pose.orientation || [0, 0, 0, 1] }));
       obstacleGroup.add(g);
-    }  // a mesh obstacle is named by id: not drawn
+    } else if (o.type === 'mesh') {  // by id (its geometry asked for) or inline arrays
+      const group = obstacleGroup;
+      const drawn = (vertices, faces) => {
+        const g = new THREE.BufferGeometry();
+        g.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(vertices.flat()), 3));
+        g.setIndex(faces.flat());
+        g.computeVertexNormals();
+        const m = new THREE.Mesh(g, new THREE.MeshLambertMaterial(
+          { color: 0x777777, transparent: true, opacity: 0.5, depthWrite: false }));
+        if (o.pose) {
+          m.matrixAutoUpdate = false;
+          m.matrix.copy(poseMatrix({ position: o.pose.position,
+                                     orientation: o.pose.orientation || [0, 0, 0, 1] }));
+        }
+        group.add(m);
+      };
+      if (o.mesh && o.mesh.vertices) {
+        drawn(o.mesh.vertices, o.mesh.faces);
+      } else if (o.mesh_id) {
+        call('/v1/segment', { mesh_id: o.mesh_id, include: ['geometry'], levels: [0.008] })
+          .then((a) => {
+            const geo = a.mesh.geometry, off = decodeWords(geo.positions, Float32Array);
+            const t = decodeWords(geo.triangles, Uint32Array), v = [], f = [];
+            for (let i = 0; i < off.length; i += 3)
+              v.push([off[i] + geo.origin[0], off[i + 1] + geo.origin[1], off[i + 2] + geo.origin[2]]);
+            for (let i = 0; i < t.length; i += 3) f.push([t[i], t[i + 1], t[i + 2]]);
+            drawn(v, f);
+          })
+          .catch((e) => setState('error', 'obstacle ' + o.mesh_id + ': ' + e.message));
+      }
+    }
   }
   scene.add(obstacleGroup);
   app.dataset.obstacles = String(list.length);
