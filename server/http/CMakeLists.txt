@@ -17,6 +17,11 @@ set(orbit_js ${QUADGRASP_THREE_DIR}/examples/js/controls/OrbitControls.js)
 if(EXISTS ${three_js} AND EXISTS ${orbit_js})
   file(READ ${three_js} QUADGRASP_THREE_JS)
   file(READ ${orbit_js} QUADGRASP_ORBIT_JS)
+  # The page is written against r111 (bookworm's 111+dfsg1-3): say so if another is found.
+  string(FIND "${QUADGRASP_THREE_JS}" "REVISION=\"111\"" revision_at)
+  if(revision_at EQUAL -1)
+    message(WARNING "${three_js} is not three.js r111: the viewer is written against r111")
+  endif()
   list(APPEND viewer_files ${three_js} ${orbit_js})
 else()
   message(WARNING "three.js not found in ${QUADGRASP_THREE_DIR} (Debian libjs-three): "

@@ -154,6 +154,16 @@ class Page:
             self.send("Input.dispatchMouseEvent", type=kind, x=box[0], y=box[1], button="left",
                       clickCount=1)
 
+    def navigate(self, url):
+        """Page.navigate, returning once the new document runs (the old one is marked)."""
+        self.eval("window.__quadgrasp_old_page = true")
+        self.send("Page.navigate", url=url)
+        end = time.time() + 30
+        while self.eval("window.__quadgrasp_old_page === true || document.readyState !== 'complete'"):
+            if time.time() > end:
+                fail("the page did not load " + url)
+            time.sleep(0.05)
+
     def open_file(self, path):
         document = self.send("DOM.getDocument")
         node = self.send("DOM.querySelector", nodeId=document["root"]["nodeId"], selector="#file")
@@ -239,7 +249,7 @@ def main():
 
         # 1. The shipped bottle through the page's file input, as a user opens it: as many
         # clusters and grasps as the API returns.
-        page.send("Page.navigate", url=base + "/viewer")
+        page.navigate(base + "/viewer")
         page.wait(lambda s: s["status"] == "ready", "the empty page")
         page.open_file(os.path.join(source, "clients/meshes/pet_bottle.stl"))
         s = page.wait(lambda s: s["status"] == "ready" and s["grasps"] != "0", "the bottle")
@@ -301,7 +311,7 @@ def main():
                  % (s["grasps"], len(crowded["grasps"])))
 
         # 5. By id (a mesh the service holds) and another file: a 12-triangle box, 6 planes.
-        page.send("Page.navigate", url=base + "/viewer?mesh_id=" + mesh_id)
+        page.navigate(base + "/viewer?mesh_id=" + mesh_id)
         page.wait(lambda s: s["status"] == "ready" and s["grasps"] == str(len(plain["grasps"])),
                   "the bottle by id")
         box = os.path.join(work, "box.obj")
