@@ -9,9 +9,12 @@ configure_file(openapi_document.cc.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_docume
 set(QUADGRASP_THREE_DIR /usr/share/javascript/three CACHE PATH
     "three.js r111 for the viewer (Debian libjs-three): three.min.js, examples/js/controls/")
 set(viewer_files ${CMAKE_CURRENT_SOURCE_DIR}/viewer/index.html
-    ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js)
+    ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js ${CMAKE_CURRENT_SOURCE_DIR}/viewer/login.html
+    ${CMAKE_CURRENT_SOURCE_DIR}/viewer/login.js)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/viewer/index.html QUADGRASP_VIEWER_HTML)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.js QUADGRASP_VIEWER_JS)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/viewer/login.html QUADGRASP_LOGIN_HTML)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/viewer/login.js QUADGRASP_LOGIN_JS)
 set(three_js ${QUADGRASP_THREE_DIR}/three.min.js)
 set(orbit_js ${QUADGRASP_THREE_DIR}/examples/js/controls/OrbitControls.js)
 if(EXISTS ${three_js} AND EXISTS ${orbit_js})

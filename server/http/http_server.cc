@@ -35,6 +35,38 @@ bool matches(std::string_view pattern, std::string_view path) {
   }
 }
 
+// The API key a request carries: its Authorization header; for the viewer's files
+// without one, the cookie its key page sets (a browser's navigation cannot send a
+// header), as "Bearer <key>".
+std::string credential_of(const Request& req) {
+  if (req.has_header("Authorization")) return req.get_header_value("Authorization");
+  if (req.path != "/viewer" && req.path.rfind("/viewer/", 0) != 0) return "";
+  const std::string cookies = req.get_header_value("Cookie");
+  constexpr std::string_view kName = "quadgrasp_api_key=";
+  for (size_t at = 0; at < cookies.size();) {
+    const size_t end = std::min(cookies.find(';', at), cookies.size());
+    std::string_view cookie = std::string_view(cookies).substr(at, end - at);
+    while (!cookie.empty() && cookie.front() == ' ') cookie.remove_prefix(1);
+    if (cookie.substr(0, kName.size()) == kName) {
+      // encodeURIComponent's escapes undone: %XX, nothing else.
+      std::string key;
+      const std::string_view v = cookie.substr(kName.size());
+      for (size_t i = 0; i < v.size(); ++i) {
+        if (v[i] == '%' && i + 2 < v.size() && std::isxdigit(uint8_t(v[i + 1])) &&
+            std::isxdigit(uint8_t(v[i + 2]))) {
+          key.push_back(char(std::stoi(std::string(v.substr(i + 1, 2)), nullptr, 16)));
+          i += 2;
+        } else {
+          key.push_back(v[i]);
+        }
+      }
+      return "Bearer " + key;
+    }
+    at = end + 1;
+  }
+  return "";
+}
+
 // httplib's regular expression for a table pattern.
 std::string route_regex(std::string pattern) {
   const size_t id = pattern.find("{id}");
@@ -269,8 +301,10 @@ const std::vector<RouteSpec>& HttpServer::routes() {
       {"GET", "/readyz", &HttpServer::readyz, false, false},
       {"GET", "/metrics", &HttpServer::metrics, false, false},
       {"GET", "/openapi.json", &HttpServer::openapi, false, false},
-      {"GET", "/viewer", &HttpServer::viewer, false, false},
-      {"GET", "/viewer/{id}", &HttpServer::viewer, false, false},
+      {"GET", "/viewer", &HttpServer::viewer, true, false},
+      {"GET", "/viewer/login", &HttpServer::viewer, false, false},
+      {"GET", "/viewer/login.js", &HttpServer::viewer, false, false},
+      {"GET", "/viewer/{id}", &HttpServer::viewer, true, false},
   };
   return table;
 }
@@ -342,14 +376,22 @@ bool HttpServer::precheck(RequestContext& context, const Request& req, Response&
                        " (allowed: " + path.allow + ")",
                    {{"Allow", path.allow}},
                    {}});
-  if (context.route->needs_key && api_key_ &&
-      !api_key_->accepts(req.get_header_value("Authorization")))
+  if (context.route->needs_key && api_key_ && !api_key_->accepts(credential_of(req))) {
+    // A browser opening the viewer: to the key page, which sets the cookie.
+    if (std::string_view(context.route->pattern) == "/viewer") {
+      const std::string id = req.get_param_value("mesh_id");
+      res.status = context.status = 303;
+      res.set_header("Location",
+                     "/viewer/login" + (api::is_mesh_id(id) ? "?mesh_id=" + id : std::string()));
+      return false;
+    }
     return refuse({401,
                    req.has_header("Authorization")
                        ? "the API key is not accepted"
                        : "this route needs 'Authorization: Bearer <API key>'",
                    {{"WWW-Authenticate", "Bearer realm=\"quadgrasp\""}},
                    {}});
+  }
   if (req.method != "POST") {
     if (has_body(req)) close_after(req);  // a GET or DELETE body is not read, nor wanted
     return true;
@@ -682,7 +724,7 @@ void HttpServer::openapi(RequestContext& context, const Request&, Response& res,
 
 void HttpServer::viewer(RequestContext& context, const Request& req, Response& res,
                         const httplib::ContentReader*) {
-  const std::string name = req.matches.size() > 1 ? std::string(req.matches[1]) : "";
+  const std::string name = req.path.size() > 8 ? req.path.substr(8) : "";  // after "/viewer/"
   const ViewerAsset* asset = viewer_asset(name);
   if (!asset)
     throw HttpError(404, "no viewer file '" + name +

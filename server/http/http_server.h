@@ -4,9 +4,10 @@
 //
 // Routes: POST /v1/segment, /v1/plan, /v1/score; GET and DELETE /v1/meshes/{id};
 // GET /v1/version, /healthz, /readyz, /metrics, /openapi.json, /viewer and
-// /viewer/{file} (the web viewer: static files with no data, public like /openapi.json;
-// everything it shows comes through /v1, with the API key when there is one). Another
-// method on a known path is 405 with Allow; an unknown path 404.
+// /viewer/{file} (the web viewer, behind the API key like /v1 when there is one: from
+// the Authorization header, or for a browser the cookie its key page /viewer/login sets;
+// a browser without it is sent there). Another method on a known path is 405 with
+// Allow; an unknown path 404.
 //
 // Before a POST body is read (from the headers alone, also before "100 Continue"):
 // 401 without the API key on /v1 routes; 415 for a Content-Encoding (gzip, br, ...:

@@ -15,8 +15,8 @@ struct ViewerAsset {
   std::string_view body;
 };
 
-// "" is the page (index.html); else viewer.js, three.min.js, OrbitControls.js; null for
-// any other name.
+// "" is the page (index.html); "login" the key page (login.html, with login.js); else
+// viewer.js, three.min.js, OrbitControls.js; null for any other name.
 const ViewerAsset* viewer_asset(std::string_view name);
 
 // Whether three.js was found when the binary was built.

@@ -7,8 +7,9 @@ opens the shipped bottle by id, and checks: no console error or exception; the p
 as many clusters (finest level) and grasps as the API returns for the same questions; a
 click on a grasp selects it and shows its numbers; a re-score through the slider answers;
 the screenshots are not blank (many colours, the mesh in the middle of the scene). Also a
-table under the object (a plane obstacle drawn, the plan asked with it) and a file opened
-through the page's file input.
+table under the object and a box beside it (the plans asked with them), a file opened
+through the page's file input, and a server with an API key: the browser sent to the key
+page, and the viewer working once the key is given there.
 
   tests/viewer/viewer_test.py BIN_DIR SOURCE_DIR [SHOTS_DIR]
 
@@ -197,6 +198,20 @@ def check_not_blank(png, scene_left, label):
           % (label, len(colours), off, len(middle)))
 
 
+def start_server(bin_dir, log_path, args=()):
+    log = open(log_path, "w+")
+    server = subprocess.Popen([os.path.join(bin_dir, "quadgrasp"), "serve", "--listen",
+                               "127.0.0.1:0", *args], stderr=log)
+    for _ in range(200):
+        log.seek(0)
+        m = re.search(r'"event":"listening".*?"port":(\d+)', log.read())
+        if m:
+            return server, "http://127.0.0.1:%d" % int(m.group(1))
+        time.sleep(0.05)
+    server.kill()
+    fail("the server did not start: " + open(log_path).read())
+
+
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
@@ -205,22 +220,9 @@ def main():
     if shots:
         os.makedirs(shots, exist_ok=True)
     work = tempfile.mkdtemp(prefix="quadgrasp-viewer-")
-    server = chrome = None
+    server = keyed = chrome = None
     try:
-        log = open(os.path.join(work, "server.log"), "w+")
-        server = subprocess.Popen([os.path.join(bin_dir, "quadgrasp"), "serve", "--listen",
-                                   "127.0.0.1:0"], stderr=log)
-        port = None
-        for _ in range(200):
-            log.seek(0)
-            m = re.search(r'"event":"listening".*?"port":(\d+)', log.read())
-            if m:
-                port = int(m.group(1))
-                break
-            time.sleep(0.05)
-        if not port:
-            fail("the server did not start")
-        base = "http://127.0.0.1:%d" % port
+        server, base = start_server(bin_dir, os.path.join(work, "server.log"))
         bottle = open(os.path.join(source, "clients/meshes/pet_bottle.stl"), "rb").read()
         seg = post(base + "/v1/segment", bottle, "model/stl")
         mesh_id = seg["mesh_id"]
@@ -326,10 +328,40 @@ def main():
 
         if page.errors:
             fail("console errors: " + "; ".join(page.errors))
-        print("OK: %d clusters and %d grasps drawn, the click and re-score answered, the table "
-              "and a file opened; no console error" % (clusters, len(plain["grasps"])))
+
+        # 6. With --api-key-file: the viewer sends a browser to its key page; with the key
+        # given there, it opens the bottle by id and its /v1 calls carry the key.
+        key = "viewer/test=key"
+        with open(os.path.join(work, "key.txt"), "w") as f:
+            f.write(key + "\n")
+        keyed, keyed_base = start_server(bin_dir, os.path.join(work, "keyed.log"),
+                                         ("--api-key-file", os.path.join(work, "key.txt")))
+        req = urllib.request.Request(keyed_base + "/v1/segment", data=bottle, headers={
+            "Content-Type": "model/stl", "Authorization": "Bearer " + key})
+        urllib.request.urlopen(req, timeout=120).read()
+        page.navigate(keyed_base + "/viewer?mesh_id=" + mesh_id)
+        if not page.eval("location.pathname") == "/viewer/login":
+            fail("without the key the viewer did not send the browser to its key page: "
+                 + page.eval("location.href"))
+        page.eval("document.getElementById('key').value = %s" % json.dumps(key))
+        page.eval("window.__quadgrasp_old_page = true")
+        page.eval("document.querySelector('#login button').click()")
+        end = time.time() + 30
+        while page.eval("window.__quadgrasp_old_page === true || document.readyState !== 'complete'"):
+            if time.time() > end:
+                fail("the key page did not go back to the viewer")
+            time.sleep(0.05)
+        s = page.wait(lambda s: s["status"] == "ready" and s["grasps"] != "0", "the keyed viewer")
+        if int(s["grasps"]) != len(plain["grasps"]):
+            fail("behind the key the page drew %s grasps, the API returned %d"
+                 % (s["grasps"], len(plain["grasps"])))
+        if page.errors:
+            fail("console errors behind the key: " + "; ".join(page.errors))
+        print("OK: %d clusters and %d grasps drawn, the click and re-score answered, the table, a "
+              "box, a file and the keyed viewer opened; no console error"
+              % (clusters, len(plain["grasps"])))
     finally:
-        for p in (chrome, server):
+        for p in (chrome, server, keyed):
             if p:
                 p.terminate()
                 try:

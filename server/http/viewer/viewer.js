@@ -14,8 +14,13 @@ function setState(status, error) {
 }
 
 // ---- the API ----------------------------------------------------------------------------
-// With --api-key-file, /v1 answers 401: the key is asked for once and kept for the tab.
-function apiKey() { return sessionStorage.getItem('quadgrasp_api_key'); }
+// With --api-key-file the server let this page open only with the key in its cookie
+// (GET /viewer/login sets it); /v1 wants it as a bearer token. Asked for again on a 401.
+function apiKey() {
+  const cookie = document.cookie.split('; ').find((c) => c.startsWith('quadgrasp_api_key='));
+  if (cookie) return decodeURIComponent(cookie.slice('quadgrasp_api_key='.length));
+  return sessionStorage.getItem('quadgrasp_api_key');
+}
 async function call(path, body, contentType) {
   for (let attempt = 0; attempt < 2; ++attempt) {
     const headers = { 'Content-Type': contentType || 'application/json' };

@@ -99,9 +99,10 @@ TEST(ServerRoutes, HealthReadinessMetricsVersionAndOpenApiAnswer) {
 }
 
 // issue 13: the viewer's files from the binary, with nothing from elsewhere allowed; an
-// unknown file is a 404 problem; a key on /v1 does not hide the page (it has no data),
-// while what the page asks for through /v1 needs the key.
-TEST(ServerRoutes, TheViewerIsServedFromTheBinaryWithAStrictPolicy) {
+// unknown file is a 404 problem. With a key, the viewer is behind it like /v1: from the
+// Authorization header, or the cookie its key page sets (percent-encoded, as the page's
+// encodeURIComponent writes it); a browser without it is sent to the key page.
+TEST(ServerRoutes, TheViewerIsServedFromTheBinaryBehindTheKey) {
   ServerProcess server;
   auto c = server.client();
   const auto page = c->Get("/viewer");
@@ -112,12 +113,12 @@ TEST(ServerRoutes, TheViewerIsServedFromTheBinaryWithAStrictPolicy) {
   EXPECT_NE(page->body.find("data-status=\"loading\""), std::string::npos);
   const std::string policy = page->get_header_value("Content-Security-Policy");
   EXPECT_NE(policy.find("default-src 'self'"), std::string::npos) << policy;
-  for (const char* file : {"viewer.js", "three.min.js", "OrbitControls.js"}) {
+  for (const char* file : {"viewer.js", "three.min.js", "OrbitControls.js", "login.js"}) {
     const auto r = c->Get((std::string("/viewer/") + file).c_str());
     ASSERT_TRUE(r) << file;
     EXPECT_EQ(r->status, 200) << file;
     EXPECT_EQ(r->get_header_value("Content-Type"), "text/javascript; charset=utf-8") << file;
-    EXPECT_GT(r->body.size(), 1000u) << file;
+    EXPECT_GT(r->body.size(), 300u) << file;
   }
   EXPECT_NE(c->Get("/viewer/three.min.js")->body.find("REVISION=\"111\""), std::string::npos);
   const auto missing = c->Get("/viewer/secrets.txt");
@@ -126,11 +127,37 @@ TEST(ServerRoutes, TheViewerIsServedFromTheBinaryWithAStrictPolicy) {
   EXPECT_NE(missing->body.find("no viewer file 'secrets.txt'"), std::string::npos);
   EXPECT_EQ(c->Get("/viewer/..%2Fopenapi.json")->status, 404);
 
-  const std::string key_file = testing::write_temp_file("viewer_key.txt", "s3cret-viewer-key\n");
-  ServerProcess keyed({"--api-key-file", key_file});
+  const std::string key = "s3cret/viewer=key";
+  ServerProcess keyed({"--api-key-file", testing::write_temp_file("viewer_key.txt", key + "\n")});
   auto k = keyed.client();
-  EXPECT_EQ(k->Get("/viewer")->status, 200);
-  EXPECT_EQ(post_json(*k, "/v1/segment", {{"mesh_id", std::string(64, 'a')}})->status, 401);
+  const std::string id(64, 'a');
+  const auto sent_away = k->Get(("/viewer?mesh_id=" + id).c_str());
+  ASSERT_TRUE(sent_away);
+  EXPECT_EQ(sent_away->status, 303);
+  EXPECT_EQ(sent_away->get_header_value("Location"), "/viewer/login?mesh_id=" + id);
+  EXPECT_EQ(k->Get("/viewer?mesh_id=x%0d%0aSet-Cookie:%20a=b")->get_header_value("Location"),
+            "/viewer/login");
+  EXPECT_EQ(k->Get("/viewer/viewer.js")->status, 401);
+  const auto login = k->Get("/viewer/login");
+  ASSERT_TRUE(login);
+  EXPECT_EQ(login->status, 200);
+  EXPECT_NE(login->body.find("type=\"password\""), std::string::npos);
+  EXPECT_EQ(k->Get("/viewer/login.js")->status, 200);
+  auto with = [&](const char* path, const httplib::Headers& headers) {
+    const auto r = k->Get(path, headers);
+    return r ? r->status : -1;
+  };
+  EXPECT_EQ(with("/viewer", {{"Cookie", "quadgrasp_api_key=wrong"}}), 303);
+  EXPECT_EQ(with("/viewer", {{"Cookie", "other=1; quadgrasp_api_key=s3cret%2Fviewer%3Dkey"}}), 200);
+  EXPECT_EQ(with("/viewer/three.min.js", {{"Cookie", "quadgrasp_api_key=s3cret%2Fviewer%3Dkey"}}),
+            200);
+  EXPECT_EQ(with("/viewer", {{"Authorization", "Bearer " + key}}), 200);
+  // The cookie opens the viewer only: /v1 wants the header, as before.
+  EXPECT_EQ(post_json(*k, "/v1/segment", {{"mesh_id", id}})->status, 401);
+  const auto v1 = k->Post("/v1/segment", httplib::Headers{{"Cookie", "quadgrasp_api_key=" + key}},
+                          Json{{"mesh_id", id}}.dump(), "application/json");
+  ASSERT_TRUE(v1);
+  EXPECT_EQ(v1->status, 401);
 }
 
 TEST(ServerRoutes, RequestIdIsEchoedOrMade) {
