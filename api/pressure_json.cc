@@ -31,4 +31,18 @@ void put_pressure_fields(Json& grasp, const std::array<PadPressureField, 2>& fie
     contacts[i]["pressure"] = pressure_json(fields[i]);
 }
 
+void put_plan_pressure(Json& answer, const PlanningContext& context,
+                       const std::vector<Grasp>& grasps, const GripperParams& gripper,
+                       ThreadPool* pool) {
+  std::vector<std::array<PadPressureField, 2>> fields(grasps.size());
+  parallel_for(pool, grasps.size(),
+               [&](size_t k) { fields[k] = pressure_fields(context, grasps[k], gripper); });
+  for (size_t k = 0; k < fields.size(); ++k) put_pressure_fields(answer["grasps"][k], fields[k]);
+}
+
+void put_score_pressure(Json& answer, const PlanningContext& context, const Grasp& grasp, bool held,
+                        const GripperParams& gripper) {
+  if (held) put_pressure_fields(answer["grasp"], pressure_fields(context, grasp, gripper));
+}
+
 }  // namespace quadgrasp::api

@@ -22,4 +22,13 @@ Json pressure_json(const PadPressureField& field);
 // Sets grasp["contacts"][i]["pressure"] for both pads of a grasp_json() answer.
 void put_pressure_fields(Json& grasp, const std::array<PadPressureField, 2>& fields);
 
+// The fields of every grasp of a plan answer (answer["grasps"][k] for grasps[k]),
+// computed on the pool; of a score answer's grasp when it holds (`held`). The server and
+// the command line alike.
+void put_plan_pressure(Json& answer, const PlanningContext& context,
+                       const std::vector<Grasp>& grasps, const GripperParams& gripper,
+                       ThreadPool* pool);
+void put_score_pressure(Json& answer, const PlanningContext& context, const Grasp& grasp, bool held,
+                        const GripperParams& gripper);
+
 }  // namespace quadgrasp::api

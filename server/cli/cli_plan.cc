@@ -11,6 +11,7 @@
 
 #include "api/options.h"
 #include "api/plan_answer.h"
+#include "api/pressure_json.h"
 #include "api/service_request.h"
 #include "api/warnings.h"
 #include "core/planning/planner.h"
@@ -27,6 +28,8 @@ void add_plan_command(CLI::App& root, PlanArgs& args) {
       ->capture_default_str();
   app->add_flag("--allow-non-force-closure", args.allow_non_force_closure,
                 "Also return grasps that are not force closure (epsilon 0)");
+  app->add_flag("--pressure", args.pressure,
+                "Include each contact's pressure field (as \"include\": [\"pressure\"])");
   app->add_option("--workers", args.workers, "Compute threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
@@ -63,9 +66,14 @@ int run_plan(const PlanArgs& args) {
                                               .gripper = &options.gripper,
                                               .segmentation = &p.prepared->segmentation,
                                               .plan = &result});
-  print_json(api::plan_answer(imported.info.mesh_id, false, options.gripper, result,
-                              options.scene.X_WO, timing, warnings, figures, ranking),
-             args.mesh.pretty);
+  api::Json answer = api::plan_answer(imported.info.mesh_id, false, options.gripper, result,
+                                      options.scene.X_WO, timing, warnings, figures, ranking);
+  if (args.pressure)
+    run_in_pool(pool, [&] {
+      api::put_plan_pressure(answer, context, result.grasps, options.gripper, &pool);
+      return 0;
+    });
+  print_json(answer, args.mesh.pretty);
   return kExitOk;
 }
 

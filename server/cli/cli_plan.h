@@ -16,6 +16,7 @@ struct PlanArgs {
   std::string contact_model = "quadric";
   bool allow_non_force_closure = false;
   int workers = 2;
+  bool pressure = false;  // --pressure: each contact's pressure field (api/pressure_json.h)
   FigureArgs figures;
   RankingArgs ranking;
 };

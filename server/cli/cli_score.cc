@@ -9,6 +9,7 @@
 
 #include "api/options.h"
 #include "api/plan_answer.h"
+#include "api/pressure_json.h"
 #include "api/request_json.h"
 #include "api/warnings.h"
 #include "core/common/errors.h"
@@ -26,6 +27,8 @@ void add_score_command(CLI::App& root, ScoreArgs& args) {
                               "plan answer") +
                       kJsonArgumentForms)
       ->required();
+  app->add_flag("--pressure", args.pressure,
+                "Include each contact's pressure field (as \"include\": [\"pressure\"])");
   add_figure_args(*app, args.figures);
 }
 
@@ -54,9 +57,12 @@ int run_score(const ScoreArgs& args) {
                                               .scene = &scene,
                                               .gripper = &gripper,
                                               .score = &result});
-  print_json(api::score_answer(imported.info.mesh_id, false, gripper, result, scene.X_WO, timing,
-                               warnings, figures),
-             args.mesh.pretty);
+  api::Json answer = api::score_answer(imported.info.mesh_id, false, gripper, result, scene.X_WO,
+                                       timing, warnings, figures);
+  if (args.pressure)
+    api::put_score_pressure(answer, context, result.grasp, result.reject == RejectReason::none,
+                            gripper);
+  print_json(answer, args.mesh.pretty);
   return kExitOk;
 }
 

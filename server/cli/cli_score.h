@@ -14,6 +14,7 @@ struct ScoreArgs {
   std::string object_pose_path;
   std::string obstacles_path;
   std::string contact_model = "quadric";
+  bool pressure = false;  // --pressure
   FigureArgs figures;
 };
 void add_score_command(CLI::App& root, ScoreArgs& args);

@@ -201,19 +201,13 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
   api::Json answer =
       api::plan_answer(imported.info.mesh_id, r.cached, options.gripper, result, options.scene.X_WO,
                        timing, warnings, figures, request.ranking);
-  if (request.pressure) {
-    const auto fields = compute_.run(
+  if (request.pressure)
+    compute_.run(
         [&] {
-          std::vector<std::array<PadPressureField, 2>> out(result.grasps.size());
-          parallel_for(&compute_.pool(), out.size(), [&](size_t k) {
-            out[k] = pressure_fields(context, result.grasps[k], options.gripper);
-          });
-          return out;
+          api::put_plan_pressure(answer, context, result.grasps, options.gripper, &compute_.pool());
+          return 0;
         },
         clock.deadline);
-    for (size_t k = 0; k < fields.size(); ++k)
-      api::put_pressure_fields(answer["grasps"][k], fields[k]);
-  }
   return answer;
 }
 
@@ -243,11 +237,14 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
                                               .score = &result});
   api::Json answer = api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result,
                                        scene_W.X_WO, timing, warnings, figures);
-  if (request.pressure && result.reject == RejectReason::none)
-    api::put_pressure_fields(
-        answer["grasp"],
-        compute_.run([&] { return pressure_fields(context, result.grasp, request.gripper); },
-                     clock.deadline));
+  if (request.pressure)
+    compute_.run(
+        [&] {
+          api::put_score_pressure(answer, context, result.grasp,
+                                  result.reject == RejectReason::none, request.gripper);
+          return 0;
+        },
+        clock.deadline);
   return answer;
 }
 

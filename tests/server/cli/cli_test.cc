@@ -292,6 +292,34 @@ TEST(CommandLine, ViewServesTheViewerWithTheMeshAndPrintsItsUrl) {
   EXPECT_NE(bad.err.find("truncated"), std::string::npos) << bad.err;
 }
 
+// issue 13: --pressure on plan and score gives each contact its pressure field, as the
+// server's "include": ["pressure"]: the cells' means sum to the force integral, and a
+// score of the plan's grasp gives the same field back.
+TEST(CommandLine, PlanAndScoreGiveThePressureFieldsOnRequest) {
+  const std::string mesh =
+      testing::write_temp_file("pressure.stl", to_binary_stl(make_sphere(0.04, 0.5)));
+  const CliRun planned = run("plan " + mesh + " --max-grasps 2 --pressure");
+  ASSERT_EQ(planned.status, 0) << planned.err;
+  const auto answer = nlohmann::json::parse(planned.out);
+  ASSERT_FALSE(answer["grasps"].empty());
+  const auto& field = answer["grasps"][0]["contacts"][0]["pressure"];
+  ASSERT_TRUE(field.is_object()) << planned.out.substr(0, 400);
+  double sum = 0;
+  for (double v : field["values"]) sum += v;
+  const double force = field["force_integral"];
+  EXPECT_NEAR(sum * field["dy"].get<double>() * field["dz"].get<double>(), force, 1e-6 * force);
+  EXPECT_EQ(field["regions"], 1);  // a sphere: one patch
+  EXPECT_FALSE(
+      nlohmann::json::parse(run("plan " + mesh + " --max-grasps 1").out)["grasps"][0]["contacts"][0]
+          .contains("pressure"));
+  const std::string grasp =
+      testing::write_temp_file("pressure_grasp.json", answer["grasps"][0].dump());
+  const CliRun scored = run("score " + mesh + " --grasp " + grasp + " --pressure");
+  ASSERT_EQ(scored.status, 0) << scored.err;
+  const auto back = nlohmann::json::parse(scored.out)["grasp"]["contacts"][0]["pressure"];
+  EXPECT_NEAR(back["force_integral"].get<double>(), force, 1e-6 * force);
+}
+
 // issue 9: the command line's answers carry the same warnings as the server's.
 TEST(CommandLine, AnswersCarryWarningsThatNameTheCause) {
   const std::string bottle =
