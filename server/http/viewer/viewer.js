@@ -18,8 +18,10 @@ function setState(status, error) {
 // (GET /viewer/login sets it); /v1 wants it as a bearer token. Asked for again on a 401.
 function apiKey() {
   const cookie = document.cookie.split('; ').find((c) => c.startsWith('quadgrasp_api_key='));
-  if (cookie) return decodeURIComponent(cookie.slice('quadgrasp_api_key='.length));
-  return sessionStorage.getItem('quadgrasp_api_key');
+  return cookie ? decodeURIComponent(cookie.slice('quadgrasp_api_key='.length)) : null;
+}
+function keepKey(key) {  // as the key page does
+  document.cookie = 'quadgrasp_api_key=' + encodeURIComponent(key) + '; path=/; SameSite=Strict';
 }
 async function call(path, body, contentType) {
   for (let attempt = 0; attempt < 2; ++attempt) {
@@ -32,7 +34,7 @@ async function call(path, body, contentType) {
     if (res.status === 401 && attempt === 0) {
       const key = window.prompt('This service needs its API key:');
       if (!key) throw new Error('401: the service needs an API key');
-      sessionStorage.setItem('quadgrasp_api_key', key);
+      keepKey(key.trim());
       continue;
     }
     const answer = await res.json();
