@@ -1,8 +1,5 @@
 #include "api/pressure_json.h"
 
-#include <algorithm>
-#include <cmath>
-
 namespace quadgrasp::api {
 
 Json pressure_json(const PadPressureField& f) {
