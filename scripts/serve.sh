@@ -4,7 +4,7 @@
 # `quadgrasp serve` (see `build/bin/quadgrasp serve --help`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh build  # what the build needs: no test tools (the browser)
 build=${QUADGRASP_BUILD_DIR:-build}
 bash scripts/configure.sh "$build" -DQUADGRASP_BUILD_TESTS=OFF -DQUADGRASP_BUILD_BENCHMARKS=OFF
 cmake --build "$build" -j "${QUADGRASP_JOBS:-2}" --target quadgrasp quadgrasp-import
