@@ -26,6 +26,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import urllib.request
 import zlib
@@ -245,6 +246,8 @@ def main():
                 break
         if not devtools:
             fail("chromium did not start its DevTools endpoint")
+        # Keep reading its log, so that a full pipe never blocks the browser.
+        threading.Thread(target=lambda: [None for _ in chrome.stderr], daemon=True).start()
         http = devtools.replace("ws://", "http://").split("/devtools/")[0]
         targets = json.load(urllib.request.urlopen(http + "/json/list"))
         page = Page([t for t in targets if t["type"] == "page"][0]["webSocketDebuggerUrl"])
