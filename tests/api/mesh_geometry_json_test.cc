@@ -16,24 +16,10 @@
 #include "api/service_request.h"
 #include "core/common/errors.h"
 #include "core/shapes/mesh_generators.h"
+#include "tests/support/base64_words.h"
 
 namespace quadgrasp::api {
 namespace {
-
-// Little-endian 32-bit words of a base64 text.
-std::vector<uint32_t> words(const Json& text) {
-  const auto bytes = decode_base64(text.get<std::string>());
-  EXPECT_TRUE(bytes);
-  std::vector<uint32_t> out;
-  if (!bytes) return out;
-  EXPECT_EQ(bytes->size() % 4, 0u);
-  for (size_t i = 0; i + 4 <= bytes->size(); i += 4) {
-    uint32_t w = 0;
-    for (int k = 0; k < 4; ++k) w |= uint32_t(uint8_t((*bytes)[i + k])) << (8 * k);
-    out.push_back(w);
-  }
-  return out;
-}
 
 float as_float(uint32_t w) {
   float f;
@@ -50,7 +36,14 @@ void expect_decodes_to(const Mesh& mesh) {
   for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const Eigen::Vector3d origin(j["origin"][0], j["origin"][1], j["origin"][2]);
   EXPECT_LT((origin - (lo + hi) / 2).norm(), 1e-12 * (1 + origin.norm()));
-  const std::vector<uint32_t> p = words(j["positions"]), t = words(j["triangles"]);
+  // Valid base64 of exactly 12 bytes a vertex and a triangle (no partial word).
+  const auto position_bytes = decode_base64(j["positions"].get<std::string>()),
+             triangle_bytes = decode_base64(j["triangles"].get<std::string>());
+  ASSERT_TRUE(position_bytes && triangle_bytes);
+  EXPECT_EQ(position_bytes->size(), 12 * mesh.vertices.size());
+  EXPECT_EQ(triangle_bytes->size(), 12 * mesh.faces.size());
+  const std::vector<uint32_t> p = testing::base64_words(j["positions"]),
+                              t = testing::base64_words(j["triangles"]);
   ASSERT_EQ(p.size(), 3 * mesh.vertices.size());
   ASSERT_EQ(t.size(), 3 * mesh.faces.size());
   const double size = (hi - lo).norm();

@@ -21,6 +21,7 @@
 #include "core/import/import_worker_pool.h"
 #include "core/import/mesh_import.h"
 #include "tests/support/child_processes.h"
+#include "tests/support/missing_worker.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"
 
@@ -240,14 +241,7 @@ TEST(ImportWorkerPool, AWorkerThatCannotStartIsTriedOncePerImportNotInALoop) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(pool.failed_starts(), 1u);
   EXPECT_EQ(pool.idle(), 0u);
-  try {
-    import_mesh(testing::binary_stl(testing::tiny_box()), o);
-    FAIL();
-  } catch (const InputError&) {
-    FAIL() << "a missing worker is not the client's fault";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/quadgrasp-import"), std::string::npos);
-  }
+  testing::expect_missing_worker_error(o);
   ASSERT_TRUE(eventually([&] { return pool.failed_starts() == 2; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(pool.failed_starts(), 2u);

@@ -20,6 +20,7 @@
 #include "core/import/mesh_canonical.h"
 #include "core/import/mesh_import.h"
 #include "tests/support/child_processes.h"
+#include "tests/support/missing_worker.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"
 
@@ -371,14 +372,7 @@ TEST(ImportWorker, AGarbageReplyIsRefused) {
 TEST(ImportWorker, AMissingWorkerIsAServerErrorNotTheClients) {
   ImportOptions o = options_for(MeshFormat::stl);
   o.worker_path = "/nonexistent/quadgrasp-import";
-  try {
-    import_mesh(testing::binary_stl(testing::tiny_box()), o);
-    FAIL();
-  } catch (const InputError&) {
-    FAIL() << "a missing worker is not the client's fault";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/quadgrasp-import"), std::string::npos);
-  }
+  testing::expect_missing_worker_error(o);
 }
 
 TEST(ImportWorker, TheMemoryLimitTurnsIntoTooLarge) {

@@ -17,6 +17,7 @@
 #include "api/base64.h"
 #include "core/import/mesh_import.h"
 #include "core/shapes/mesh_generators.h"
+#include "tests/support/base64_words.h"
 #include "tests/support/server_process.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"
@@ -384,14 +385,8 @@ TEST(ServerAnswers, TheSegmentAnswerCarriesTheGeometryItsFaceIdsIndex) {
   const Json& g = a["mesh"]["geometry"];
   ASSERT_EQ(g["triangle_count"], a["mesh"]["faces"]);
   ASSERT_EQ(g["vertex_count"], a["mesh"]["vertices"]);
-  auto words = [](const Json& text) {
-    const std::string bytes = *api::decode_base64(text.get<std::string>());
-    std::vector<uint32_t> out(bytes.size() / 4);
-    for (size_t i = 0; i < out.size(); ++i)
-      for (int k = 0; k < 4; ++k) out[i] |= uint32_t(uint8_t(bytes[4 * i + k])) << (8 * k);
-    return out;
-  };
-  const std::vector<uint32_t> p = words(g["positions"]), t = words(g["triangles"]);
+  const std::vector<uint32_t> p = testing::base64_words(g["positions"]),
+                              t = testing::base64_words(g["triangles"]);
   ASSERT_EQ(t.size(), 3 * g["triangle_count"].get<size_t>());
   auto corner = [&](uint32_t v) {
     Eigen::Vector3d x;
