@@ -10,23 +10,26 @@ build_packages=(
   g++ cmake make ninja-build pkg-config ca-certificates curl python3
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcpp-httplib-dev libfcl-dev
   libssl-dev libqhull-dev libcli11-dev libgtest-dev libbenchmark-dev
-  libjs-three
+  libjs-three libhiredis-dev
 )
+# libhiredis-dev: the client of the optional shared store (Redis, --store).
 # libjs-three: three.js r111 for the web viewer, compiled into the binary
 # (server/http/viewer_assets.h): Debian's, pinned by the release like every other
 # dependency, served from the binary with no network at run time; r111's classic scripts
 # (three.min.js, examples/js/controls/OrbitControls.js) need no bundler. The tests: the
 # assimp models, the load generator, the formatter, and Chromium driven over its DevTools
-# protocol (python3-websocket) for the viewer's browser test.
+# protocol (python3-websocket) for the viewer's browser test; a real Redis and nginx for
+# the replicas' test (tests/replicas: started by the test, unprivileged, on loopback;
+# Debian starts neither where there is no init system, and the test needs neither running).
 test_packages=(
-  assimp-testmodels wrk clang-format chromium python3-websocket
+  assimp-testmodels wrk clang-format chromium python3-websocket redis-server nginx python3-yaml
 )
 # What docker/Dockerfile's runtime stage needs: the packages of the libraries that
 # bin/quadgrasp and bin/quadgrasp-import link (readelf NEEDED; libc6, libstdc++6 and
 # libgcc-s1 come with them), and curl for the HEALTHCHECK. tests/docker_test.sh fails
 # when this list and the binaries disagree.
 runtime_packages=(
-  libassimp5 libfcl0.7 libcpp-httplib0.11 libqhull-r8.0 libssl3 ca-certificates curl
+  libassimp5 libfcl0.7 libcpp-httplib0.11 libqhull-r8.0 libssl3 libhiredis0.14 ca-certificates curl
 )
 
 case "${1:-all}" in

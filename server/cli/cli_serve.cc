@@ -13,10 +13,11 @@
 #include "server/cli/cli_common.h"
 #include "server/http/api_key.h"
 #include "server/http/http_server.h"
-#include "server/http/json_log.h"
 #include "server/http/shutdown_signal.h"
+#include "server/service/json_log.h"
 #include "server/service/metrics.h"
 #include "server/service/service.h"
+#include "server/service/store_address.h"
 
 namespace quadgrasp::cli {
 
@@ -37,12 +38,15 @@ int run_serve(server::ServeConfig& config, const std::function<void(int port)>& 
   }
   std::optional<ApiKey> key;
   Metrics metrics;
-  Service service(config, metrics);
+  std::optional<Service> service;
   std::optional<HttpServer> http_storage;
   int port = 0;
   try {
     if (!config.api_key_file.empty()) key = ApiKey::from_file(config.api_key_file);
-    http_storage.emplace(config, service, metrics, std::move(key));
+    service.emplace(config, metrics, [](const std::string& status, const std::string& message) {
+      log_json({{"event", "store"}, {"status", status}, {"message", message}});
+    });
+    http_storage.emplace(config, *service, metrics, std::move(key));
     port = http_storage->bind();
   } catch (const std::runtime_error& e) {
     log_json({{"event", "error"}, {"message", e.what()}});
@@ -86,6 +90,8 @@ int run_serve(server::ServeConfig& config, const std::function<void(int port)>& 
             {"import_pool", config.import_pool},
             {"max_body_bytes", config.max_body_bytes},
             {"api_key", !config.api_key_file.empty()},
+            {"store", config.store.empty() ? "" : parse_store_address(config.store).describe()},
+            {"replica", config.replica_name},
             {"version", QUADGRASP_VERSION}});
   std::thread hook;
   if (on_listening) hook = std::thread([&on_listening, port] { on_listening(port); });

@@ -10,7 +10,7 @@
 #include <iostream>
 
 #include "server/cli/cli_serve.h"
-#include "server/http/json_log.h"
+#include "server/service/json_log.h"
 
 namespace quadgrasp::cli {
 

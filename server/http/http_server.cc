@@ -10,9 +10,9 @@
 #include "api/service_request.h"
 #include "core/common/errors.h"
 #include "core/common/parse_number.h"
-#include "server/http/json_log.h"
 #include "server/http/openapi_document.h"
 #include "server/http/viewer_assets.h"
+#include "server/service/json_log.h"
 #include "server/service/problem.h"
 
 namespace quadgrasp::server {
@@ -357,6 +357,7 @@ void HttpServer::install_prechecks() {
 // Everything that can be decided from the request line and headers, before a body is read.
 bool HttpServer::precheck(RequestContext& context, const Request& req, Response& res) {
   tag(context, req, res);
+  res.set_header("X-Quadgrasp-Replica", config_.replica_name);
   context.parsed = true;
   context.method = req.method;
   context.path = req.path;
@@ -703,6 +704,12 @@ void HttpServer::readyz(RequestContext& context, const Request&, Response& res,
     send_json(context, res, 503, {{"status", "draining"}});
   else if (service_.saturated())
     send_json(context, res, 503, {{"status", "saturated"}});
+  else if (const std::optional<bool> store = service_.store_reachable(); store && !*store)
+    // Still 200: requests that carry their mesh work, and a Redis outage must not take
+    // every replica out of the load balancer at once.
+    send_json(context, res, 200, {{"status", "degraded"}, {"store", "unreachable"}});
+  else if (store)
+    send_json(context, res, 200, {{"status", "ready"}, {"store", "reachable"}});
   else
     send_json(context, res, 200, {{"status", "ready"}});
 }

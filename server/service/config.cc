@@ -1,11 +1,13 @@
 #include "server/service/config.h"
 
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <stdexcept>
 
 #include "core/common/parse_number.h"
 #include "core/import/mesh_import.h"
+#include "server/service/store_address.h"
 
 namespace quadgrasp::server {
 namespace {
@@ -72,6 +74,21 @@ void add_serve_options(CLI::App& app, ServeConfig& c) {
        "On SIGTERM or SIGINT, how long in-flight requests may take to finish before the process "
        "exits anyway")
       ->check(CLI::Range(0.0, 3600.0));
+  flag(app, "--store", c.store, "QUADGRASP_STORE",
+       "Shared store for several replicas: redis://HOST:PORT[/DB] or unix:///PATH[?db=N]; a "
+       "mesh one replica received can then be planned by id on any (empty: none)");
+  flag(app, "--store-password-file", c.store_password_file, "QUADGRASP_STORE_PASSWORD_FILE",
+       "File holding the store's password (Redis AUTH), first line")
+      ->check(CLI::ExistingFile);
+  flag(app, "--store-ttl", c.store_ttl_seconds, "QUADGRASP_STORE_TTL",
+       "Seconds a stored mesh lives after its last write")
+      ->check(CLI::Range(1.0, 365 * 86400.0));
+  flag(app, "--store-timeout", c.store_timeout_seconds, "QUADGRASP_STORE_TIMEOUT",
+       "Seconds a store connect or call may take; past it the store counts as down for a second "
+       "and requests work without it")
+      ->check(CLI::Range(0.001, 60.0));
+  flag(app, "--replica-name", c.replica_name, "QUADGRASP_REPLICA_NAME",
+       "Name sent in every answer's X-Quadgrasp-Replica header (default: the host name)");
 }
 
 void validate(ServeConfig& c) {
@@ -89,6 +106,14 @@ void validate(ServeConfig& c) {
   if (c.max_body_bytes < 1024) throw std::invalid_argument("--max-body-bytes: at least 1024");
   if (c.max_inflight_body_bytes < c.max_body_bytes)
     throw std::invalid_argument("--max-inflight-body-bytes: must be at least --max-body-bytes");
+  if (!c.store.empty()) parse_store_address(c.store);
+  if (c.replica_name.empty()) {
+    char host[256] = {};
+    c.replica_name = gethostname(host, sizeof host - 1) == 0 && host[0] ? host : "quadgrasp";
+  }
+  for (char ch : c.replica_name)
+    if (ch < 0x20 || ch == 0x7f)
+      throw std::invalid_argument("--replica-name: control characters cannot go in a header");
 }
 
 }  // namespace quadgrasp::server

@@ -41,6 +41,13 @@ struct ServeConfig {
   size_t max_inflight_body_bytes = 128u << 20;  // request bodies held at once; beyond: 503
   double grace_seconds = 40;  // SIGTERM: in-flight requests get this long to finish
 
+  // The shared store (shared_store.h): off when empty.
+  std::string store;                // redis://HOST:PORT[/DB] or unix:///PATH[?db=N]
+  std::string store_password_file;  // Redis AUTH password, first line; empty: none
+  double store_ttl_seconds = 86400;
+  double store_timeout_seconds = 0.5;  // connect, and each call
+  std::string replica_name;            // X-Quadgrasp-Replica; empty: the host name
+
   // Filled by validate().
   std::string host;
   int port = 0;
@@ -48,8 +55,8 @@ struct ServeConfig {
 
 void add_serve_options(CLI::App& app, ServeConfig& config);
 
-// Checks ranges and splits `listen`. Throws std::invalid_argument with a message that
-// names the flag.
+// Checks ranges, splits `listen`, checks `store` and fills in `replica_name`. Throws
+// std::invalid_argument with a message that names the flag.
 void validate(ServeConfig& config);
 
 }  // namespace quadgrasp::server

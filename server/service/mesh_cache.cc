@@ -44,7 +44,8 @@ size_t estimate_bytes(const ImportedMesh& m) {
 
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
-                                           const Deadline& deadline) {
+                                           const Deadline& deadline,
+                                           std::optional<Segmentation> known) {
   const auto start = std::chrono::steady_clock::now();
   auto p = std::make_shared<PreparedMesh>();
   p->imported = std::move(imported);
@@ -58,11 +59,16 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
   // 10-15 ms slower (143 vs 133 ms median; 100k faces: the same). The future's
   // destructor joins if segment() throws.
   const Mesh& mesh = p->imported->mesh;
-  auto structures = std::async(
-      std::launch::async, [&mesh] { return make_mesh_structures(mesh, StructureThreads::one); });
-  p->segmentation = segment(mesh, options, deadline);
-  deadline.check();
-  p->context = structures.get();
+  if (known) {
+    p->segmentation = std::move(*known);
+    p->context = make_mesh_structures(mesh, StructureThreads::two);
+  } else {
+    auto structures = std::async(
+        std::launch::async, [&mesh] { return make_mesh_structures(mesh, StructureThreads::one); });
+    p->segmentation = segment(mesh, options, deadline);
+    deadline.check();
+    p->context = structures.get();
+  }
   attach_segmentation(p->context, p->segmentation);
   p->bytes = sizeof(PreparedMesh) + estimate_bytes(p->segmentation) +
              estimate_bytes(p->context, p->imported->mesh.faces.size());

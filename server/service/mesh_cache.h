@@ -52,10 +52,13 @@ struct PreparedMesh {
   double segment_ms = 0;    // what building it took
 };
 
-// Builds the entry in place (PlanningContext holds pointers into it).
+// Builds the entry in place (PlanningContext holds pointers into it). With `known` (a
+// segmentation another replica made at these levels, from the shared store) only the
+// planning structures are built.
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
-                                           const Deadline& deadline);
+                                           const Deadline& deadline,
+                                           std::optional<Segmentation> known = std::nullopt);
 
 size_t estimate_bytes(const ImportedMesh& mesh);
 

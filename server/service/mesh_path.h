@@ -12,6 +12,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "api/json_geometry.h"
@@ -33,10 +34,12 @@ std::shared_ptr<const ImportedMesh> import_step(const api::MeshPayload& payload,
                                                 const ImportOptions& options, const StepRunner& run,
                                                 double* ms);
 
+// prepare_mesh() on the runner (`known`: a stored segmentation, see prepare_mesh()).
 std::shared_ptr<PreparedMesh> segment_step(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
                                            const Deadline& deadline, const StepRunner& run,
-                                           double* ms);
+                                           double* ms,
+                                           std::optional<Segmentation> known = std::nullopt);
 
 // timing_ms {import, segment, [step: step_ms], total (since timing.start)}, milliseconds.
 api::Json timing_json(const PathTiming& timing, const char* step = nullptr, double step_ms = 0);

@@ -1,6 +1,11 @@
 #include "server/service/service.h"
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <fstream>
+#include <random>
+#include <thread>
 
 #include "api/plan_answer.h"
 #include "api/pressure_json.h"
@@ -11,6 +16,7 @@
 #include "core/common/sha256.h"
 #include "core/planning/planner.h"
 #include "server/service/problem.h"
+#include "server/service/store_address.h"
 
 namespace quadgrasp::server {
 namespace {
@@ -43,9 +49,18 @@ std::string_view request_unit(const api::MeshRef& ref) {
   return ref.payload ? to_string(ref.unit) : std::string_view();
 }
 
+std::string first_line_of(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line))
+    throw std::runtime_error("--store-password-file: cannot read '" + path + "'");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return line;
+}
+
 }  // namespace
 
-Service::Service(const ServeConfig& config, Metrics& metrics)
+Service::Service(const ServeConfig& config, Metrics& metrics, SharedStore::Log store_log)
     : metrics_(metrics), compute_(config.workers, config.queue), cache_(config.cache_bytes) {
   import_options_.limits.max_faces = config.max_faces;
   import_options_.limits.max_vertices = config.max_faces;
@@ -54,6 +69,76 @@ Service::Service(const ServeConfig& config, Metrics& metrics)
     import_pool_ = std::make_unique<ImportWorkerPool>(config.import_pool, import_options_);
     import_options_.worker_pool = import_pool_.get();
   }
+  if (!config.store.empty()) {
+    StoreSettings settings;
+    settings.redis.address = parse_store_address(config.store);
+    if (!config.store_password_file.empty())
+      settings.redis.password = first_line_of(config.store_password_file);
+    settings.redis.timeout_seconds = config.store_timeout_seconds;
+    settings.ttl_seconds = config.store_ttl_seconds;
+    settings.limits = import_options_.limits;
+    store_ = std::make_unique<SharedStore>(std::move(settings), metrics, std::move(store_log));
+    std::random_device random;
+    lock_owner_ = config.replica_name + "/" + std::to_string(::getpid()) + "/" +
+                  std::to_string(random()) + std::to_string(random());
+  }
+}
+
+std::shared_ptr<PreparedMesh> Service::segmented(std::shared_ptr<const ImportedMesh> mesh,
+                                                 const std::vector<double>& levels,
+                                                 const RequestClock& clock) {
+  auto made =
+      segment_step(std::move(mesh), levels, clock.deadline, on_queue(clock.deadline), nullptr);
+  metrics_.count_segmentation();
+  return made;
+}
+
+std::shared_ptr<PreparedMesh> Service::make_entry(std::shared_ptr<const ImportedMesh> mesh,
+                                                  const std::string& key,
+                                                  const std::vector<double>& levels,
+                                                  const RequestClock& clock) {
+  if (!store_) return segmented(std::move(mesh), levels, clock);
+  auto from_store = [&](Segmentation s) {
+    return segment_step(mesh, levels, clock.deadline, on_queue(clock.deadline), nullptr,
+                        std::move(s));
+  };
+  if (auto stored = store_->get_segmentation(*mesh, key, levels)) return from_store(*stored);
+  // The lock lives as long as a slow segmentation might (a replica that dies holding it
+  // delays the others by this much at most); the waiters poll for the value meanwhile.
+  constexpr auto kLockLife = std::chrono::seconds(10);
+  constexpr auto kPoll = std::chrono::milliseconds(10);
+  const std::string token = lock_owner_ + "/" + std::to_string(locks_taken_.fetch_add(1));
+  const std::string& id = mesh->info.mesh_id;
+  const int64_t life_ms = std::chrono::milliseconds(kLockLife).count();
+  auto lock = store_->lock_segmentation(id, key, token, life_ms);
+  const auto give_up = std::chrono::steady_clock::now() + kLockLife;
+  while (lock == SharedStore::Lock::busy && std::chrono::steady_clock::now() < give_up &&
+         !clock.deadline.expired()) {
+    std::this_thread::sleep_for(kPoll);
+    if (auto stored = store_->get_segmentation(*mesh, key, levels)) return from_store(*stored);
+    lock = store_->lock_segmentation(id, key, token, life_ms);  // free again: its holder failed
+  }
+  std::shared_ptr<PreparedMesh> made;
+  try {
+    made = segmented(mesh, levels, clock);
+  } catch (...) {  // past the deadline, say: the others need not wait out the lock
+    if (lock == SharedStore::Lock::held) store_->unlock_segmentation(id, key, token);
+    throw;
+  }
+  store_->put_segmentation(made->segmentation, *mesh, key);
+  if (lock == SharedStore::Lock::held) store_->unlock_segmentation(id, key, token);
+  return made;
+}
+
+std::shared_ptr<const ImportedMesh> Service::held_mesh(const std::string& mesh_id) {
+  auto mesh = cache_.find_mesh(mesh_id);
+  if (!mesh && store_) mesh = store_->get_mesh(mesh_id);
+  return mesh;
+}
+
+std::optional<bool> Service::store_reachable() {
+  if (!store_) return std::nullopt;
+  return store_->reachable();
 }
 
 StepRunner Service::on_queue(const Deadline& deadline) {
@@ -79,13 +164,12 @@ Service::Resolved Service::prepared(const std::string& mesh_id, const std::strin
   r.entry = cache_.get_or_make(
       mesh_id, key,
       [&] {
-        // No mesh in hand when the entry found earlier was evicted meanwhile.
+        // No mesh in hand: asked for by id, or the entry found earlier was evicted meanwhile.
         if (!mesh) mesh = cache_.find_mesh(mesh_id);
         if (!mesh && ref.payload) mesh = import(*ref.payload, ref.unit, clock.deadline);
+        if (!mesh && store_) mesh = store_->get_mesh(mesh_id);  // another replica's
         if (!mesh) throw MeshNotFound(mesh_id);
-        auto made = segment_step(mesh, levels, clock.deadline, on_queue(clock.deadline), nullptr);
-        metrics_.count_segmentation();
-        return made;
+        return make_entry(mesh, key, levels, clock);
       },
       &outcome, digest);
   r.cached = outcome == MeshCache::Outcome::stored;
@@ -120,6 +204,7 @@ Service::Resolved Service::resolve(const api::MeshRef& ref, const std::vector<do
           [&] {
             double import_ms = 0;
             auto mesh = import(*ref.payload, ref.unit, clock.deadline, &import_ms);
+            if (store_) store_->put_mesh(*mesh);  // before the answer: any replica can use the id
             lead = prepared(mesh->info.mesh_id, key, levels, mesh, ref, digest, clock);
             lead.import_ms = import_ms;
             return lead.entry;
@@ -147,7 +232,7 @@ Service::Resolved Service::resolve(const api::MeshRef& ref, const std::vector<do
 Scene Service::scene(const api::SceneRequest& request, const Deadline& deadline) {
   api::ObstacleMeshSource source;
   source.find = [this](const std::string& mesh_id, size_t) {
-    auto held = cache_.find_mesh(mesh_id);
+    auto held = held_mesh(mesh_id);
     if (!held) throw MeshNotFound(mesh_id);
     return held;
   };
@@ -249,7 +334,11 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
 }
 
 api::Json Service::mesh_status(const std::string& mesh_id) {
-  const auto info = cache_.describe(mesh_id);
+  auto info = cache_.describe(mesh_id);
+  const bool in_memory = bool(info);
+  if (!info)
+    if (auto stored = store_ ? store_->get_mesh(mesh_id) : nullptr)
+      info = MeshCache::MeshInfo{stored, 0, {}};
   if (!info) throw MeshNotFound(mesh_id);
   const ImportedMesh& m = *info->imported;
   api::Json segmentations = api::Json::array();
@@ -259,6 +348,7 @@ api::Json Service::mesh_status(const std::string& mesh_id) {
     bytes += s.bytes;
   }
   return {{"mesh_id", mesh_id},
+          {"held_in", in_memory ? "memory" : "store"},
           {"mesh",
            {{"vertices", m.mesh.vertices.size()},
             {"faces", m.mesh.faces.size()},
@@ -271,7 +361,9 @@ api::Json Service::mesh_status(const std::string& mesh_id) {
 }
 
 void Service::delete_mesh(const std::string& mesh_id) {
-  if (!cache_.erase(mesh_id)) throw MeshNotFound(mesh_id);
+  const bool held = cache_.erase(mesh_id);
+  const bool stored = store_ && store_->erase_mesh(mesh_id);
+  if (!held && !stored) throw MeshNotFound(mesh_id);
 }
 
 std::vector<Gauge> Service::gauges() const {
@@ -291,7 +383,11 @@ std::vector<Gauge> Service::gauges() const {
       {"quadgrasp_workers", "Compute worker threads (--workers)", double(compute_.workers())},
       {"quadgrasp_import_workers_idle",
        "Import worker processes started ahead and waiting for a mesh (--import-pool)",
-       double(import_pool_ ? import_pool_->idle() : 0)}};
+       double(import_pool_ ? import_pool_->idle() : 0)},
+      {"quadgrasp_store_configured", "1 if a shared store is configured (--store)",
+       store_ ? 1.0 : 0.0},
+      {"quadgrasp_store_up", "1 if the shared store's last call succeeded",
+       store_ && store_->up() ? 1.0 : 0.0}};
 }
 
 }  // namespace quadgrasp::server

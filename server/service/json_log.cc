@@ -1,4 +1,4 @@
-#include "server/http/json_log.h"
+#include "server/service/json_log.h"
 
 #include <unistd.h>
 
