@@ -85,6 +85,12 @@ if(QUADGRASP_DEBIAN_PYTHON)
            COMMAND ${QUADGRASP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.py
                    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
   set_tests_properties(viewer_in_chromium PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 COST 30)
+  # Two replicas behind a real nginx (docker/nginx.conf) sharing a real Redis (issue 14;
+  # skipped, exit 77, where redis-server or nginx is missing).
+  add_test(NAME replicas_behind_nginx
+           COMMAND ${QUADGRASP_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/replicas/replicas_test.py
+                   ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(replicas_behind_nginx PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 COST 10)
 endif()
 add_test(NAME docker_files
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/docker_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})

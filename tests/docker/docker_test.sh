@@ -50,7 +50,37 @@ has "$compose" 'dockerfile: docker/Dockerfile' "compose must build docker/Docker
 has "$compose" '8080:8080' "compose must publish port 8080"
 has "$compose" 'healthcheck:' "compose must have a healthcheck"
 has "$compose" '/healthz' "compose's healthcheck must use /healthz"
-[ "$(grep -Ec '^  [a-z][a-z0-9_-]*:$' "$compose")" -eq 1 ] || fail "$compose: exactly one service"
+# `docker compose up` (no profile) is one service; the `replicas` profile (issue 14) is
+# Redis, the replicas on it, and nginx in front with docker/nginx.conf.
+services_in() {  # services_in PROFILE ("" = those without a profile)
+  awk -v want="$1" '
+    /^  [a-z][a-z0-9_-]*:$/ { if (name != "" && profile == want) print name; name = $1; profile = "" }
+    /^    profiles: \["[a-z]+"\]$/ { profile = $2; gsub(/[\["\]]/, "", profile) }
+    END { if (name != "" && profile == want) print name }' "$compose" | tr -d ':' | tr '\n' ' '
+}
+[ "$(services_in '')" = "quadgrasp " ] || fail "$compose: one service without a profile (has: $(services_in ''))"
+[ "$(services_in replicas)" = "redis replica nginx " ] ||
+  fail "$compose: profile replicas must be redis, replica, nginx (has: $(services_in replicas))"
+has "$compose" 'QUADGRASP_STORE: "?redis://redis:6379' "the replicas must share the redis service"
+has "$compose" 'maxmemory-policy.*allkeys-lru' "Redis must bound its memory (allkeys-lru)"
+has "$compose" '\./nginx\.conf:' "nginx must run docker/nginx.conf"
+nginx_conf=$src/docker/nginx.conf
+has "$nginx_conf" '^ *least_conn;' "least connections"
+has "$nginx_conf" '^ *server replica:8080 max_fails=[0-9]+ fail_timeout=' "passive health checks"
+has "$nginx_conf" '^ *proxy_next_upstream .*error.*non_idempotent' "retries of failed requests"
+for k8s in quadgrasp.yaml redis.yaml; do
+  [ -f "$src/docker/k8s/$k8s" ] || fail "docker/k8s/$k8s is missing"
+done
+k8s_app=$src/docker/k8s/quadgrasp.yaml
+has "$k8s_app" 'readinessProbe:' "a readiness probe"
+has "$k8s_app" 'path: /readyz' "readiness on /readyz"
+has "$k8s_app" 'livenessProbe:' "a liveness probe"
+has "$k8s_app" 'path: /healthz' "liveness on /healthz"
+has "$k8s_app" 'requests: .*cpu: "?2"?[,}]' "a request of 2 cores"
+if /usr/bin/python3 -c 'import yaml' 2>/dev/null; then
+  /usr/bin/python3 -c 'import sys, yaml; [list(yaml.safe_load_all(open(f))) for f in sys.argv[1:]]' \
+    "$compose" "$src"/docker/k8s/*.yaml || fail "docker/ YAML does not parse"
+fi
 
 # The runtime list, as the script defines it (the array is evaluated on its own).
 runtime=$(bash -c "$(sed -n '/^runtime_packages=(/,/^)/p' "$deps")"'; echo "${runtime_packages[@]}"')
