@@ -5,3 +5,4 @@ foreach(src ${bench_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE quadgrasp_api quadgrasp_test_support benchmark::benchmark)
 endforeach()
+target_link_libraries(store_bench PRIVATE quadgrasp_service)  # the store's value formats
