@@ -78,6 +78,20 @@ def mesh_file(name):
         return f.read()
 
 
+def ascii_stl(binary):
+    """The same triangles as an ASCII STL: ~5x the bytes, more than nginx keeps in memory."""
+    import struct
+    n = struct.unpack_from("<I", binary, 80)[0]
+    lines = ["solid big"]
+    for i in range(n):
+        v = struct.unpack_from("<12f", binary, 84 + 50 * i)
+        lines.append("facet normal 0 0 0\nouter loop")
+        lines += ["vertex %.9g %.9g %.9g" % v[3 + 3 * k:6 + 3 * k] for k in range(3)]
+        lines.append("endloop\nendfacet")
+    lines.append("endsolid big\n")
+    return "\n".join(lines).encode()
+
+
 def grasps_of(answer):
     return json.dumps(answer["grasps"], sort_keys=True)
 
@@ -165,6 +179,7 @@ class World:
                           flags=re.M)
         check(n == 1, "docker/nginx.conf: no `listen 8080;` line")
         t = self.tmp
+        os.chmod(t, 0o755)  # run as root, nginx's workers are `nobody`: its temp dirs are here
         replaced = {"pid": f"pid {t}/nginx.pid;", "error_log": f"error_log {t}/error.log warn;",
                     "access_log": f"access_log {t}/access.log quadgrasp;\n"
                                   f"    client_body_temp_path {t}/body;\n"
@@ -255,6 +270,11 @@ def main():
               f"{other} did not read the mesh from the store")
         print(f"1. 100 plans by id: all 200, {sum(r[1] == 'replica-a' for r in results)} by a, "
               f"{sum(r[1] == 'replica-b' for r in results)} by b")
+        big = ascii_stl(mesh_file("pet_bottle.stl"))
+        status, _, seg_big = request(nginx, "POST", "/v1/segment", big, "model/stl")
+        check(status == 200 and seg_big["mesh_id"] == mesh_id,
+              f"a {len(big) >> 20} MB ASCII STL through nginx: {status} {str(seg_big)[:200]}")
+        print(f"   the same bottle as a {len(big) / 1e6:.1f} MB ASCII STL through nginx: the same mesh id")
 
         # 2. A replica killed while plans run through nginx on 4 connections.
         results = []
@@ -329,9 +349,20 @@ def main():
                   f"{name} /readyz with Redis back: {status} {ready}")
         status, _, seg = request(a, "POST", "/v1/segment", mesh_file("box.stl"), "model/stl")
         check(status == 200, f"box: {status}")
-        status, _, _ = request(b, "POST", "/v1/plan", {"mesh_id": seg["mesh_id"]})
+        box = seg["mesh_id"]
+        status, _, _ = request(b, "POST", "/v1/plan", {"mesh_id": box})
         check(status == 200, f"by id on the other replica after Redis restarted: {status}")
-        print("   Redis restarted: /readyz ready, a new mesh shared again, no replica restarted")
+        # The snowman again, deleted first (from replica-a and the store: its stored value
+        # was corrupted above), so that replica-a imports it and writes it afresh.
+        check(request(a, "DELETE", "/v1/meshes/" + snowman)[0] in (200, 204), "DELETE snowman")
+        status, _, seg = request(a, "POST", "/v1/segment", mesh_file("snowman.stl"), "model/stl")
+        check(status == 200 and seg["mesh_id"] == snowman, f"snowman again: {status}")
+        obstacle = {"type": "mesh", "mesh_id": seg["mesh_id"]}
+        status, _, plan = request(b, "POST", "/v1/plan", {"mesh_id": box, "obstacles": [obstacle],
+                                                         "object_pose": {"position": [0.5, 0, 0]}})
+        check(status == 200, f"an obstacle by an id only the store holds: {status} {plan}")
+        print("   Redis restarted: /readyz ready, a new mesh shared again (as the object and as an "
+              "obstacle), no replica restarted")
         print("PASS")
     finally:
         world.stop()
