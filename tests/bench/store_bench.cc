@@ -73,8 +73,7 @@ BENCHMARK(BM_DecodeStoredSegmentation)->Unit(benchmark::kMillisecond);
 
 // What the stored segmentation saves: segmenting the same mesh.
 void BM_SegmentInstead(benchmark::State& state) {
-  for (auto _ : state)
-    benchmark::DoNotOptimize(segment(bottle().mesh.mesh, SegmentationOptions{}));
+  for (auto _ : state) benchmark::DoNotOptimize(segment(bottle().mesh.mesh, SegmentationOptions{}));
   faces_counter(state);
 }
 BENCHMARK(BM_SegmentInstead)->Unit(benchmark::kMillisecond);
@@ -85,8 +84,8 @@ BENCHMARK(BM_SegmentInstead)->Unit(benchmark::kMillisecond);
 void BM_EntryFromStoredSegmentation(benchmark::State& state) {
   auto mesh = std::make_shared<const ImportedMesh>(bottle().mesh);
   for (auto _ : state)
-    benchmark::DoNotOptimize(prepare_mesh(mesh, SegmentationOptions{}.levels_m, {},
-                                          bottle().segmentation));
+    benchmark::DoNotOptimize(
+        prepare_mesh(mesh, SegmentationOptions{}.levels_m, {}, bottle().segmentation));
   faces_counter(state);
 }
 BENCHMARK(BM_EntryFromStoredSegmentation)->Unit(benchmark::kMillisecond)->UseRealTime();
