@@ -83,9 +83,13 @@ void add_serve_options(CLI::App& app, ServeConfig& c) {
   flag(app, "--store-ttl", c.store_ttl_seconds, "QUADGRASP_STORE_TTL",
        "Seconds a stored mesh lives after its last write")
       ->check(CLI::Range(1.0, 365 * 86400.0));
+  flag(app, "--store-connect-timeout", c.store_connect_timeout_seconds,
+       "QUADGRASP_STORE_CONNECT_TIMEOUT",
+       "Seconds a connection to the store may take to open; past it the store counts as down "
+       "for a second and requests work without it")
+      ->check(CLI::Range(0.001, 60.0));
   flag(app, "--store-timeout", c.store_timeout_seconds, "QUADGRASP_STORE_TIMEOUT",
-       "Seconds a store connect or call may take; past it the store counts as down for a second "
-       "and requests work without it")
+       "Seconds one store call may take (sending and the whole reply); past it the same")
       ->check(CLI::Range(0.001, 60.0));
   flag(app, "--replica-name", c.replica_name, "QUADGRASP_REPLICA_NAME",
        "Name sent in every answer's X-Quadgrasp-Replica header (default: the host name)");

@@ -45,7 +45,8 @@ struct ServeConfig {
   std::string store;                // redis://HOST:PORT[/DB] or unix:///PATH[?db=N]
   std::string store_password_file;  // Redis AUTH password, first line; empty: none
   double store_ttl_seconds = 86400;
-  double store_timeout_seconds = 0.5;  // connect, and each call
+  double store_connect_timeout_seconds = 0.5;
+  double store_timeout_seconds = 0.5;  // each call
   std::string replica_name;            // X-Quadgrasp-Replica; empty: the host name
 
   // Filled by validate().

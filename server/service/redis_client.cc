@@ -7,9 +7,9 @@
 #include <csignal>
 
 namespace quadgrasp::server {
-namespace {
+namespace redis_detail {  // named: RedisClient::Reply holds a FreeReply
 
-timeval to_timeval(double seconds) {
+timeval redis_timeval(double seconds) {
   timeval tv{};
   tv.tv_sec = static_cast<time_t>(std::floor(seconds));
   tv.tv_usec = static_cast<suseconds_t>((seconds - double(tv.tv_sec)) * 1e6);
@@ -34,7 +34,11 @@ std::unique_ptr<redisReply, FreeReply> send(redisContext* c,
       static_cast<redisReply*>(redisCommandArgv(c, int(argv.size()), argv.data(), lengths.data())));
 }
 
-}  // namespace
+}  // namespace redis_detail
+
+using redis_detail::FreeReply;
+using redis_detail::redis_timeval;
+using redis_detail::send;
 
 struct RedisClient::Connection {
   redisContext* context = nullptr;
@@ -58,11 +62,12 @@ RedisClient::RedisClient(RedisOptions options) : options_(std::move(options)) {
 RedisClient::~RedisClient() = default;
 
 std::unique_ptr<RedisClient::Connection> RedisClient::open() const {
-  const timeval tv = to_timeval(options_.timeout_seconds);
+  const timeval connect = redis_timeval(options_.connect_timeout_seconds);
+  const timeval tv = redis_timeval(options_.timeout_seconds);
   const StoreAddress& a = options_.address;
   auto c = std::make_unique<Connection>();
-  c->context = a.unix_socket() ? redisConnectUnixWithTimeout(a.socket_path.c_str(), tv)
-                               : redisConnectWithTimeout(a.host.c_str(), a.port, tv);
+  c->context = a.unix_socket() ? redisConnectUnixWithTimeout(a.socket_path.c_str(), connect)
+                               : redisConnectWithTimeout(a.host.c_str(), a.port, connect);
   if (!c->context) throw StoreError("cannot allocate a Redis connection");
   if (c->context->err)
     throw StoreError("cannot connect to " + a.describe() + ": " + c->context->errstr);

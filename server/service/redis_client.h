@@ -1,5 +1,5 @@
 // A small synchronous Redis client over hiredis: the few commands the shared store
-// needs (GET, SET with PX and NX, DEL, PING), each with a deadline.
+// needs (GET, SET with PX and NX, DEL, PING), each with a timeout, and connects with one.
 //
 // Connections are pooled: a call takes an idle one or opens a new one (AUTH and SELECT
 // when it opens), and gives it back only after a clean reply, so a connection that
@@ -35,8 +35,9 @@ struct StoreError : std::runtime_error {
 
 struct RedisOptions {
   StoreAddress address;
-  std::string password;          // empty: no AUTH
-  double timeout_seconds = 0.5;  // connect, and each command's write and read
+  std::string password;  // empty: no AUTH
+  double connect_timeout_seconds = 0.5;
+  double timeout_seconds = 0.5;  // each command's write and read
   size_t max_idle = 8;           // connections kept open between calls
 };
 

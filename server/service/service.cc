@@ -74,6 +74,7 @@ Service::Service(const ServeConfig& config, Metrics& metrics, SharedStore::Log s
     settings.redis.address = parse_store_address(config.store);
     if (!config.store_password_file.empty())
       settings.redis.password = first_line_of(config.store_password_file);
+    settings.redis.connect_timeout_seconds = config.store_connect_timeout_seconds;
     settings.redis.timeout_seconds = config.store_timeout_seconds;
     settings.ttl_seconds = config.store_ttl_seconds;
     settings.limits = import_options_.limits;

@@ -8,10 +8,9 @@
 namespace quadgrasp::server {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+int64_t store_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -24,24 +23,26 @@ SharedStore::SharedStore(StoreSettings settings, Metrics& metrics, Log log)
       log_(std::move(log)) {}
 
 void SharedStore::mark(bool up, const std::string& message) {
-  if (!up) retry_at_ns_.store(now_ns() + int64_t(settings_.retry_seconds * 1e9));
+  if (!up) retry_at_ns_.store(store_clock_ns() + int64_t(settings_.retry_seconds * 1e9));
   if (up_.exchange(up) != up && log_) log_(up ? "reachable" : "unreachable", message);
 }
 
 template <class F>
 auto SharedStore::attempt(const char* op, F&& call) -> std::optional<decltype(call())> {
-  if (!up_.load() && now_ns() < retry_at_ns_.load()) {
+  if (!up_.load() && store_clock_ns() < retry_at_ns_.load()) {
     metrics_.count_store(Metrics::StoreEvent::skipped);
     return std::nullopt;
   }
-  const auto start = Clock::now();
+  const auto start = std::chrono::steady_clock::now();
   try {
     auto result = call();
-    metrics_.observe_store(op, std::chrono::duration<double>(Clock::now() - start).count());
+    metrics_.observe_store(
+        op, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     mark(true, "");
     return result;
   } catch (const StoreError& e) {
-    metrics_.observe_store(op, std::chrono::duration<double>(Clock::now() - start).count());
+    metrics_.observe_store(
+        op, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     metrics_.count_store(Metrics::StoreEvent::error);
     mark(false, std::string(op) + ": " + e.what());
     return std::nullopt;

@@ -13,98 +13,98 @@ using binary::put;
 using binary::put_array;
 using binary::Reader;
 
-constexpr std::string_view kMagic = "QGSEG01\n";
-constexpr size_t kDigestBytes = 32;
+constexpr std::string_view kSegmentationMagic = "QGSEG01\n";
+constexpr size_t kSegmentationDigestBytes = 32;
 
 template <class M>
-void put_doubles(std::string& out, const M& m) {  // any Eigen array, column-major
+void put_numbers(std::string& out, const M& m) {  // any Eigen array, column-major
   for (Eigen::Index i = 0; i < m.size(); ++i) put(out, double(m.data()[i]));
 }
 
 template <class M>
-bool get_doubles(Reader& in, M& m, bool finite = true) {
+bool get_numbers(Reader& in, M& m, bool finite = true) {
   for (Eigen::Index i = 0; i < m.size(); ++i)
     if (!in.get(m.data()[i]) || (finite && !std::isfinite(m.data()[i]))) return false;
   return true;
 }
 
-bool get_finite(Reader& in, double& v) {
+bool get_finite_number(Reader& in, double& v) {
   return in.get(v) && std::isfinite(v);
 }
 
-void put_string(std::string& out, std::string_view s) {
+void put_short_string(std::string& out, std::string_view s) {
   put(out, uint16_t(s.size()));
   out.append(s);
 }
 
-bool get_string(Reader& in, std::string_view& s) {
+bool get_short_string(Reader& in, std::string_view& s) {
   uint16_t n = 0;
   return in.get(n) && in.get(s, n);
 }
 
 // Strictly increasing, each in [0, n).
-bool sorted_indices(const std::vector<int32_t>& v, size_t n) {
+bool sorted_indices_below(const std::vector<int32_t>& v, size_t n) {
   for (size_t i = 0; i < v.size(); ++i)
     if (v[i] < 0 || size_t(v[i]) >= n || (i > 0 && v[i] <= v[i - 1])) return false;
   return true;
 }
 
-struct Refusal {
+struct SegmentationRefusal {
   const char* why;
 };
 
-void check(bool ok, const char* why) {
-  if (!ok) throw Refusal{why};
+void require(bool ok, const char* why) {
+  if (!ok) throw SegmentationRefusal{why};
 }
 
 Cluster read_cluster(Reader& in, size_t index, const Mesh& mesh) {
   Cluster c;
   uint8_t type = 0;
-  check(in.get(c.id) && c.id == int32_t(index), "a cluster out of order");
-  check(in.get(type) && type <= uint8_t(QuadricType::other), "an unknown quadric type");
+  require(in.get(c.id) && c.id == int32_t(index), "a cluster out of order");
+  require(in.get(type) && type <= uint8_t(QuadricType::other), "an unknown quadric type");
   c.form.type = QuadricType(type);
-  check(get_doubles(in, c.form.center) && get_doubles(in, c.form.R_CO) &&
-            get_doubles(in, c.form.q) && get_doubles(in, c.form.radii, false) &&
-            get_doubles(in, c.form.extent_min) && get_doubles(in, c.form.extent_max) &&
-            get_doubles(in, c.coefficients) && get_finite(in, c.rms_error_m) &&
-            get_finite(in, c.area_m2),
-        "a cluster's numbers cut short or not finite");
-  check(in.get_array(c.faces, mesh.faces.size()) && !c.faces.empty() &&
-            sorted_indices(c.faces, mesh.faces.size()),
-        "a cluster's faces out of range or order");
-  check(in.get_array(c.vertices, mesh.vertices.size()) &&
-            sorted_indices(c.vertices, mesh.vertices.size()),
-        "a cluster's vertices out of range or order");
+  require(get_numbers(in, c.form.center) && get_numbers(in, c.form.R_CO) &&
+              get_numbers(in, c.form.q) && get_numbers(in, c.form.radii, false) &&
+              get_numbers(in, c.form.extent_min) && get_numbers(in, c.form.extent_max) &&
+              get_numbers(in, c.coefficients) && get_finite_number(in, c.rms_error_m) &&
+              get_finite_number(in, c.area_m2),
+          "a cluster's numbers cut short or not finite");
+  require(in.get_array(c.faces, mesh.faces.size()) && !c.faces.empty() &&
+              sorted_indices_below(c.faces, mesh.faces.size()),
+          "a cluster's faces out of range or order");
+  require(in.get_array(c.vertices, mesh.vertices.size()) &&
+              sorted_indices_below(c.vertices, mesh.vertices.size()),
+          "a cluster's vertices out of range or order");
   return c;
 }
 
 SegmentationLevel read_level(Reader& in, double max_error_m, const Mesh& mesh) {
   SegmentationLevel level;
   uint64_t clusters = 0, boundaries = 0;
-  check(in.get(level.max_error_m) && level.max_error_m == max_error_m, "another level");
-  check(in.get(clusters) && clusters >= 1 && clusters <= mesh.faces.size(),
-        "a cluster count out of range");
+  require(in.get(level.max_error_m) && level.max_error_m == max_error_m, "another level");
+  require(in.get(clusters) && clusters >= 1 && clusters <= mesh.faces.size(),
+          "a cluster count out of range");
   std::vector<char> covered(mesh.faces.size(), 0);
   for (size_t i = 0; i < clusters; ++i) {
     level.clusters.push_back(read_cluster(in, i, mesh));
     for (int32_t f : level.clusters.back().faces) {
-      check(!covered[size_t(f)], "a face in two clusters");
+      require(!covered[size_t(f)], "a face in two clusters");
       covered[size_t(f)] = 1;
     }
   }
-  check(std::all_of(covered.begin(), covered.end(), [](char c) { return c; }),
-        "a face in no cluster");
-  check(in.get(boundaries) && boundaries <= mesh.faces.size() * 3, "too many boundaries");
+  require(std::all_of(covered.begin(), covered.end(), [](char c) { return c; }),
+          "a face in no cluster");
+  require(in.get(boundaries) && boundaries <= mesh.faces.size() * 3, "too many boundaries");
   for (size_t i = 0; i < boundaries; ++i) {
     ClusterBoundary b;
-    check(in.get(b.a) && in.get(b.b) && b.a >= 0 && b.a < b.b && uint64_t(b.b) < clusters,
-          "a boundary between clusters that do not exist");
-    check(i == 0 ||
-              std::pair(level.boundaries.back().a, level.boundaries.back().b) < std::pair(b.a, b.b),
-          "boundaries out of order");
-    check(in.get_array(b.vertices, mesh.vertices.size()) &&
-              sorted_indices(b.vertices, mesh.vertices.size()),
-          "a boundary's vertices out of range or order");
+    require(in.get(b.a) && in.get(b.b) && b.a >= 0 && b.a < b.b && uint64_t(b.b) < clusters,
+            "a boundary between clusters that do not exist");
+    require(i == 0 || std::pair(level.boundaries.back().a, level.boundaries.back().b) <
+                          std::pair(b.a, b.b),
+            "boundaries out of order");
+    require(in.get_array(b.vertices, mesh.vertices.size()) &&
+                sorted_indices_below(b.vertices, mesh.vertices.size()),
+            "a boundary's vertices out of range or order");
     level.boundaries.push_back(std::move(b));
   }
   return level;
@@ -114,9 +114,9 @@ SegmentationLevel read_level(Reader& in, double max_error_m, const Mesh& mesh) {
 
 std::string encode_stored_segmentation(const Segmentation& s, const ImportedMesh& m,
                                        const std::string& levels_key) {
-  std::string out(kMagic);
-  put_string(out, m.info.mesh_id);
-  put_string(out, levels_key);
+  std::string out(kSegmentationMagic);
+  put_short_string(out, m.info.mesh_id);
+  put_short_string(out, levels_key);
   put(out, uint64_t(m.mesh.faces.size()));
   put(out, uint64_t(m.mesh.vertices.size()));
   put(out, uint64_t(s.merges));
@@ -128,13 +128,13 @@ std::string encode_stored_segmentation(const Segmentation& s, const ImportedMesh
     for (const Cluster& c : level.clusters) {
       put(out, c.id);
       put(out, uint8_t(c.form.type));
-      put_doubles(out, c.form.center);
-      put_doubles(out, c.form.R_CO);
-      put_doubles(out, c.form.q);
-      put_doubles(out, c.form.radii);
-      put_doubles(out, c.form.extent_min);
-      put_doubles(out, c.form.extent_max);
-      put_doubles(out, c.coefficients);
+      put_numbers(out, c.form.center);
+      put_numbers(out, c.form.R_CO);
+      put_numbers(out, c.form.q);
+      put_numbers(out, c.form.radii);
+      put_numbers(out, c.form.extent_min);
+      put_numbers(out, c.form.extent_max);
+      put_numbers(out, c.coefficients);
       put(out, c.rms_error_m);
       put(out, c.area_m2);
       put_array(out, c.faces);
@@ -158,31 +158,31 @@ std::optional<Segmentation> decode_stored_segmentation(std::string_view value,
                                                        const std::vector<double>& levels,
                                                        std::string* why) {
   try {
-    check(value.size() > kMagic.size() + kDigestBytes, "too short");
-    const std::string_view body = value.substr(0, value.size() - kDigestBytes);
+    require(value.size() > kSegmentationMagic.size() + kSegmentationDigestBytes, "too short");
+    const std::string_view body = value.substr(0, value.size() - kSegmentationDigestBytes);
     const Sha256::Digest digest = sha256(body);
-    check(std::equal(digest.begin(), digest.end(),
-                     reinterpret_cast<const unsigned char*>(body.data() + body.size())),
-          "fails its digest");
+    require(std::equal(digest.begin(), digest.end(),
+                       reinterpret_cast<const unsigned char*>(body.data() + body.size())),
+            "fails its digest");
     Reader in(body);
     std::string_view magic, id, key;
-    check(in.get(magic, kMagic.size()) && magic == kMagic,
-          "not a stored segmentation of this version");
-    check(get_string(in, id) && id == m.info.mesh_id, "of another mesh");
-    check(get_string(in, key) && key == levels_key, "at other levels");
+    require(in.get(magic, kSegmentationMagic.size()) && magic == kSegmentationMagic,
+            "not a stored segmentation of this version");
+    require(get_short_string(in, id) && id == m.info.mesh_id, "of another mesh");
+    require(get_short_string(in, key) && key == levels_key, "at other levels");
     uint64_t faces = 0, vertices = 0, merges = 0, fits = 0, n_levels = 0;
-    check(in.get(faces) && in.get(vertices) && faces == m.mesh.faces.size() &&
-              vertices == m.mesh.vertices.size(),
-          "of a mesh of another size");
-    check(in.get(merges) && in.get(fits) && in.get(n_levels) && n_levels == levels.size(),
-          "another number of levels");
+    require(in.get(faces) && in.get(vertices) && faces == m.mesh.faces.size() &&
+                vertices == m.mesh.vertices.size(),
+            "of a mesh of another size");
+    require(in.get(merges) && in.get(fits) && in.get(n_levels) && n_levels == levels.size(),
+            "another number of levels");
     Segmentation s;
     s.merges = merges;
     s.fits = fits;
     for (double level : levels) s.levels.push_back(read_level(in, level, m.mesh));
-    check(in.ok() && in.rest().empty(), "bytes after its end");
+    require(in.ok() && in.rest().empty(), "bytes after its end");
     return s;
-  } catch (const Refusal& r) {
+  } catch (const SegmentationRefusal& r) {
     if (why) *why = r.why;
     return std::nullopt;
   }

@@ -45,7 +45,7 @@ class RedisProcess {
     server::RedisOptions o;
     o.address.socket_path = socket();
     o.password = password_;
-    o.timeout_seconds = timeout_seconds;
+    o.connect_timeout_seconds = o.timeout_seconds = timeout_seconds;
     return o;
   }
 
