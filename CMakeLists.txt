@@ -4,6 +4,10 @@ project(quadgrasp VERSION 0.1.0 LANGUAGES CXX)
 option(QUADGRASP_BUILD_TESTS "Build the unit and integration tests" ON)
 option(QUADGRASP_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(QUADGRASP_BUILD_CLIENTS "Build the C++ client, its example and the example-mesh tools" ON)
+# tests/fuzz/run.sh: clang, libFuzzer, and the whole build under ASan + UBSan.
+option(QUADGRASP_FUZZ "Build the fuzz targets as libFuzzer binaries (clang)" OFF)
+# scripts/sanitize.sh: "address,undefined" or "thread" for the whole build and its tests.
+set(QUADGRASP_SANITIZE "" CACHE STRING "Sanitizers for the whole build (-fsanitize=...)")
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,6 +21,18 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 add_compile_options(-Wall -Wextra)
+if(QUADGRASP_FUZZ)
+  # Every library instrumented for coverage and checked; the targets add -fsanitize=fuzzer.
+  # -O1 and assertions kept: a fuzzer wants every check the code has.
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1")
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+elseif(QUADGRASP_SANITIZE)
+  add_compile_options(-fsanitize=${QUADGRASP_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${QUADGRASP_SANITIZE})
+endif()
 
 # Every executable lands in build/bin so the importer can find its worker beside it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -45,6 +61,9 @@ if(QUADGRASP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(QUADGRASP_BUILD_TESTS OR QUADGRASP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(QUADGRASP_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

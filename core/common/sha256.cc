@@ -28,6 +28,7 @@ Sha256::~Sha256() = default;
 
 void Sha256::update(const void* data, size_t size) {
   if (finished_) throw std::logic_error("Sha256::update after the digest was taken");
+  if (size == 0) return;  // data may be null then (an empty string_view's), memcpy's UB
   const auto* bytes = static_cast<const unsigned char*>(data);
   if (size >= buffer_.size()) {  // large pieces go straight through
     flush();

@@ -95,9 +95,23 @@ class PositionWelder {
   std::vector<Eigen::Vector3d> positions_;
 };
 
-bool zero_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+bool zero_area_seen_from(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         const Eigen::Vector3d& c) {
   const Eigen::Vector3d e1 = b - a, e2 = c - a;
   return e1.cross(e2).norm() <= kDegenerateSine * e1.norm() * e2.norm();
+}
+
+// Zero area to round-off from every corner. One corner's test alone depends on which
+// corner it is: a needle (two long sides, one tiny) seen from its sharp tip has a sine
+// far below the threshold, seen from either end of its tiny side a sine near 1, and its
+// area is known to the computation's accuracy there. Asking every corner makes the
+// answer independent of the order the file lists the corners in, so that the canonical
+// form of a canonical mesh is itself (tests/fuzz/canonical_mesh_fuzz.cc found a needle
+// kept on the first pass and dropped on the second; tests/fuzz/regressions). The other
+// corners are asked only when the first one says zero.
+bool zero_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return zero_area_seen_from(a, b, c) && zero_area_seen_from(b, c, a) &&
+         zero_area_seen_from(c, a, b);
 }
 
 // Little-endian bytes of the canonical form, fed to SHA-256 (which buffers them).
@@ -217,22 +231,32 @@ bool wind_like_seed(size_t seed, const std::vector<Face>& faces, const ManifoldA
 }
 
 // Six times the signed volume of a consistently wound closed component (its flips
-// applied), about one of its vertices (translation-free for a closed surface, and less
-// cancellation far from 0); and the sum of the terms' magnitudes, its scale.
+// applied), about its smallest vertex (translation-free for a closed surface, less
+// cancellation far from 0, and the same point whatever order the faces come in); and
+// the scale of its round-off, the sum of |a| |b| |c| over the terms a . (b x c): each
+// term is computed to a few eps of that, however much it cancels inside (the sum of the
+// terms' own magnitudes is no bound: a sliver far from the reference point has a small
+// determinant made of huge products). Measured against that scale, a volume's sign is
+// the same whatever the order of the faces and their corners
+// (tests/fuzz/canonical_mesh_fuzz.cc found a flat tetrahedron 1e31 m long turned one
+// way on the first pass and back on the second; tests/fuzz/regressions).
 struct SignedVolume6 {
   double volume6 = 0, magnitude6 = 0;
 };
 SignedVolume6 signed_volume6(const std::vector<int32_t>& component, const std::vector<Face>& faces,
                              const std::vector<Eigen::Vector3d>& vertices,
                              const std::vector<char>& flip) {
-  const Eigen::Vector3d& r = vertices[faces[component.front()][0]];
+  int32_t smallest = faces[component.front()][0];
+  for (int32_t f : component)
+    for (int32_t v : faces[f]) smallest = std::min(smallest, v);
+  const Eigen::Vector3d& r = vertices[smallest];
   SignedVolume6 out;
   for (int32_t f : component) {
     const Eigen::Vector3d a = vertices[faces[f][0]] - r, b = vertices[faces[f][1]] - r,
                           c = vertices[faces[f][2]] - r;
     const double det = a.dot(b.cross(c));
     out.volume6 += flip[f] ? -det : det;
-    out.magnitude6 += std::abs(det);
+    out.magnitude6 += a.norm() * b.norm() * c.norm();
   }
   return out;
 }

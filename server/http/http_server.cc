@@ -11,6 +11,7 @@
 #include "core/common/errors.h"
 #include "core/common/parse_number.h"
 #include "server/http/openapi_document.h"
+#include "server/http/request_headers.h"
 #include "server/http/viewer_assets.h"
 #include "server/service/json_log.h"
 #include "server/service/problem.h"
@@ -23,55 +24,22 @@ using httplib::Response;
 using Clock = std::chrono::steady_clock;
 using HandlerResponse = httplib::Server::HandlerResponse;
 
-// A path against a table pattern, segment by segment; "{id}" is one non-empty segment.
-bool matches(std::string_view pattern, std::string_view path) {
-  for (;;) {
-    const size_t p = pattern.find('/', 1), q = path.find('/', 1);
-    const std::string_view want = pattern.substr(0, p), got = path.substr(0, q);
-    if (want == "/{id}" ? got.size() < 2 : want != got) return false;
-    if (p == std::string_view::npos || q == std::string_view::npos) return p == q;
-    pattern.remove_prefix(p);
-    path.remove_prefix(q);
-  }
-}
-
-// The API key a request carries: its Authorization header; for the viewer's files
-// without one, the cookie its key page sets (a browser's navigation cannot send a
-// header), as "Bearer <key>".
-std::string credential_of(const Request& req) {
-  if (req.has_header("Authorization")) return req.get_header_value("Authorization");
-  if (req.path != "/viewer" && req.path.rfind("/viewer/", 0) != 0) return "";
-  const std::string cookies = req.get_header_value("Cookie");
-  constexpr std::string_view kName = "quadgrasp_api_key=";
-  for (size_t at = 0; at < cookies.size();) {
-    const size_t end = std::min(cookies.find(';', at), cookies.size());
-    std::string_view cookie = std::string_view(cookies).substr(at, end - at);
-    while (!cookie.empty() && cookie.front() == ' ') cookie.remove_prefix(1);
-    if (cookie.substr(0, kName.size()) == kName) {
-      // encodeURIComponent's escapes undone: %XX, nothing else.
-      std::string key;
-      const std::string_view v = cookie.substr(kName.size());
-      for (size_t i = 0; i < v.size(); ++i) {
-        if (v[i] == '%' && i + 2 < v.size() && std::isxdigit(uint8_t(v[i + 1])) &&
-            std::isxdigit(uint8_t(v[i + 2]))) {
-          key.push_back(char(std::stoi(std::string(v.substr(i + 1, 2)), nullptr, 16)));
-          i += 2;
-        } else {
-          key.push_back(v[i]);
-        }
-      }
-      return "Bearer " + key;
-    }
-    at = end + 1;
-  }
-  return "";
-}
-
 // httplib's regular expression for a table pattern.
 std::string route_regex(std::string pattern) {
   const size_t id = pattern.find("{id}");
   if (id != std::string::npos) pattern.replace(id, 4, "([^/]+)");
   return pattern;
+}
+
+// The API key a request carries: its Authorization header; for the viewer's files
+// without one, the cookie its key page sets (request_headers.h).
+std::string credential_of(const Request& req) {
+  if (req.has_header("Authorization")) return req.get_header_value("Authorization");
+  return viewer_cookie_credential(req.path, req.get_header_value("Cookie"));
+}
+
+std::optional<size_t> content_length(const Request& req) {
+  return parse_content_length(req.get_header_value("Content-Length"));
 }
 
 // The table's methods of the first pattern that matches `path`, as an Allow header
@@ -84,7 +52,7 @@ struct PathMatch {
 PathMatch match_path(const std::string& path) {
   PathMatch m;
   for (const RouteSpec& r : HttpServer::routes()) {
-    if (m.first ? std::string_view(r.pattern) != m.first->pattern : !matches(r.pattern, path))
+    if (m.first ? std::string_view(r.pattern) != m.first->pattern : !route_matches(r.pattern, path))
       continue;
     if (!m.first) m.first = &r;
     m.allow += std::string(m.allow.empty() ? "" : ", ") + r.method;
@@ -118,13 +86,6 @@ std::string new_request_id() {
   std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(rng()),
                 static_cast<unsigned long long>(rng()));
   return buf;
-}
-
-bool sane_request_id(const std::string& id) {
-  return !id.empty() && id.size() <= 128 && std::all_of(id.begin(), id.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' ||
-           c == ':';
-  });
 }
 
 const std::string& request_id_for(RequestContext& context, const Request& req) {
@@ -164,15 +125,6 @@ void send_problem(RequestContext& context, const Request& req, Response& res, co
             kProblemContentType);
 }
 
-std::string lower_trimmed(std::string_view s) {
-  const size_t b = s.find_first_not_of(" \t");
-  if (b == std::string_view::npos) return {};
-  s = s.substr(b, s.find_last_not_of(" \t") - b + 1);
-  std::string out(s);
-  for (char& c : out) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
 bool chunked(const Request& req) {
   return lower_trimmed(req.get_header_value("Transfer-Encoding")) == "chunked";
 }
@@ -180,29 +132,6 @@ bool chunked(const Request& req) {
 bool has_body(const Request& req) {
   return chunked(req) ||
          (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
-}
-
-std::optional<size_t> content_length(const Request& req) {
-  const std::string v = req.get_header_value("Content-Length");
-  if (v.empty() || v.size() > 19 || !std::all_of(v.begin(), v.end(), ::isdigit))
-    return std::nullopt;
-  return parse_integer<size_t>(v);
-}
-
-struct BodyType {
-  bool json = false;
-  std::optional<MeshFormat> format;  // what a mesh content type says; none for octet-stream
-};
-
-std::optional<BodyType> body_type(const std::string& content_type) {
-  const std::string t =
-      lower_trimmed(std::string_view(content_type).substr(0, content_type.find(';')));
-  if (t == "application/json") return BodyType{true, std::nullopt};
-  if (t == "model/stl") return BodyType{false, MeshFormat::stl};
-  if (t == "model/obj") return BodyType{false, MeshFormat::obj};
-  if (t == "model/gltf-binary") return BodyType{false, MeshFormat::glb};
-  if (t == "application/octet-stream") return BodyType{false, std::nullopt};
-  return std::nullopt;
 }
 
 std::string bytes_text(size_t n) {

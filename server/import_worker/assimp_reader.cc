@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/common/errors.h"
+#include "server/import_worker/gltf_bounds.h"
 
 namespace quadgrasp {
 namespace {
@@ -212,6 +213,9 @@ void read_triangles_with_assimp(std::string_view bytes, MeshFormat format, size_
   // Area checking deletes every face of a small object in metres (DESIGN §1.1). We do
   // not run FindDegenerates, but keep the setting right should someone add it.
   importer.SetPropertyBool(AI_CONFIG_PP_FD_CHECKAREA, false);
+
+  // What assimp's glTF loader reads out of bounds on (gltf_bounds.h).
+  if (format == MeshFormat::glb) check_glb_bounds(bytes);
 
   // No JoinIdenticalVertices: canonical_mesh() welds by exact position.
   std::string damage;

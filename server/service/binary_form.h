@@ -26,7 +26,7 @@ template <class T>
 void put_array(std::string& out, const std::vector<T>& v) {
   static_assert(std::is_trivially_copyable_v<T>);
   put(out, uint64_t(v.size()));
-  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
 }
 
 class Reader {
@@ -54,7 +54,8 @@ class Reader {
     uint64_t n = 0;
     if (!get(n) || n > max_size || n > rest_.size() / sizeof(T)) return ok_ = false;
     v.resize(n);
-    std::memcpy(static_cast<void*>(v.data()), rest_.data(), n * sizeof(T));
+    if (n > 0)  // an empty vector's data() may be null: memcpy's undefined behaviour
+      std::memcpy(static_cast<void*>(v.data()), rest_.data(), n * sizeof(T));
     rest_.remove_prefix(n * sizeof(T));
     return true;
   }
