@@ -10,9 +10,10 @@ build_packages=(
   g++ cmake make ninja-build pkg-config ca-certificates curl python3
   libeigen3-dev libassimp-dev nlohmann-json3-dev libcpp-httplib-dev libfcl-dev
   libssl-dev libqhull-dev libcli11-dev libgtest-dev libbenchmark-dev
-  libjs-three libhiredis-dev
+  libjs-three libhiredis-dev libseccomp-dev
 )
 # libhiredis-dev: the client of the optional shared store (Redis, --store).
+# libseccomp-dev: the import worker's system call filter.
 # libjs-three: three.js r111 for the web viewer, compiled into the binary
 # (server/http/viewer_assets.h): Debian's, pinned by the release like every other
 # dependency, served from the binary with no network at run time; r111's classic scripts
@@ -29,7 +30,8 @@ test_packages=(
 # libgcc-s1 come with them), and curl for the HEALTHCHECK. tests/docker_test.sh fails
 # when this list and the binaries disagree.
 runtime_packages=(
-  libassimp5 libfcl0.7 libcpp-httplib0.11 libqhull-r8.0 libssl3 libhiredis0.14 ca-certificates curl
+  libassimp5 libfcl0.7 libcpp-httplib0.11 libqhull-r8.0 libssl3 libhiredis0.14 libseccomp2
+  ca-certificates curl
 )
 
 case "${1:-all}" in

@@ -132,6 +132,11 @@ void reap_worker(WorkerProcess& child, const ReplyReader& reply, Clock::time_poi
   const char* abbrev = sigabbrev_np(sig);
   const std::string signal_name =
       "signal " + std::to_string(sig) + (abbrev ? std::string(", SIG") + abbrev : "");
+  if (sig == SIGSYS)  // its seccomp filter (server/import_worker/sandbox.h)
+    throw InputError(InputErrorKind::malformed,
+                     "the importer was stopped by its sandbox on " + what +
+                         ": parsing it made a system call that reading a mesh never needs (a "
+                         "file, the network or a program): the file is malformed or hostile");
   if (sig == SIGKILL)  // not ours and not the CPU limit: the kernel's OOM killer
     throw InputError(InputErrorKind::too_large, "the importer was killed (" + signal_name +
                                                     ") on " + what +

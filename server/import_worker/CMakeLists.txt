@@ -1,6 +1,8 @@
 # quadgrasp-import: reads one mesh file with assimp in a process with memory and CPU
 # limits (core/import/import_worker_client.h starts it). The only target that links
 # assimp: untrusted bytes never reach assimp inside the server process.
-add_executable(quadgrasp-import import_worker_main.cc assimp_reader.cc gltf_bounds.cc)
+# libseccomp: the worker's system call filter (sandbox.h).
+find_library(SECCOMP_LIBRARY seccomp REQUIRED)
+add_executable(quadgrasp-import import_worker_main.cc assimp_reader.cc gltf_bounds.cc sandbox.cc)
 target_link_libraries(quadgrasp-import PRIVATE quadgrasp_import assimp::assimp
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json ${SECCOMP_LIBRARY})

@@ -6,8 +6,9 @@
 // libraries, so a request waits only for its own parse. Before it reads a byte it
 // limits itself: address space (a hostile header that makes assimp reserve gigabytes
 // gets std::bad_alloc instead), CPU time, no file writes, no core dumps, no new file
-// descriptors. If assimp still crashes, only this process dies and the caller turns
-// the signal into a clear error.
+// descriptors; then it enters a seccomp filter (sandbox.h) that allows nothing but its
+// pipes, its memory and exit. If assimp still crashes, only this process dies and the
+// caller turns the signal into a clear error.
 #include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -32,6 +33,7 @@
 #include "core/import/import_worker_protocol.h"
 #include "core/import/mesh_import.h"
 #include "server/import_worker/assimp_reader.h"
+#include "server/import_worker/sandbox.h"
 
 // assimp's internal assertions call this; Debian builds them in and the default handler
 // abort()s (a truncated ASCII PLY does). Defined here it overrides the library's through
@@ -57,6 +59,7 @@ bool g_ok_header_written = false;
 struct Arguments {
   size_t memory_bytes = 0;
   size_t cpu_seconds = 0;
+  std::string sandbox_test;  // tests only: a forbidden call to make inside the sandbox
 };
 
 struct Request {
@@ -82,6 +85,8 @@ std::optional<Arguments> parse_arguments(int argc, char** argv) {
       a.memory_bytes = *v;
     } else if (auto v = number_after(arg, "--cpu-seconds=")) {
       a.cpu_seconds = *v;
+    } else if (arg.substr(0, 15) == "--sandbox-test=") {
+      a.sandbox_test = std::string(arg.substr(15));
     } else {
       return std::nullopt;
     }
@@ -231,6 +236,16 @@ int main(int argc, char** argv) {
     (void)!write(STDERR_FILENO, kNoLimits, sizeof kNoLimits - 1);
     return 70;
   }
+
+  // The seccomp filter (sandbox.h): from here on, only the pipes, memory and exit.
+  std::string sandbox_error;
+  if (!quadgrasp::enter_import_sandbox(status_fd, &sandbox_error)) {
+    const std::string message =
+        "quadgrasp-import: cannot enter its sandbox: " + sandbox_error + "\n";
+    (void)!write(STDERR_FILENO, message.data(), message.size());
+    return 70;
+  }
+  if (!args->sandbox_test.empty()) quadgrasp::attempt_forbidden_call(args->sandbox_test);
 
   // Ready: the client (or the pool) learns that the start worked and the libraries are
   // in; from here on a request costs only its parse.
