@@ -21,12 +21,13 @@ command -v clang++ > /dev/null || { echo "fuzz: clang++ is not installed (script
 
 generator=()
 if command -v ninja > /dev/null && [ ! -f "$build/CMakeCache.txt" ]; then generator=(-G Ninja); fi
+mkdir -p "$build"
 CC=clang CXX=clang++ cmake -S "$src" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_UNITY_BUILD=ON -DQUADGRASP_FUZZ=ON -DQUADGRASP_BUILD_TESTS=OFF \
-  -DQUADGRASP_BUILD_BENCHMARKS=OFF -DQUADGRASP_BUILD_CLIENTS=OFF > "$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log"; exit 1; }
-cmake --build "$build" --target fuzz_all -j "${QUADGRASP_JOBS:-2}" > "$build.build.log" 2>&1 ||
-  { tail -40 "$build.build.log"; exit 1; }
+  -DQUADGRASP_BUILD_BENCHMARKS=OFF -DQUADGRASP_BUILD_CLIENTS=OFF > "$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log"; exit 1; }
+cmake --build "$build" --target fuzz_all -j "${QUADGRASP_JOBS:-2}" > "$build/build.log" 2>&1 ||
+  { tail -40 "$build/build.log"; exit 1; }
 
 if [ $# -gt 0 ]; then
   targets=("$@")
