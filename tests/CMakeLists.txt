@@ -92,6 +92,9 @@ if(QUADGRASP_DEBIAN_PYTHON)
                    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR})
   set_tests_properties(replicas_behind_nginx PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 COST 10)
 endif()
+# The OpenAPI document through Redocly's linter (npx; skipped, 77, without it or offline).
+add_test(NAME openapi_lint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/openapi_lint.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(openapi_lint PROPERTIES TIMEOUT 360 SKIP_RETURN_CODE 77)
 add_test(NAME docker_files
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/docker_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
 set_tests_properties(docker_files PROPERTIES TIMEOUT 120)

@@ -591,13 +591,17 @@ TEST(ServerInput, TheImportersBadInputsGet4xxAndTheServerStaysUp) {
 }
 
 // A minimal OpenAPI 3.0 checker: every field of `value` must be declared by `schema`
-// (properties, items, oneOf, $ref, nullable), with the declared JSON type, and every
-// required field present.
+// (properties, items, oneOf, $ref, a one-schema allOf, nullable), with the declared JSON
+// type, and every required field present.
 class OpenApi {
  public:
   explicit OpenApi(Json doc) : doc_(std::move(doc)) {}
 
   const Json& resolve(const Json& s) const {
+    // {"allOf": [{"$ref": ...}], "description": ...}: a $ref with a description of its own
+    // (OpenAPI 3.0 ignores the siblings of a $ref).
+    if (s.contains("allOf") && s["allOf"].size() == 1 && !s.contains("type"))
+      return resolve(s["allOf"][0]);
     if (!s.contains("$ref")) return s;
     const std::string ref = s["$ref"];
     return resolve(doc_.at(Json::json_pointer(ref.substr(1))));
