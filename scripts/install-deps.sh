@@ -21,9 +21,11 @@ build_packages=(
 # assimp models, the load generator, the formatter, and Chromium driven over its DevTools
 # protocol (python3-websocket) for the viewer's browser test; a real Redis and nginx for
 # the replicas' test (tests/replicas: started by the test, unprivileged, on loopback;
-# Debian starts neither where there is no init system, and the test needs neither running).
+# Debian starts neither where there is no init system, and the test needs neither running);
+# clang with its sanitizer and libFuzzer runtimes for the fuzz targets (tests/fuzz).
 test_packages=(
   assimp-testmodels wrk clang-format chromium python3-websocket redis-server nginx python3-yaml
+  clang libclang-rt-14-dev
 )
 # What docker/Dockerfile's runtime stage needs: the packages of the libraries that
 # bin/quadgrasp and bin/quadgrasp-import link (readelf NEEDED; libc6, libstdc++6 and

@@ -7,3 +7,13 @@ build=${QUADGRASP_BUILD_DIR:-build}
 bash scripts/configure.sh "$build"
 cmake --build "$build" -j "${QUADGRASP_JOBS:-2}"
 ctest --test-dir "$build" --output-on-failure -j "${QUADGRASP_JOBS:-2}" --timeout 600
+# Every fuzz target briefly (issue 15): QUADGRASP_FUZZ_SECONDS each (0: none), built with
+# clang under ASan + UBSan in build-fuzz; a finding fails the run and is kept in
+# tests/fuzz/regressions. The long runs: tests/fuzz/run.sh SECONDS (README).
+seconds=${QUADGRASP_FUZZ_SECONDS:-20}
+if [ "$seconds" != 0 ]; then
+  QUADGRASP_FUZZ_SEED=${QUADGRASP_FUZZ_SEED:-1} bash tests/fuzz/run.sh "$seconds" || {
+    status=$?
+    [ $status -eq 77 ] || exit $status
+  }
+fi

@@ -97,7 +97,7 @@ add_test(NAME openapi_lint COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/api/openapi_
 set_tests_properties(openapi_lint PROPERTIES TIMEOUT 360 SKIP_RETURN_CODE 77)
 add_test(NAME docker_files
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/docker_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
-set_tests_properties(docker_files PROPERTIES TIMEOUT 120)
+set_tests_properties(docker_files PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 if(QUADGRASP_BUILD_CLIENTS)
   add_test(NAME example_meshes_up_to_date
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients/example_meshes_test.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}

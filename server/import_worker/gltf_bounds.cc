@@ -1,5 +1,6 @@
 #include "server/import_worker/gltf_bounds.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -67,13 +68,18 @@ const Json& array_of(const Json& gltf, const char* key) {
 }  // namespace
 
 void check_glb_bounds(std::string_view glb) {
-  // Chunks as the precheck checked them: JSON first, then (optionally) BIN.
+  // Chunks as the precheck checks them (JSON first, then optionally BIN), checked again:
+  // the worker may be handed bytes that no precheck saw (scripts/sanitize.sh found this
+  // reading past an empty input).
+  if (glb.size() < 20 || le32_at(glb, 16) != 0x4E4F534A)  // "JSON"
+    out_of_bounds("first chunk is not its JSON, or the file is too short for one");
   const uint64_t json_bytes = le32_at(glb, 12);
+  if (json_bytes > glb.size() - 20) out_of_bounds("JSON chunk is longer than the file");
   const std::string_view json_text = glb.substr(20, json_bytes);
   uint64_t bin_bytes = 0;
   const size_t bin_at = 20 + json_bytes;
   if (glb.size() >= bin_at + 8 && le32_at(glb, bin_at + 4) == 0x004E4942)  // "BIN\0"
-    bin_bytes = le32_at(glb, bin_at);
+    bin_bytes = std::min<uint64_t>(le32_at(glb, bin_at), glb.size() - bin_at - 8);
   const Json gltf = Json::parse(json_text, nullptr, false);
   if (gltf.is_discarded() || !gltf.is_object()) out_of_bounds("JSON chunk is not a JSON object");
 

@@ -30,6 +30,7 @@
 
 #include "core/common/errors.h"
 #include "core/common/parse_number.h"
+#include "core/common/sanitizers.h"
 #include "core/import/import_worker_protocol.h"
 #include "core/import/mesh_import.h"
 #include "server/import_worker/assimp_reader.h"
@@ -47,6 +48,15 @@ void aiAssertViolation(const char* expression, const char*, int) {
                            (expression ? expression : "?") + "' failed");
 }
 }  // namespace Assimp
+
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer builds (scripts/sanitize.sh): no leak check at exit. The worker ends
+// after one file (what it leaks, assimp's own leaks included, goes with it), and
+// LeakSanitizer would need the descriptors the worker's limit has taken away.
+extern "C" const char* __asan_default_options() {
+  return "detect_leaks=0";
+}
+#endif
 
 namespace {
 
@@ -229,8 +239,9 @@ int main(int argc, char** argv) {
   // The next descriptor number: open() beyond it fails, so whatever assimp does, it
   // opens nothing new.
   const rlim_t fds = static_cast<rlim_t>(status_fd >= 0 ? status_fd + 1 : 3);
-  if (!set_limit(RLIMIT_AS, args->memory_bytes, args->memory_bytes) ||
-      !set_limit(RLIMIT_CPU, cpu, cpu + 1) || !set_limit(RLIMIT_FSIZE, 0, 0) ||
+  const bool as_limited = quadgrasp::kSanitizerBuild ||  // sanitizers.h
+                          set_limit(RLIMIT_AS, args->memory_bytes, args->memory_bytes);
+  if (!as_limited || !set_limit(RLIMIT_CPU, cpu, cpu + 1) || !set_limit(RLIMIT_FSIZE, 0, 0) ||
       !set_limit(RLIMIT_CORE, 0, 0) || !set_limit(RLIMIT_NOFILE, fds, fds)) {
     static constexpr char kNoLimits[] = "quadgrasp-import: cannot set resource limits\n";
     (void)!write(STDERR_FILENO, kNoLimits, sizeof kNoLimits - 1);
@@ -239,7 +250,7 @@ int main(int argc, char** argv) {
 
   // The seccomp filter (sandbox.h): from here on, only the pipes, memory and exit.
   std::string sandbox_error;
-  if (!quadgrasp::enter_import_sandbox(status_fd, &sandbox_error)) {
+  if (!quadgrasp::kSanitizerBuild && !quadgrasp::enter_import_sandbox(status_fd, &sandbox_error)) {
     const std::string message =
         "quadgrasp-import: cannot enter its sandbox: " + sandbox_error + "\n";
     (void)!write(STDERR_FILENO, message.data(), message.size());

@@ -103,7 +103,8 @@ std::shared_ptr<PreparedMesh> Service::make_entry(std::shared_ptr<const Imported
     return segment_step(mesh, levels, clock.deadline, on_queue(clock.deadline), nullptr,
                         std::move(s));
   };
-  if (auto stored = store_->get_segmentation(*mesh, key, levels)) return from_store(*stored);
+  if (auto stored = store_->get_segmentation(*mesh, key, levels))
+    return from_store(std::move(*stored));
   // The lock lives as long as a slow segmentation might (a replica that dies holding it
   // delays the others by this much at most); the waiters poll for the value meanwhile.
   constexpr auto kLockLife = std::chrono::seconds(10);
@@ -116,7 +117,8 @@ std::shared_ptr<PreparedMesh> Service::make_entry(std::shared_ptr<const Imported
   while (lock == SharedStore::Lock::busy && std::chrono::steady_clock::now() < give_up &&
          !clock.deadline.expired()) {
     std::this_thread::sleep_for(kPoll);
-    if (auto stored = store_->get_segmentation(*mesh, key, levels)) return from_store(*stored);
+    if (auto stored = store_->get_segmentation(*mesh, key, levels))
+      return from_store(std::move(*stored));
     lock = store_->lock_segmentation(id, key, token, life_ms);  // free again: its holder failed
   }
   std::shared_ptr<PreparedMesh> made;

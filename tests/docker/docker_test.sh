@@ -22,6 +22,12 @@ has() {  # has FILE REGEX WHAT
   grep -Eq "$2" "$1" || fail "$1: $3 (no line matching /$2/)"
 }
 
+# A sanitizer build's binaries need the sanitizer runtimes, which no image ships.
+if readelf -d "$bin/quadgrasp" 2> /dev/null | grep -Eq 'lib(asan|tsan|ubsan)'; then
+  echo "docker_test: a sanitizer build (scripts/sanitize.sh); skipped"
+  exit 77
+fi
+
 deps=$src/scripts/install-deps.sh
 dockerfile=$src/docker/Dockerfile
 compose=$src/docker/compose.yaml

@@ -8,7 +8,9 @@
 # fails the run; fix it, commit the input, and ctest replays it in every build.
 #
 #   tests/fuzz/run.sh SECONDS [TARGET...]    (default: every target)
-#   env: QUADGRASP_FUZZ_BUILD (default build-fuzz), QUADGRASP_JOBS (default 2)
+#   env: QUADGRASP_FUZZ_BUILD (default build-fuzz), QUADGRASP_JOBS (default 2),
+#        QUADGRASP_FUZZ_SEED (libFuzzer's -seed; default random; scripts/test.sh sets 1, so
+#        that CI's short run repeats the mutations a local run of the same length made)
 # Prints, per target: seconds, executions, coverage (libFuzzer's cov: edges), corpus
 # size and what it found. Exits 77 (skipped) without clang.
 set -euo pipefail
@@ -70,6 +72,7 @@ for t in "${targets[@]}"; do
   extra_seeds "$t" "$work"
   dict=()
   [ -f "$here/dict/$t.dict" ] && dict=(-dict="$here/dict/$t.dict")
+  [ -n "${QUADGRASP_FUZZ_SEED:-}" ] && dict+=(-seed="$QUADGRASP_FUZZ_SEED")
   log="$build/$t.log"
   before=$(ls "$artifacts" | wc -l)
   set +e

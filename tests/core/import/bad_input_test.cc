@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/errors.h"
+#include "core/common/sanitizers.h"
 #include "core/import/mesh_import.h"
 #include "tests/support/test_meshes.h"
 #include "tests/support/tiny_mesh_files.h"
@@ -61,7 +62,7 @@ void expect_refused(const Outcome& o, const std::string& what) {
   EXPECT_TRUE(o.kind.has_value()) << what;
   EXPECT_FALSE(o.message.empty()) << what;
   EXPECT_EQ(o.message.find('\n'), std::string::npos) << what << ": " << o.message;
-  if (o.stats.worker_started) {
+  if (o.stats.worker_started && !kSanitizerBuild) {  // no address-space limit there
     EXPECT_LT(o.stats.worker_peak_rss_bytes, kGiB) << what;
   }
 }
@@ -105,6 +106,7 @@ TEST(BadInput, OutOfMemoryOffIsRefusedByTheHeaderCheckAndContainedByTheWorker) {
   // Without the check assimp allocates for the declared vertex count (wrapped to 32
   // bits, 1.3e9 vertices: 16 GB): the address-space limit makes that a bad_alloc,
   // reported as too large.
+  if (kSanitizerBuild) GTEST_SKIP() << "no address-space limit under a sanitizer (sanitizers.h)";
   const Outcome contained = run(bytes, MeshFormat::off, /*prechecks=*/false);
   expect_refused(contained, "OutOfMemory.off (worker only)");
   EXPECT_EQ(contained.kind, InputErrorKind::too_large);

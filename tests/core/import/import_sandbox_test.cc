@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "core/common/errors.h"
+#include "core/common/sanitizers.h"
 #include "core/import/mesh_import.h"
 #include "tests/support/child_processes.h"
 #include "tests/support/test_meshes.h"
@@ -24,6 +25,7 @@ ImportOptions sandbox_options(MeshFormat format) {
 class ImportSandbox : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ImportSandbox, AForbiddenCallKillsTheWorkerAndTheImportSaysSo) {
+  if (kSanitizerBuild) GTEST_SKIP() << "no seccomp filter under a sanitizer (sanitizers.h)";
   ImportOptions o = sandbox_options(MeshFormat::stl);
   // The real worker, told to make the call once inside its sandbox (as a hostile parse
   // would): it must die of it before it reads the request.

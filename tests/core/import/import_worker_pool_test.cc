@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "core/common/errors.h"
+#include "core/common/sanitizers.h"
 #include "core/import/import_worker_client.h"
 #include "core/import/import_worker_pool.h"
 #include "core/import/mesh_import.h"
@@ -179,6 +180,7 @@ TEST(ImportWorkerPool, AHangingPooledWorkerIsKilledAtTheLimitWithTheSameError) {
 }
 
 TEST(ImportWorkerPool, TheMemoryLimitOfAPooledWorkerTurnsIntoTooLarge) {
+  if (kSanitizerBuild) GTEST_SKIP() << "no address-space limit under a sanitizer (sanitizers.h)";
   ImportOptions o;
   o.limits.worker_memory_bytes = size_t{48} << 20;  // as ImportWorker.TheMemoryLimit...
   ImportWorkerPool pool(1, o);

@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include "core/common/errors.h"
+#include "core/common/sanitizers.h"
 #include "core/import/mesh_canonical.h"
 #include "core/import/mesh_import.h"
 #include "tests/support/child_processes.h"
@@ -376,6 +377,7 @@ TEST(ImportWorker, AMissingWorkerIsAServerErrorNotTheClients) {
 }
 
 TEST(ImportWorker, TheMemoryLimitTurnsIntoTooLarge) {
+  if (kSanitizerBuild) GTEST_SKIP() << "no address-space limit under a sanitizer (sanitizers.h)";
   // 200k triangles: assimp's scene alone is ~30 MB, over a 48 MiB address space once
   // the libraries are mapped.
   ImportOptions o = options_for(MeshFormat::stl);
