@@ -20,12 +20,16 @@ case "$mode" in
     export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
     export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
     tests=()
+    targets=()
     ;;
   thread)
     build=build-tsan
     flags="thread"
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
     tests=(-R '^(ThreadPool|SingleFlight|ComputeQueue|MeshCache|SharedStore|Server|ImportWorkerPool|Planner.*Workers)')
+    # Only the binaries those tests are in, and the server they start.
+    targets=(--target core_common_test server_service_test server_http_test core_import_test
+             core_planning_test quadgrasp quadgrasp-import)
     ;;
   *)
     echo "scripts/sanitize.sh: address or thread, not '$mode'" >&2
@@ -34,7 +38,7 @@ case "$mode" in
 esac
 start=$(date +%s)
 bash scripts/configure.sh "$build" -DQUADGRASP_SANITIZE="$flags" -DQUADGRASP_BUILD_BENCHMARKS=OFF > /dev/null
-cmake --build "$build" -j "$jobs"
+cmake --build "$build" -j "$jobs" "${targets[@]}"
 built=$(date +%s)
 ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 1200 "${tests[@]}"
 echo "sanitize $mode: build $((built - start)) s, tests $(($(date +%s) - built)) s"
