@@ -17,7 +17,6 @@
 #include "server/service/json_log.h"
 #include "server/service/metrics.h"
 #include "server/service/service.h"
-#include "server/service/store_address.h"
 
 namespace quadgrasp::cli {
 
@@ -90,7 +89,7 @@ int run_serve(server::ServeConfig& config, const std::function<void(int port)>& 
             {"import_pool", config.import_pool},
             {"max_body_bytes", config.max_body_bytes},
             {"api_key", !config.api_key_file.empty()},
-            {"store", config.store.empty() ? "" : parse_store_address(config.store).describe()},
+            {"store", config.store_address ? config.store_address->describe() : ""},
             {"replica", config.replica_name},
             {"version", QUADGRASP_VERSION}});
   std::thread hook;

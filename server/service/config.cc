@@ -7,7 +7,6 @@
 
 #include "core/common/parse_number.h"
 #include "core/import/mesh_import.h"
-#include "server/service/store_address.h"
 
 namespace quadgrasp::server {
 namespace {
@@ -110,7 +109,8 @@ void validate(ServeConfig& c) {
   if (c.max_body_bytes < 1024) throw std::invalid_argument("--max-body-bytes: at least 1024");
   if (c.max_inflight_body_bytes < c.max_body_bytes)
     throw std::invalid_argument("--max-inflight-body-bytes: must be at least --max-body-bytes");
-  if (!c.store.empty()) parse_store_address(c.store);
+  c.store_address.reset();
+  if (!c.store.empty()) c.store_address = parse_store_address(c.store);
   if (c.replica_name.empty()) {
     char host[256] = {};
     c.replica_name = gethostname(host, sizeof host - 1) == 0 && host[0] ? host : "quadgrasp";

@@ -12,7 +12,10 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
+
+#include "server/service/store_address.h"
 
 // CLI11 costs ~10 s of compile per file that parses it: a declaration here, the
 // header only in the files that add options.
@@ -52,6 +55,7 @@ struct ServeConfig {
   // Filled by validate().
   std::string host;
   int port = 0;
+  std::optional<StoreAddress> store_address;  // `store` parsed; nullopt without a store
 };
 
 void add_serve_options(CLI::App& app, ServeConfig& config);

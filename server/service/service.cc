@@ -16,7 +16,6 @@
 #include "core/common/sha256.h"
 #include "core/planning/planner.h"
 #include "server/service/problem.h"
-#include "server/service/store_address.h"
 
 namespace quadgrasp::server {
 namespace {
@@ -69,9 +68,9 @@ Service::Service(const ServeConfig& config, Metrics& metrics, SharedStore::Log s
     import_pool_ = std::make_unique<ImportWorkerPool>(config.import_pool, import_options_);
     import_options_.worker_pool = import_pool_.get();
   }
-  if (!config.store.empty()) {
+  if (config.store_address) {  // validate() parsed --store
     StoreSettings settings;
-    settings.redis.address = parse_store_address(config.store);
+    settings.redis.address = *config.store_address;
     if (!config.store_password_file.empty())
       settings.redis.password = first_line_of(config.store_password_file);
     settings.redis.connect_timeout_seconds = config.store_connect_timeout_seconds;
