@@ -9,9 +9,13 @@
 #pragma once
 
 #include <atomic>
-#include <future>
+#include <condition_variable>
+#include <exception>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <type_traits>
+#include <utility>
 
 #include "core/common/deadline.h"
 #include "core/common/thread_pool.h"
@@ -29,30 +33,47 @@ class ComputeQueue {
   template <class F>
   auto run(F&& job, const Deadline& deadline) -> std::invoke_result_t<F&> {
     using R = std::invoke_result_t<F&>;
-    // Shared with the pool thread, which may still be inside set_value() when get()
-    // returns here.
-    auto promise = std::make_shared<std::promise<R>>();
-    std::future<R> done = promise->get_future();
+    using Slot = std::conditional_t<std::is_void_v<R>, bool, std::optional<R>>;
+    // The result handed over under a mutex rather than through a std::promise: the pool
+    // thread keeps nothing of an exception once the caller may wake, so the caller is the
+    // only thread that reads and frees it (a promise's shared state, which the pool thread
+    // still holds after set_exception(), frees it on either thread, by a reference count
+    // inside libstdc++ that ThreadSanitizer cannot see and reports as a race).
+    struct Outcome {
+      std::mutex mutex;
+      std::condition_variable ready;
+      bool done = false;
+      Slot result{};
+      std::exception_ptr error;
+    };
+    auto outcome = std::make_shared<Outcome>();  // the pool thread may still notify
     admit();
-    pool_.submit([this, &job, deadline, promise] {
+    pool_.submit([this, &job, deadline, outcome] {
       started();
+      Slot result{};
+      std::exception_ptr error;
       try {
         deadline.check();
-        if constexpr (std::is_void_v<R>) {
+        if constexpr (std::is_void_v<R>)
           job();
-          finished();
-          promise->set_value();
-        } else {
-          R result = job();
-          finished();  // before the caller wakes: its next request must find the slot free
-          promise->set_value(std::move(result));
-        }
+        else
+          result.emplace(job());
       } catch (...) {
-        finished();
-        promise->set_exception(std::current_exception());
+        error = std::current_exception();
       }
+      finished();  // before the caller wakes: its next request must find the slot free
+      {
+        std::lock_guard lock(outcome->mutex);
+        outcome->result = std::move(result);
+        outcome->error = std::move(error);
+        outcome->done = true;
+      }
+      outcome->ready.notify_one();
     });
-    return done.get();
+    std::unique_lock lock(outcome->mutex);
+    outcome->ready.wait(lock, [&] { return outcome->done; });
+    if (outcome->error) std::rethrow_exception(std::exchange(outcome->error, nullptr));
+    if constexpr (!std::is_void_v<R>) return std::move(*outcome->result);
   }
 
   ThreadPool& pool() { return pool_; }
