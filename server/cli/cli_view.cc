@@ -5,7 +5,10 @@
 
 #include <httplib.h>
 
+#include <signal.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
 #include <csignal>
 #include <iostream>
 
@@ -53,7 +56,7 @@ int run_view(const ViewArgs& args) {
       }
       std::cerr << "quadgrasp: error: " << args.mesh.path << ": " << why << '\n';
       status = answer && answer->status < 500 ? kExitBadInput : kExitFailure;
-      std::raise(SIGTERM);
+      ::kill(::getpid(), SIGTERM);  // to the process: this thread blocks it (ShutdownSignal)
       return;
     }
     std::cout << "http://127.0.0.1:" << port << "/viewer?mesh_id=" << mesh_id << std::endl;

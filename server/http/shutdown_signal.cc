@@ -1,6 +1,7 @@
 #include "server/http/shutdown_signal.h"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -33,6 +34,16 @@ ShutdownSignal::ShutdownSignal(std::function<void(int)> on_first,
   sa.sa_flags = SA_RESTART;
   ::sigaction(SIGTERM, &sa, nullptr);
   ::sigaction(SIGINT, &sa, nullptr);
+  // This thread (and the threads it starts from now on, the watcher among them) blocks
+  // the two, so they are handled on a thread started before: one that waits on a
+  // condition variable, not in accept() or read(). Without that, ThreadSanitizer, which
+  // runs a handler only once its thread leaves such a call, would keep an idle server's
+  // SIGTERM until the next connection.
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGTERM);
+  sigaddset(&stop, SIGINT);
+  ::pthread_sigmask(SIG_BLOCK, &stop, &previous_mask_);
   watcher_ = std::thread([this, on_first = std::move(on_first), on_second = std::move(on_second)] {
     int seen = 0;
     for (;;) {
@@ -54,6 +65,7 @@ ShutdownSignal::~ShutdownSignal() {
   sigemptyset(&sa.sa_mask);
   ::sigaction(SIGTERM, &sa, nullptr);
   ::sigaction(SIGINT, &sa, nullptr);
+  ::pthread_sigmask(SIG_SETMASK, &previous_mask_, nullptr);
   g_write_fd = -1;
   const unsigned char zero = 0;
   [[maybe_unused]] ssize_t n = ::write(pipe_[1], &zero, 1);

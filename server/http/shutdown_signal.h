@@ -3,11 +3,14 @@
 //
 // The handler only writes the signal number to a pipe (async-signal-safe); a thread of
 // this object reads it and calls on_first(signal) the first time. A second signal while
-// draining calls on_second(signal) (e.g. exit at once: Ctrl-C twice). No signal mask is
-// changed, so the import worker processes spawned meanwhile inherit none, and no other
-// signal's disposition (SIGCHLD stays as it is). One instance per process.
+// draining calls on_second(signal) (e.g. exit at once: Ctrl-C twice). The constructing
+// thread blocks the two signals until the destructor (so that they are handled on a
+// thread started earlier; see the .cc); the import workers are spawned with an empty
+// mask whatever thread starts them. No other signal's disposition changes (SIGCHLD stays
+// as it is). One instance per process, made once other threads exist.
 #pragma once
 
+#include <csignal>
 #include <functional>
 #include <thread>
 
@@ -22,6 +25,7 @@ class ShutdownSignal {
 
  private:
   int pipe_[2] = {-1, -1};
+  sigset_t previous_mask_{};
   std::thread watcher_;
 };
 
