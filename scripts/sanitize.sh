@@ -2,10 +2,13 @@
 # The test suite under sanitizers (issue 15), each in a build directory of its own:
 #   scripts/sanitize.sh address   AddressSanitizer + UndefinedBehaviorSanitizer, every test
 #   scripts/sanitize.sh thread    ThreadSanitizer, the concurrency tests: thread pool, single
-#                                 flight, compute queue, mesh cache, shared store, the server
-# g++'s sanitizers (the libraries' own code is not instrumented, only quadgrasp's). Any
-# report fails the test it appears in (halt_on_error; UBSan does not recover). Prints the
-# time each step took.
+#                                 flight, compute queue, mesh cache, shared store, the server,
+#                                 with cpp-httplib rebuilt instrumented (scripts/tsan-httplib.sh)
+# g++'s sanitizers (the other libraries' own code is not instrumented, only quadgrasp's). Any
+# report fails the test it appears in (halt_on_error; UBSan does not recover), and every
+# process's reports, the servers' and import workers' too (whose stderr the tests keep or
+# drop), are written under BUILD/reports: any file there fails the run. Prints the time
+# each step took.
 #   env: QUADGRASP_JOBS (default 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,9 +18,11 @@ case "$mode" in
   address)
     build=build-asan
     flags="address,undefined"
-    # The worker processes and the servers the tests start inherit these.
-    export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=1"
-    export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+    # The servers the tests start and their import workers inherit these. Leak checks are
+    # ASan's default; not named here, so that the worker's own default (none: its limits
+    # leave LeakSanitizer no descriptors) is not overridden.
+    export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:log_path=$PWD/$build/reports/asan"
+    export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$PWD/$build/reports/ubsan"
     export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp"
     tests=()
     targets=()
@@ -25,7 +30,7 @@ case "$mode" in
   thread)
     build=build-tsan
     flags="thread"
-    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:log_path=$PWD/$build/reports/tsan"
     tests=(-R '^(ThreadPool|SingleFlight|ComputeQueue|MeshCache|SharedStore|Server|ImportWorkerPool|Planner.*Workers)')
     # Only the binaries those tests are in, and the server they start.
     targets=(--target core_common_test server_service_test server_http_test core_import_test
@@ -37,8 +42,31 @@ case "$mode" in
     ;;
 esac
 start=$(date +%s)
+if [[ $mode == thread ]]; then
+  # The server's threads run inside httplib: TSan must see its synchronisation too.
+  bash scripts/tsan-httplib.sh "$build/httplib-tsan"
+  export LD_LIBRARY_PATH="$PWD/$build/httplib-tsan${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+fi
 bash scripts/configure.sh "$build" -DQUADGRASP_SANITIZE="$flags" -DQUADGRASP_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build "$build" -j "$jobs" "${targets[@]}"
 built=$(date +%s)
-ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 1200 "${tests[@]}"
+if [[ $mode == thread ]] && ! ldd "$build/bin/quadgrasp" | grep -q "$build/httplib-tsan/libcpp-httplib"; then
+  echo "scripts/sanitize.sh: $build/bin/quadgrasp does not load the instrumented httplib" >&2
+  exit 1
+fi
+rm -rf "$build/reports" && mkdir -p "$build/reports"
+status=0
+ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 1200 "${tests[@]}" || status=$?
 echo "sanitize $mode: build $((built - start)) s, tests $(($(date +%s) - built)) s"
+# A report has a SUMMARY (ASan, LSan, TSan, UBSan) or an ERROR line; LeakSanitizer's list
+# of the suppressions it used (tests/fuzz/lsan.supp, in-process assimp) is not one.
+reports=$(grep -l -E '^SUMMARY: |ERROR: |runtime error: ' "$build/reports"/* 2>/dev/null || true)
+if [[ -n $reports ]]; then
+  for report in $reports; do
+    echo "== $report"
+    cat "$report"
+  done
+  echo "scripts/sanitize.sh: $(echo "$reports" | wc -l) sanitizer report(s), above" >&2
+  exit 1
+fi
+exit "$status"

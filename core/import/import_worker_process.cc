@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/common/sanitizers.h"
 #include "core/import/import_worker_protocol.h"
 
 namespace quadgrasp::import_worker {
@@ -57,12 +58,17 @@ pid_t spawn(const std::string& path, const std::vector<std::string>& args, int c
   argv.push_back(const_cast<char*>(path.c_str()));
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  std::string library_path;
+  // The worker's environment holds nothing but the library path, and in a sanitizer
+  // build the sanitizers' options (so that a report of the worker's reaches the file the
+  // run collects instead of the worker's /dev/null stderr).
+  std::vector<std::string> kept;
+  std::vector<const char*> names = {"LD_LIBRARY_PATH"};
+  if constexpr (kSanitizerBuild)
+    names.insert(names.end(), {"ASAN_OPTIONS", "UBSAN_OPTIONS", "LSAN_OPTIONS", "TSAN_OPTIONS"});
+  for (const char* name : names)
+    if (const char* value = std::getenv(name)) kept.push_back(std::string(name) + "=" + value);
   std::vector<char*> envp;
-  if (const char* lp = std::getenv("LD_LIBRARY_PATH")) {
-    library_path = std::string("LD_LIBRARY_PATH=") + lp;
-    envp.push_back(library_path.data());
-  }
+  for (std::string& k : kept) envp.push_back(k.data());
   envp.push_back(nullptr);
 
   pid_t pid = -1;

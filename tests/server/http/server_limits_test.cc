@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "api/base64.h"
+#include "core/common/sanitizers.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/server_process.h"
 #include "tests/support/test_meshes.h"
@@ -31,6 +32,9 @@ using testing::ServerProcess;
 using Clock = std::chrono::steady_clock;
 
 constexpr size_t kLimit = 2 << 20;  // --max-body-bytes of these tests
+// ThreadSanitizer runs the server several times slower: timing bounds get twice the room
+// there (a health check's 1 s is still short of the 2 s a stalled server would take).
+constexpr double kSlack = kSanitizerBuild ? 2.0 : 1.0;
 
 // A plain TCP connection, to send what httplib's client would not.
 class RawConnection {
@@ -365,7 +369,7 @@ TEST_F(ServerLimits, ASlowClientDoesNotStallOthers) {
     auto r = client_->Get("/healthz");
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 200);
-    EXPECT_LT(seconds_since(t), 0.5);
+    EXPECT_LT(seconds_since(t), 0.5 * kSlack);
   }
   auto segment = client_->Post("/v1/segment", stl, "model/stl");
   ASSERT_TRUE(segment);
@@ -374,7 +378,7 @@ TEST_F(ServerLimits, ASlowClientDoesNotStallOthers) {
   stop = true;
   EXPECT_EQ(status, 408);
   EXPECT_GT(seconds, 1.5);
-  EXPECT_LT(seconds, 4.0);
+  EXPECT_LT(seconds, 4.0 * kSlack);
   expect_alive();
 }
 
