@@ -25,7 +25,7 @@ build_packages=(
 # clang with its sanitizer and libFuzzer runtimes for the fuzz targets (tests/fuzz).
 test_packages=(
   assimp-testmodels wrk clang-format chromium python3-websocket redis-server nginx python3-yaml
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev patch xz-utils
 )
 # What docker/Dockerfile's runtime stage needs: the packages of the libraries that
 # bin/quadgrasp and bin/quadgrasp-import link (readelf NEEDED; libc6, libstdc++6 and
