@@ -50,7 +50,7 @@ fi
 bash scripts/configure.sh "$build" -DQUADGRASP_SANITIZE="$flags" -DQUADGRASP_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build "$build" -j "$jobs" "${targets[@]}"
 built=$(date +%s)
-if [[ $mode == thread ]] && ! ldd "$build/bin/quadgrasp" | grep -q "$build/httplib-tsan/libcpp-httplib"; then
+if [[ $mode == thread && $(ldd "$build/bin/quadgrasp") != *"$build/httplib-tsan/libcpp-httplib"* ]]; then
   echo "scripts/sanitize.sh: $build/bin/quadgrasp does not load the instrumented httplib" >&2
   exit 1
 fi
