@@ -64,7 +64,7 @@ int run_plan(const PlanArgs& args) {
                                               .mesh = &imported.mesh,
                                               .scene = &options.scene,
                                               .gripper = &options.gripper,
-                                              .segmentation = &p.prepared->segmentation,
+                                              .segmentation = p.prepared->segmentation.get(),
                                               .plan = &result});
   api::Json answer = api::plan_answer(imported.info.mesh_id, false, options.gripper, result,
                                       options.scene.X_WO, timing, warnings, figures, ranking);

@@ -43,7 +43,7 @@ int run_score(const ScoreArgs& args) {
   Scene scene = scene_from(args.obstacles_path, args.object_pose_path);
   const api::FigureRequest figure_request = api::parse_figures(figure_body(args.figures, nullptr));
   const PreparedRun p = prepare(args.mesh, api::parse_levels(args.levels), start);
-  if (grasp.source) api::check_source(*grasp.source, p.prepared->segmentation);
+  if (grasp.source) api::check_source(*grasp.source, *p.prepared->segmentation);
   const ImportedMesh& imported = *p.prepared->imported;
   const PlanningContext& context = p.prepared->context;
   const api::Figures figures =

@@ -23,7 +23,7 @@ void add_segment_command(CLI::App& root, SegmentArgs& args) {
 int run_segment(const SegmentArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const PreparedRun p = prepare(args.mesh, api::parse_levels(args.levels), start);
-  print_json(api::segment_answer(*p.prepared->imported, p.prepared->segmentation, false,
+  print_json(api::segment_answer(*p.prepared->imported, *p.prepared->segmentation, false,
                                  {args.face_ids, args.geometry}, server::timing_json(p.timing)),
              args.mesh.pretty);
   return kExitOk;

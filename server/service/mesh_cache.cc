@@ -45,7 +45,7 @@ size_t estimate_bytes(const ImportedMesh& m) {
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
                                            const Deadline& deadline,
-                                           std::optional<Segmentation> known) {
+                                           std::shared_ptr<const Segmentation> known) {
   const auto start = std::chrono::steady_clock::now();
   auto p = std::make_shared<PreparedMesh>();
   p->imported = std::move(imported);
@@ -60,17 +60,18 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
   // destructor joins if segment() throws.
   const Mesh& mesh = p->imported->mesh;
   if (known) {
-    p->segmentation = std::move(*known);
+    p->segmentation = std::move(known);
     p->context = make_mesh_structures(mesh, StructureThreads::two);
   } else {
     auto structures = std::async(
         std::launch::async, [&mesh] { return make_mesh_structures(mesh, StructureThreads::one); });
-    p->segmentation = segment(mesh, options, deadline);
+    p->segmentation = std::make_shared<const Segmentation>(segment(mesh, options, deadline));
     deadline.check();
     p->context = structures.get();
   }
-  attach_segmentation(p->context, p->segmentation);
-  p->bytes = sizeof(PreparedMesh) + estimate_bytes(p->segmentation) +
+  attach_segmentation(p->context, *p->segmentation);
+  p->segmentation_bytes = estimate_bytes(*p->segmentation);
+  p->bytes = sizeof(PreparedMesh) + p->segmentation_bytes +
              estimate_bytes(p->context, p->imported->mesh.faces.size());
   p->segment_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -80,9 +81,17 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
 MeshCache::Entry MeshCache::find(const std::string& mesh_id, const std::string& levels_key) {
   std::lock_guard lock(mutex_);
   auto it = slots_.find(mesh_id + "|" + levels_key);
-  if (it == slots_.end()) return nullptr;
+  if (it == slots_.end() || !it->second.entry) return nullptr;
   lru_.splice(lru_.begin(), lru_, it->second.lru);
   return it->second.entry;
+}
+
+std::optional<MeshCache::Shelved> MeshCache::shelved(const std::string& mesh_id,
+                                                     const std::string& levels_key) {
+  std::lock_guard lock(mutex_);
+  auto it = slots_.find(mesh_id + "|" + levels_key);
+  if (it == slots_.end() || !it->second.shelf) return std::nullopt;
+  return Shelved{meshes_.at(mesh_id).imported, it->second.shelf};
 }
 
 std::shared_ptr<const ImportedMesh> MeshCache::find_mesh(const std::string& mesh_id) {
@@ -130,17 +139,36 @@ void MeshCache::insert_locked(const std::string& key, const Entry& entry,
   const std::string& mesh_id = entry->imported->info.mesh_id;
   auto mesh = meshes_.find(mesh_id);
   const size_t mesh_bytes = mesh == meshes_.end() ? estimate_bytes(*entry->imported) : 0;
-  if (entry->bytes + mesh_bytes > capacity_ || slots_.count(key))
-    return;  // too big to keep, or a race lost
+  auto existing = slots_.find(key);
+  if (entry->bytes + mesh_bytes > capacity_ || (existing != slots_.end() && existing->second.entry))
+    return;                        // too big to keep, or a race lost
+  if (existing != slots_.end()) {  // shelved: whole again, where it was
+    Slot& slot = existing->second;
+    bytes_ -= slot.shelf_bytes, shelf_bytes_ -= slot.shelf_bytes;
+    shelf_lru_.erase(slot.lru);
+    lru_.push_front(key);
+    slot.lru = lru_.begin();
+    slot.entry = entry, slot.shelf.reset(), slot.levels.clear(), slot.shelf_bytes = 0;
+    slot.memo_bytes = plan_memo_bytes(entry->context);
+    bytes_ += entry->bytes + slot.memo_bytes;
+    ++restores_;
+    count_whole_locked(mesh->second, +1);
+    remember_locked(mesh->second, digest, mesh_id);
+    evict_to_fit_locked(1);
+    return;
+  }
   if (mesh == meshes_.end()) {
-    mesh = meshes_.emplace(mesh_id, MeshRecord{entry->imported, mesh_bytes, 0, {}}).first;
+    mesh = meshes_.emplace(mesh_id, MeshRecord{entry->imported, mesh_bytes, 0, 0, {}}).first;
     bytes_ += mesh_bytes;
   }
+  count_whole_locked(mesh->second, +1);
   ++mesh->second.entries;
   remember_locked(mesh->second, digest, mesh_id);
   lru_.push_front(key);
   const size_t memo_bytes = plan_memo_bytes(entry->context);
-  slots_.emplace(key, Slot{entry, mesh_id, lru_.begin(), memo_bytes});
+  Slot slot;
+  slot.entry = entry, slot.mesh_id = mesh_id, slot.lru = lru_.begin(), slot.memo_bytes = memo_bytes;
+  slots_.emplace(key, std::move(slot));
   bytes_ += entry->bytes + memo_bytes;
   evict_to_fit_locked(1);
 }
@@ -157,22 +185,72 @@ void MeshCache::charge_memo(const Entry& entry) {
 }
 
 void MeshCache::evict_to_fit_locked(size_t keep) {
-  while (bytes_ > capacity_ && lru_.size() > keep) {
-    remove_locked(lru_.back());
-    ++evictions_;
+  auto drop_shelved = [&] {
+    remove_locked(shelf_lru_.back());
+    ++shelf_drops_;
+  };
+  while (bytes_ > capacity_) {
+    if (!shelf_lru_.empty() && shelf_bytes_ > capacity_ / kShelfShare) {
+      drop_shelved();
+    } else if (lru_.size() > keep) {
+      const std::string key = lru_.back();
+      if (!shelve_locked(key)) remove_locked(key);
+      ++evictions_;
+    } else if (!shelf_lru_.empty()) {
+      drop_shelved();
+    } else {
+      break;
+    }
   }
+}
+
+bool MeshCache::shelve_locked(const std::string& key) {
+  Slot& slot = slots_.at(key);
+  const Entry& entry = slot.entry;
+  // The slot's strings and levels, the segmentation and the shared pointer's block.
+  const size_t shelf_bytes = sizeof(Slot) + key.capacity() +
+                             entry->levels.capacity() * sizeof(double) + entry->segmentation_bytes +
+                             4 * sizeof(void*);
+  if (!entry->segmentation || shelf_bytes >= entry->bytes + slot.memo_bytes) return false;
+  bytes_ -= entry->bytes + slot.memo_bytes;
+  slot.shelf = entry->segmentation;
+  slot.levels = entry->levels;
+  slot.entry.reset();
+  slot.memo_bytes = 0;
+  slot.shelf_bytes = shelf_bytes;
+  bytes_ += shelf_bytes, shelf_bytes_ += shelf_bytes;
+  lru_.erase(slot.lru);
+  shelf_lru_.push_front(key);
+  slot.lru = shelf_lru_.begin();
+  count_whole_locked(meshes_.at(slot.mesh_id), -1);
+  return true;
+}
+
+void MeshCache::count_whole_locked(MeshRecord& mesh, int change) {
+  // Held by shelved slots alone (some slot, none whole): counted in the shelf's bytes.
+  if (change > 0 && mesh.whole++ == 0 && mesh.entries > 0) shelf_bytes_ -= mesh.bytes;
+  if (change < 0 && --mesh.whole == 0) shelf_bytes_ += mesh.bytes;
 }
 
 void MeshCache::remove_locked(const std::string& key) {
   auto it = slots_.find(key);
   if (it == slots_.end()) return;
-  bytes_ -= it->second.entry->bytes + it->second.memo_bytes;
-  lru_.erase(it->second.lru);
+  bytes_ -= it->second.bytes();
+  if (it->second.entry) {
+    lru_.erase(it->second.lru);
+  } else {
+    shelf_bytes_ -= it->second.shelf_bytes;
+    shelf_lru_.erase(it->second.lru);
+  }
   auto mesh = meshes_.find(it->second.mesh_id);
+  const bool whole = bool(it->second.entry);
   slots_.erase(it);
-  if (mesh != meshes_.end() && --mesh->second.entries == 0) {
+  if (mesh == meshes_.end()) return;
+  if (whole) count_whole_locked(mesh->second, -1);  // the shelf's now, unless it goes below
+  if (--mesh->second.entries == 0) {
     for (const auto& d : mesh->second.digests) sources_.erase(d);
     bytes_ -= mesh->second.bytes;
+    shelf_bytes_ -= mesh->second.bytes;  // no whole slot was left
     meshes_.erase(mesh);
   }
 }
@@ -196,7 +274,11 @@ std::optional<MeshCache::MeshInfo> MeshCache::describe(const std::string& mesh_i
   for (const auto& key : lru_) {
     const Slot& slot = slots_.at(key);
     if (slot.mesh_id == mesh_id)
-      info.segmentations.push_back({slot.entry->levels, slot.entry->bytes + slot.memo_bytes});
+      info.segmentations.push_back({slot.entry->levels, slot.bytes(), true});
+  }
+  for (const auto& key : shelf_lru_) {
+    const Slot& slot = slots_.at(key);
+    if (slot.mesh_id == mesh_id) info.segmentations.push_back({slot.levels, slot.bytes(), false});
   }
   return info;
 }
@@ -217,7 +299,19 @@ size_t MeshCache::bytes() const {
 }
 size_t MeshCache::entries() const {
   std::lock_guard lock(mutex_);
-  return slots_.size();
+  return lru_.size();
+}
+size_t MeshCache::shelved() const {
+  std::lock_guard lock(mutex_);
+  return shelf_lru_.size();
+}
+size_t MeshCache::shelf_drops() const {
+  std::lock_guard lock(mutex_);
+  return shelf_drops_;
+}
+size_t MeshCache::restores() const {
+  std::lock_guard lock(mutex_);
+  return restores_;
 }
 size_t MeshCache::meshes() const {
   std::lock_guard lock(mutex_);

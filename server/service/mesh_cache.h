@@ -4,7 +4,16 @@
 //
 // Bounded by bytes: least recently used entries are evicted until the estimate of
 // everything held (meshes once each, plus every entry with its plan memo) fits
-// capacity_bytes. An entry larger than the whole capacity is not kept. An entry's plan
+// capacity_bytes. An entry larger than the whole capacity is not kept.
+//
+// Two tiers. Evicting an entry first shelves it: its planning context (BVHs, FCL model,
+// face moments, memo: ~0.9 KB a face) is dropped, its mesh and segmentation (~0.1 KB a
+// face) stay, so the mesh id stays valid and the next request for it rebuilds only the
+// planning structures from the shelved segmentation (shelved(), then prepare_mesh() with
+// it: the same entry, tens of milliseconds instead of an import and a segmentation).
+// Shelved entries are dropped, least recently shelved first, only when no entry with a
+// context is left to shelve (beyond the ones spared). An entry without a segmentation
+// (a test's stand-in) is dropped, not shelved. An entry's plan
 // memo (planner.h) grows as plans on it are remembered: charge_memo() after a plan
 // charges its current size to the entry and evicts, least recently used first (the
 // entry itself last), until the cache fits again. A mesh is held while at least one of its
@@ -45,11 +54,12 @@ struct PreparedMesh {
   PreparedMesh(const PreparedMesh&) = delete;  // `context` points into this one
   PreparedMesh& operator=(const PreparedMesh&) = delete;
   std::shared_ptr<const ImportedMesh> imported;
-  std::vector<double> levels;  // sorted
-  Segmentation segmentation;
-  PlanningContext context;  // points into *imported and segmentation: never copied or moved
-  size_t bytes = 0;         // segmentation + context (the mesh is counted once per id)
-  double segment_ms = 0;    // what building it took
+  std::vector<double> levels;                        // sorted
+  std::shared_ptr<const Segmentation> segmentation;  // shared with the cache's shelf
+  PlanningContext context;        // points into *imported and *segmentation: never copied or moved
+  size_t bytes = 0;               // segmentation + context (the mesh is counted once per id)
+  size_t segmentation_bytes = 0;  // of them, the segmentation's: what it costs shelved
+  double segment_ms = 0;          // what building it took
 };
 
 // Builds the entry in place (PlanningContext holds pointers into it). With `known` (a
@@ -58,7 +68,7 @@ struct PreparedMesh {
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
                                            const Deadline& deadline,
-                                           std::optional<Segmentation> known = std::nullopt);
+                                           std::shared_ptr<const Segmentation> known = nullptr);
 
 size_t estimate_bytes(const ImportedMesh& mesh);
 
@@ -70,8 +80,14 @@ class MeshCache {
 
   using Entry = std::shared_ptr<const PreparedMesh>;
 
-  // The stored entry (and marks it used), or null.
+  // The stored entry (and marks it used), or null (a shelved one too).
   Entry find(const std::string& mesh_id, const std::string& levels_key);
+  // A shelved entry's mesh and segmentation, to rebuild it from.
+  struct Shelved {
+    std::shared_ptr<const ImportedMesh> imported;
+    std::shared_ptr<const Segmentation> segmentation;
+  };
+  std::optional<Shelved> shelved(const std::string& mesh_id, const std::string& levels_key);
   // A held mesh (by any of its entries), or null.
   std::shared_ptr<const ImportedMesh> find_mesh(const std::string& mesh_id);
   std::optional<std::string> mesh_id_for_source(const std::string& digest);
@@ -88,7 +104,8 @@ class MeshCache {
 
   struct SegmentationInfo {
     std::vector<double> levels;
-    size_t bytes = 0;  // the entry's, with its plan memo's
+    size_t bytes = 0;      // the entry's, with its plan memo's
+    bool planning = true;  // false: shelved (the segmentation alone)
   };
   struct MeshInfo {
     std::shared_ptr<const ImportedMesh> imported;
@@ -101,41 +118,59 @@ class MeshCache {
   // the entry, evicting to stay within capacity. Nothing for an entry not held.
   void charge_memo(const Entry& entry);
 
-  // Drops the mesh and all its entries; false if it was not held.
+  // Drops the mesh and all its entries, shelved ones too; false if it was not held.
   bool erase(const std::string& mesh_id);
 
   size_t capacity() const { return capacity_; }
   size_t bytes() const;
-  size_t entries() const;
+  size_t entries() const;  // with a planning context
+  size_t shelved() const;  // on the shelf
   size_t meshes() const;
-  size_t evictions() const;
+  size_t evictions() const;    // planning contexts dropped (shelved or not) since start
+  size_t shelf_drops() const;  // shelved entries dropped since start
+  size_t restores() const;     // shelved entries made whole again since start
+  // The shelf's share of the capacity: beyond it, shelved entries are dropped first
+  // (least recently shelved first), so that a working set of whole entries is not
+  // shelved to keep meshes nobody asks for.
+  static constexpr size_t kShelfShare = 4;  // a quarter
 
  private:
   struct Slot {
-    Entry entry;
+    Entry entry;                                // null while shelved
+    std::shared_ptr<const Segmentation> shelf;  // while shelved
+    std::vector<double> levels;                 // while shelved
     std::string mesh_id;
-    std::list<std::string>::iterator lru;
-    size_t memo_bytes = 0;  // charged by charge_memo(), part of bytes_
+    std::list<std::string>::iterator lru;  // into lru_, or shelf_lru_ while shelved
+    size_t memo_bytes = 0;                 // charged by charge_memo(), part of bytes_
+    size_t shelf_bytes = 0;                // while shelved, part of bytes_
+    size_t bytes() const { return entry ? entry->bytes + memo_bytes : shelf_bytes; }
   };
   struct MeshRecord {
     std::shared_ptr<const ImportedMesh> imported;
     size_t bytes = 0;
-    size_t entries = 0;
+    size_t entries = 0;  // slots, shelved ones too
+    size_t whole = 0;    // slots with a context: with none, the mesh is the shelf's
     std::vector<std::string> digests;
   };
 
   void insert_locked(const std::string& key, const Entry& entry, const std::string& digest);
   void remove_locked(const std::string& key);
   void remember_locked(MeshRecord& record, const std::string& digest, const std::string& mesh_id);
-  void evict_to_fit_locked(size_t keep);  // keep: entries spared, most recent first
+  void evict_to_fit_locked(size_t keep);       // keep: entries spared, most recent first
+  bool shelve_locked(const std::string& key);  // false: nothing to shelve it as
+  // A slot of the mesh got (+1) or lost (−1) its context: the mesh's bytes move between
+  // the tiers when its last whole slot goes or its first comes.
+  void count_whole_locked(MeshRecord& mesh, int change);
 
   const size_t capacity_;
   mutable std::mutex mutex_;
-  std::list<std::string> lru_;  // keys, most recently used first
+  std::list<std::string> lru_;        // keys with a context, most recently used first
+  std::list<std::string> shelf_lru_;  // shelved keys, most recently shelved first
   std::unordered_map<std::string, Slot> slots_;
   std::unordered_map<std::string, MeshRecord> meshes_;
   std::unordered_map<std::string, std::string> sources_;  // digest -> mesh id
-  size_t bytes_ = 0, evictions_ = 0;
+  // shelf_bytes_: the shelved slots and the meshes only they hold.
+  size_t bytes_ = 0, shelf_bytes_ = 0, evictions_ = 0, shelf_drops_ = 0, restores_ = 0;
   SingleFlight<PreparedMesh> flight_;
 };
 

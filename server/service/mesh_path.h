@@ -39,7 +39,7 @@ std::shared_ptr<PreparedMesh> segment_step(std::shared_ptr<const ImportedMesh> i
                                            const std::vector<double>& levels,
                                            const Deadline& deadline, const StepRunner& run,
                                            double* ms,
-                                           std::optional<Segmentation> known = std::nullopt);
+                                           std::shared_ptr<const Segmentation> known = nullptr);
 
 // timing_ms {import, segment, [step: step_ms], total (since timing.start)}, milliseconds.
 api::Json timing_json(const PathTiming& timing, const char* step = nullptr, double step_ms = 0);

@@ -100,7 +100,7 @@ std::shared_ptr<PreparedMesh> Service::make_entry(std::shared_ptr<const Imported
   if (!store_) return segmented(std::move(mesh), levels, clock);
   auto from_store = [&](Segmentation s) {
     return segment_step(mesh, levels, clock.deadline, on_queue(clock.deadline), nullptr,
-                        std::move(s));
+                        std::make_shared<const Segmentation>(std::move(s)));
   };
   if (auto stored = store_->get_segmentation(*mesh, key, levels))
     return from_store(std::move(*stored));
@@ -127,7 +127,7 @@ std::shared_ptr<PreparedMesh> Service::make_entry(std::shared_ptr<const Imported
     if (lock == SharedStore::Lock::held) store_->unlock_segmentation(id, key, token);
     throw;
   }
-  store_->put_segmentation(made->segmentation, *mesh, key);
+  store_->put_segmentation(*made->segmentation, *mesh, key);
   if (lock == SharedStore::Lock::held) store_->unlock_segmentation(id, key, token);
   return made;
 }
@@ -166,6 +166,10 @@ Service::Resolved Service::prepared(const std::string& mesh_id, const std::strin
   r.entry = cache_.get_or_make(
       mesh_id, key,
       [&] {
+        // Shelved (evicted, its segmentation kept): only the planning structures again.
+        if (auto shelf = cache_.shelved(mesh_id, key))
+          return segment_step(shelf->imported, levels, clock.deadline, on_queue(clock.deadline),
+                              nullptr, shelf->segmentation);
         // No mesh in hand: asked for by id, or the entry found earlier was evicted meanwhile.
         if (!mesh) mesh = cache_.find_mesh(mesh_id);
         if (!mesh && ref.payload) mesh = import(*ref.payload, ref.unit, clock.deadline);
@@ -250,7 +254,7 @@ api::Json Service::segment(const api::SegmentRequest& request, const RequestCloc
   const api::Json timing = timing_json(r.timing(clock));
   // The cached mesh remembers the unit it was first sent in; this request's is the one to report.
   const std::string unit = request.mesh.payload ? std::string(to_string(request.mesh.unit)) : "";
-  api::Json answer = api::segment_answer(*r.entry->imported, r.entry->segmentation, r.cached,
+  api::Json answer = api::segment_answer(*r.entry->imported, *r.entry->segmentation, r.cached,
                                          {request.face_ids, request.geometry, unit}, timing);
   answer["timing_ms"]["total"] = ms_since(clock.start);
   return answer;
@@ -283,7 +287,7 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
                                               .mesh = &imported.mesh,
                                               .scene = &options.scene,
                                               .gripper = &options.gripper,
-                                              .segmentation = &r.entry->segmentation,
+                                              .segmentation = r.entry->segmentation.get(),
                                               .plan = &result});
   api::Json answer =
       api::plan_answer(imported.info.mesh_id, r.cached, options.gripper, result, options.scene.X_WO,
@@ -303,7 +307,7 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
   Scene scene_W = scene(request.scene, clock.deadline);
   const Resolved r = resolve(request.mesh, request.levels, clock, trace);
   const auto& source = request.grasp.source;
-  if (source) api::check_source(*source, r.entry->segmentation);
+  if (source) api::check_source(*source, *r.entry->segmentation);
   const PlanningContext& context = r.entry->context;
   const api::Figures figures =
       api::resolve_figures(request.figures, *context.mesh, context.mass, scene_W);
@@ -346,7 +350,7 @@ api::Json Service::mesh_status(const std::string& mesh_id) {
   api::Json segmentations = api::Json::array();
   size_t bytes = info->mesh_bytes;
   for (const auto& s : info->segmentations) {
-    segmentations.push_back({{"levels", s.levels}, {"bytes", s.bytes}});
+    segmentations.push_back({{"levels", s.levels}, {"bytes", s.bytes}, {"shelved", !s.planning}});
     bytes += s.bytes;
   }
   return {{"mesh_id", mesh_id},
@@ -373,11 +377,22 @@ std::vector<Gauge> Service::gauges() const {
       {"quadgrasp_cache_bytes", "Estimated bytes held by the mesh cache", double(cache_.bytes())},
       {"quadgrasp_cache_capacity_bytes", "The cache's bound (--cache-bytes)",
        double(cache_.capacity())},
-      {"quadgrasp_cache_entries", "Cached segmentations (mesh id and levels)",
+      {"quadgrasp_cache_entries",
+       "Cached segmentations (mesh id and levels) with their planning structures",
        double(cache_.entries())},
+      {"quadgrasp_cache_shelved",
+       "Cached segmentations without planning structures (evicted, rebuilt when asked for)",
+       double(cache_.shelved())},
       {"quadgrasp_cache_meshes", "Cached meshes", double(cache_.meshes())},
-      {"quadgrasp_cache_evictions", "Entries evicted to stay under the bound, since start",
+      {"quadgrasp_cache_evictions",
+       "Entries whose planning structures were evicted to stay under the bound, since start",
        double(cache_.evictions())},
+      {"quadgrasp_cache_shelf_drops",
+       "Shelved entries dropped to stay under the bound, since start",
+       double(cache_.shelf_drops())},
+      {"quadgrasp_cache_restores",
+       "Shelved entries whose planning structures were rebuilt, since start",
+       double(cache_.restores())},
       {"quadgrasp_queue_depth", "Compute jobs waiting for a worker", double(compute_.waiting())},
       {"quadgrasp_queue_capacity", "Compute jobs that may wait (--queue)",
        double(compute_.capacity())},

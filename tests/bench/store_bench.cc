@@ -85,7 +85,8 @@ void BM_EntryFromStoredSegmentation(benchmark::State& state) {
   auto mesh = std::make_shared<const ImportedMesh>(bottle().mesh);
   for (auto _ : state)
     benchmark::DoNotOptimize(
-        prepare_mesh(mesh, SegmentationOptions{}.levels_m, {}, bottle().segmentation));
+        prepare_mesh(mesh, SegmentationOptions{}.levels_m, {},
+                     std::make_shared<const Segmentation>(bottle().segmentation)));
   faces_counter(state);
 }
 BENCHMARK(BM_EntryFromStoredSegmentation)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -504,22 +504,59 @@ TEST(ServerCache, EightConcurrentRequestsForOneNewMeshRunOneSegmentation) {
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_imports_total"), 1);
 }
 
-// Evicted: the LRU keeps the cache under --cache-bytes, and an evicted id is a 404.
-TEST(ServerCache, LeastRecentlyUsedMeshesAreEvictedUnderTheByteBound) {
+// Evicted: the LRU keeps the cache under --cache-bytes. An evicted entry is shelved
+// first (its segmentation kept, its planning structures dropped): its id still plans,
+// the same grasps, with no import or segmentation; shelved ones go once the shelf is
+// over its quarter of the bound, and such an id is a 404.
+TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound) {
   ServerProcess server({"--cache-bytes", "30MiB"});  // one pet bottle (~22 MB), not two
   auto c = server.client();
   const std::string first = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"))["mesh_id"];
-  const Mesh moved =
-      transformed(make_pet_bottle(), Eigen::Isometry3d(Eigen::Translation3d(0.01, 0, 0)));
-  auto second = c->Post("/v1/segment", to_binary_stl(moved), "model/stl");
+  const api::Json plan_before = json_of(post_json(*c, "/v1/plan", {{"mesh_id", first}}));
+  auto moved_bottle = [](int k) {
+    return to_binary_stl(
+        transformed(make_pet_bottle(), Eigen::Isometry3d(Eigen::Translation3d(0.01 * k, 0, 0))));
+  };
+  auto second = c->Post("/v1/segment", moved_bottle(1), "model/stl");
   ASSERT_EQ(second->status, 200);
-  EXPECT_NE(json_of(second)["mesh_id"], first);
-  EXPECT_EQ(c->Get(("/v1/meshes/" + first).c_str())->status, 404);
-  EXPECT_EQ(c->Get(("/v1/meshes/" + json_of(second)["mesh_id"].get<std::string>()).c_str())->status,
-            200);
-  const std::string metrics = c->Get("/metrics")->body;
+  const std::string second_id = json_of(second)["mesh_id"];
+  EXPECT_NE(second_id, first);
+  auto status = c->Get(("/v1/meshes/" + first).c_str());
+  ASSERT_EQ(status->status, 200);
+  const api::Json shelved = json_of(status);
+  ASSERT_EQ(shelved["segmentations"].size(), 1u);
+  EXPECT_TRUE(shelved["segmentations"][0]["shelved"].get<bool>());
+  EXPECT_LT(shelved["bytes"].get<double>(), 4e6);  // mesh + segmentation, not ~22 MB
+  EXPECT_FALSE(json_of(c->Get(("/v1/meshes/" + second_id).c_str()))["segmentations"][0]["shelved"]
+                   .get<bool>());
+  std::string metrics = c->Get("/metrics")->body;
   EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 30.0 * 1024 * 1024);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_evictions"), 1);
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_shelved"), 1);
+
+  // The shelved id plans again: the structures rebuilt, the same answer.
+  const api::Json plan_after = json_of(post_json(*c, "/v1/plan", {{"mesh_id", first}}));
+  EXPECT_FALSE(plan_after["cached"].get<bool>());
+  EXPECT_GT(plan_after["timing_ms"]["segment"].get<double>(), 0);
+  EXPECT_EQ(plan_after["grasps"], plan_before["grasps"]);
+  metrics = c->Get("/metrics")->body;
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_restores"), 1);
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_segmentations_total"), 2);  // none again
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_imports_total"), 2);
+  EXPECT_TRUE(json_of(c->Get(("/v1/meshes/" + second_id).c_str()))["segmentations"][0]["shelved"]
+                  .get<bool>());
+
+  // More bottles than the shelf's quarter holds: the least recently shelved go.
+  int k = 2;
+  for (; k < 24 && c->Get(("/v1/meshes/" + first).c_str())->status == 200; ++k)
+    ASSERT_EQ(c->Post("/v1/segment", moved_bottle(k), "model/stl")->status, 200);
+  EXPECT_EQ(c->Get(("/v1/meshes/" + first).c_str())->status, 404) << k << " bottles";
+  EXPECT_EQ(post_json(*c, "/v1/plan", {{"mesh_id", first}})->status, 404);
+  metrics = c->Get("/metrics")->body;
+  EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_shelved"), 3) << k << " bottles";
+  EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_shelf_drops"), 1);
+  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 30.0 * 1024 * 1024);
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_entries"), 1);
 }
 
 // Every bad input of the importer's tests, over HTTP, raw and as base64 JSON: a 4xx

@@ -210,7 +210,95 @@ TEST(MeshCache, GrowingMemosEvictTheLeastRecentlyUsedToKeepTheBound) {
   ASSERT_TRUE(small.find("hourglass", "0.002"));
   for (int i = 0; i < 32 && small.entries(); ++i) plan_and_charge(small, alone, 1, 0.5 + 0.01 * i);
   EXPECT_EQ(small.entries(), 0u);
-  EXPECT_EQ(small.bytes(), 0u);
+  // Shelved, not dropped: its mesh and segmentation are a small part of it.
+  EXPECT_EQ(small.shelved(), 1u);
+  EXPECT_TRUE(small.find_mesh("hourglass"));
+  EXPECT_LT(small.bytes(), one.bytes() / 4);
+}
+
+// Two tiers: an evicted entry keeps its mesh and segmentation (shelved), and the entry
+// rebuilt from them plans exactly as the one evicted did.
+TEST(MeshCache, EvictedEntriesAreShelvedAndRebuiltFromTheirSegmentation) {
+  MeshCache probe(size_t{1} << 30);
+  const auto sphere_alone = put_prepared(probe, "sphere", make_sphere(0.04));
+  // Room for one whole entry and a shelved one, not for two whole ones.
+  MeshCache cache(probe.bytes() * 3 / 2);
+  const auto sphere = put_prepared(cache, "sphere", make_sphere(0.04));
+  put_prepared(cache, "other sphere", make_sphere(0.05));
+  EXPECT_FALSE(cache.find("sphere", "0.002"));
+  EXPECT_TRUE(cache.find("other sphere", "0.002"));
+  EXPECT_EQ(cache.entries(), 1u);
+  EXPECT_EQ(cache.shelved(), 1u);
+  EXPECT_EQ(cache.evictions(), 1u);
+  EXPECT_EQ(cache.meshes(), 2u);
+  EXPECT_LE(cache.bytes(), cache.capacity());
+  const auto shelf = cache.shelved("sphere", "0.002");
+  ASSERT_TRUE(shelf);
+  EXPECT_EQ(shelf->segmentation, sphere->segmentation);  // kept, not copied
+  EXPECT_EQ(shelf->imported, sphere->imported);
+  const auto info = cache.describe("sphere");
+  ASSERT_TRUE(info);
+  ASSERT_EQ(info->segmentations.size(), 1u);
+  EXPECT_FALSE(info->segmentations[0].planning);
+  // The shelved entry costs its segmentation, a small part of the whole.
+  EXPECT_LT(info->segmentations[0].bytes, sphere->bytes / 4);
+  EXPECT_GE(info->segmentations[0].bytes, sphere->segmentation_bytes);
+
+  MeshCache::Outcome outcome;
+  const auto rebuilt = cache.get_or_make(
+      "sphere", "0.002",
+      [&] { return prepare_mesh(shelf->imported, {0.002}, Deadline(), shelf->segmentation); },
+      &outcome);
+  EXPECT_EQ(outcome, MeshCache::Outcome::made);
+  EXPECT_EQ(cache.restores(), 1u);
+  EXPECT_TRUE(cache.find("sphere", "0.002"));
+  EXPECT_FALSE(cache.find("other sphere", "0.002"));  // shelved in its turn
+  EXPECT_EQ(cache.shelved(), 1u);
+  EXPECT_FALSE(cache.shelved("sphere", "0.002"));
+  EXPECT_EQ(rebuilt->segmentation, sphere->segmentation);
+  EXPECT_EQ(rebuilt->bytes, sphere->bytes);
+  const PlanResult a = plan(sphere->context, PlanOptions{}),
+                   b = plan(rebuilt->context, PlanOptions{});
+  ASSERT_EQ(a.grasps.size(), b.grasps.size());
+  ASSERT_FALSE(a.grasps.empty());
+  for (size_t i = 0; i < a.grasps.size(); ++i) {
+    EXPECT_TRUE(a.grasps[i].X_OG.isApprox(b.grasps[i].X_OG, 0)) << i;
+    EXPECT_EQ(a.grasps[i].stability_index, b.grasps[i].stability_index) << i;
+  }
+  EXPECT_TRUE(cache.erase("other sphere"));  // a shelved one too
+  EXPECT_EQ(cache.shelved(), 0u);
+  EXPECT_EQ(cache.meshes(), 1u);
+}
+
+// Whole entries are shelved before any shelved one is dropped, but the shelf keeps to
+// its quarter of the bound: a working set of whole entries is not shelved for meshes
+// nobody asks for.
+TEST(MeshCache, TheShelfKeepsToItsShareAndWholeEntriesKeepTheRest) {
+  MeshCache probe(size_t{1} << 30);
+  put_prepared(probe, "probe", make_sphere(0.04));
+  const size_t whole = probe.bytes();
+  MeshCache cache(whole * 16 / 5);  // three quarters hold two whole entries
+  const auto name = [](int k) { return "sphere " + std::to_string(k); };
+  int k = 0;
+  for (; k < 60 && cache.shelf_drops() < 3; ++k) {
+    put_prepared(cache, name(k), make_sphere(0.04 + 1e-4 * k));
+    ASSERT_LE(cache.bytes(), cache.capacity());
+  }
+  EXPECT_EQ(cache.shelf_drops(), 3u) << "after " << k << " meshes";
+  EXPECT_EQ(cache.entries(), 2u);  // not one whole entry and a shelf of the rest
+  EXPECT_GE(cache.shelved(), 3u);
+  size_t shelf_bytes = 0;
+  for (int i = 0; i < k; ++i)
+    if (auto info = cache.describe(name(i)))
+      for (const auto& s : info->segmentations)
+        if (!s.planning) shelf_bytes += s.bytes;
+  EXPECT_LE(shelf_bytes, cache.capacity() / MeshCache::kShelfShare);
+  // The most recent whole, the oldest shelved gone.
+  EXPECT_TRUE(cache.find(name(k - 1), "0.002"));
+  EXPECT_TRUE(cache.shelved(name(k - 3), "0.002"));
+  EXPECT_FALSE(cache.find_mesh(name(0)));
+  EXPECT_FALSE(cache.find_mesh(name(2)));
+  EXPECT_TRUE(cache.find_mesh(name(3)));
 }
 
 TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
@@ -222,9 +310,9 @@ TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
   // Face moments (280 B), BVH triangles (80 B), FCL (kFclBytesPerFace) and levels per face.
   EXPECT_GT(p->bytes, faces * (280 + 80 + kFclBytesPerFace));
   EXPECT_LT(p->bytes, faces * 2000);
-  EXPECT_EQ(p->segmentation.levels.size(), 2u);
+  EXPECT_EQ(p->segmentation->levels.size(), 2u);
   EXPECT_EQ(p->context.mesh, &p->imported->mesh);
-  EXPECT_EQ(p->context.segmentation, &p->segmentation);
+  EXPECT_EQ(p->context.segmentation, p->segmentation.get());
 }
 
 }  // namespace
