@@ -1,6 +1,7 @@
 // quadgrasp serve [--listen HOST:PORT] [--workers N] [--queue N] ... (server/config.h)
 #include "server/cli/cli_serve.h"
 
+#include <malloc.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -35,6 +36,14 @@ int run_serve(server::ServeConfig& config, const std::function<void(int port)>& 
     log_json({{"event", "error"}, {"message", e.what()}});
     return kExitBadInput;
   }
+  // The cache's bound is only worth its name if the memory of what it evicts goes back to
+  // the system. glibc raises its mmap threshold each time a large mmapped block is freed
+  // (up to 32 MiB), after which the arrays of the next meshes (BVHs, moments, FCL's,
+  // segmentations: all over 256 KiB) come from the heap, and freed, stay resident as
+  // fragments: 40 bottles through a 128 MiB cache grew the RSS by 236 MiB against 121
+  // counted. A fixed threshold keeps every such array mmapped and returned on free: 136
+  // MiB against 121, for about 5 ms more on a cold 10k-face plan (fresh pages).
+  mallopt(M_MMAP_THRESHOLD, 256 * 1024);
   std::optional<ApiKey> key;
   Metrics metrics;
   std::optional<Service> service;
