@@ -11,14 +11,17 @@
 // face) stay, so the mesh id stays valid and the next request for it rebuilds only the
 // planning structures from the shelved segmentation (shelved(), then prepare_mesh() with
 // it: the same entry, tens of milliseconds instead of an import and a segmentation).
-// Shelved entries are dropped, least recently shelved first, only when no entry with a
-// context is left to shelve (beyond the ones spared). An entry without a segmentation
-// (a test's stand-in) is dropped, not shelved. An entry's plan
-// memo (planner.h) grows as plans on it are remembered: charge_memo() after a plan
-// charges its current size to the entry and evicts, least recently used first (the
-// entry itself last), until the cache fits again. A mesh is held while at least one of its
-// entries is. Estimates count the allocated arrays (vectors by capacity) and, for the
-// FCL model, kFclBytesPerFace (below); about 0.95 KB per face in all for four levels.
+// The shelf keeps to a quarter of the capacity (kShelfShare, counting the meshes only
+// shelved entries hold): beyond it, or when no entry with a context is left to shelve
+// (beyond the ones spared), shelved entries are dropped, least recently shelved first.
+// An entry without a segmentation (a test's stand-in) is dropped, not shelved.
+//
+// An entry's plan memo (planner.h) grows as plans on it are remembered: charge_memo()
+// after a plan charges its current size to the entry and evicts, least recently used
+// first (the entry itself last), until the cache fits again. A mesh is held while at
+// least one of its entries is, shelved or not. Estimates count the allocated arrays
+// (vectors by capacity) and, for the FCL model, kFclBytesPerFace (below); about 0.95 KB
+// per face in all for four levels (60 B shelved).
 //
 // get_or_make() computes a missing entry once however many threads ask for it at the
 // same time (single flight): the others wait and share its result or its exception.
