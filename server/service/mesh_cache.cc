@@ -274,11 +274,11 @@ std::optional<MeshCache::MeshInfo> MeshCache::describe(const std::string& mesh_i
   for (const auto& key : lru_) {
     const Slot& slot = slots_.at(key);
     if (slot.mesh_id == mesh_id)
-      info.segmentations.push_back({slot.entry->levels, slot.bytes(), true});
+      info.segmentations.push_back({slot.entry->levels, slot.bytes(), false});
   }
   for (const auto& key : shelf_lru_) {
     const Slot& slot = slots_.at(key);
-    if (slot.mesh_id == mesh_id) info.segmentations.push_back({slot.levels, slot.bytes(), false});
+    if (slot.mesh_id == mesh_id) info.segmentations.push_back({slot.levels, slot.bytes(), true});
   }
   return info;
 }

@@ -108,7 +108,7 @@ class MeshCache {
   struct SegmentationInfo {
     std::vector<double> levels;
     size_t bytes = 0;      // the entry's, with its plan memo's
-    bool planning = true;  // false: shelved (the segmentation alone)
+    bool shelved = false;  // the segmentation alone, its planning structures dropped
   };
   struct MeshInfo {
     std::shared_ptr<const ImportedMesh> imported;

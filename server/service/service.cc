@@ -350,7 +350,7 @@ api::Json Service::mesh_status(const std::string& mesh_id) {
   api::Json segmentations = api::Json::array();
   size_t bytes = info->mesh_bytes;
   for (const auto& s : info->segmentations) {
-    segmentations.push_back({{"levels", s.levels}, {"bytes", s.bytes}, {"shelved", !s.planning}});
+    segmentations.push_back({{"levels", s.levels}, {"bytes", s.bytes}, {"shelved", s.shelved}});
     bytes += s.bytes;
   }
   return {{"mesh_id", mesh_id},

@@ -239,7 +239,7 @@ TEST(MeshCache, EvictedEntriesAreShelvedAndRebuiltFromTheirSegmentation) {
   const auto info = cache.describe("sphere");
   ASSERT_TRUE(info);
   ASSERT_EQ(info->segmentations.size(), 1u);
-  EXPECT_FALSE(info->segmentations[0].planning);
+  EXPECT_TRUE(info->segmentations[0].shelved);
   // The shelved entry costs its segmentation, a small part of the whole.
   EXPECT_LT(info->segmentations[0].bytes, sphere->bytes / 4);
   EXPECT_GE(info->segmentations[0].bytes, sphere->segmentation_bytes);
@@ -291,7 +291,7 @@ TEST(MeshCache, TheShelfKeepsToItsShareAndWholeEntriesKeepTheRest) {
   for (int i = 0; i < k; ++i)
     if (auto info = cache.describe(name(i)))
       for (const auto& s : info->segmentations)
-        if (!s.planning) shelf_bytes += s.bytes;
+        if (s.shelved) shelf_bytes += s.bytes;
   EXPECT_LE(shelf_bytes, cache.capacity() / MeshCache::kShelfShare);
   // The most recent whole, the oldest shelved gone.
   EXPECT_TRUE(cache.find(name(k - 1), "0.002"));
