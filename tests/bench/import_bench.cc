@@ -1,9 +1,13 @@
 // The canonical form (mesh_canonical.h) on a ~100k-face bottle: welding, orientation,
 // sorting and hashing, from a triangle soup as the import worker sends it (three
 // corners per face, as STL holds them) and from an indexed mesh, outward and inside out.
+// And a whole import of a binary STL through a pool of workers started ahead, as the
+// server imports (its parts as counters, in ms).
 #include <benchmark/benchmark.h>
 
+#include "core/import/import_worker_pool.h"
 #include "core/import/mesh_canonical.h"
+#include "core/import/mesh_import.h"
 #include "core/shapes/mesh_generators.h"
 
 namespace quadgrasp {
@@ -55,6 +59,29 @@ void BM_CanonicalIndexed(benchmark::State& state) {
 }
 BENCHMARK(BM_CanonicalSoup)->Args({100000, 0})->Args({100000, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CanonicalIndexed)->Args({100000, 0})->Args({100000, 1})->Unit(benchmark::kMillisecond);
+
+// import_mesh() of the bottle as a binary STL, each import a pooled worker (the pool
+// of 2 refills beside the next import, as in the server).
+void BM_ImportStlPooled(benchmark::State& state) {
+  const std::string stl = to_binary_stl(bottle(int(state.range(0))));
+  ImportOptions options;
+  ImportWorkerPool pool(2, options);
+  options.worker_pool = &pool;
+  ImportStats sum, st;
+  double pooled = 0;
+  for (auto _ : state) {
+    const ImportedMesh m = import_mesh(stl, options, &st);
+    benchmark::DoNotOptimize(m.mesh.faces.data());
+    sum.precheck_seconds += st.precheck_seconds, sum.worker_seconds += st.worker_seconds;
+    sum.canonical_seconds += st.canonical_seconds, pooled += st.worker_pooled;
+  }
+  const double n = double(state.iterations());
+  state.counters["precheck_ms"] = 1e3 * sum.precheck_seconds / n;
+  state.counters["worker_ms"] = 1e3 * sum.worker_seconds / n;
+  state.counters["canonical_ms"] = 1e3 * sum.canonical_seconds / n;
+  state.counters["pooled"] = pooled / n;
+}
+BENCHMARK(BM_ImportStlPooled)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace quadgrasp
