@@ -31,6 +31,19 @@ class SceneCollisionModel {
   std::vector<Entry> obstacles;
 };
 
+size_t object_collision_model_bytes(const ObjectCollisionModel& model) {
+  if (!model.bvh) return sizeof(ObjectCollisionModel);
+  const ObjectBvh& m = *model.bvh;
+  // As endModel() allocates them: 2F − 1 nodes and as many primitive indices, the
+  // vertices and triangles at their final counts (it shrinks them to those).
+  const size_t faces = size_t(std::max(m.num_tris, 0)),
+               vertices = size_t(std::max(m.num_vertices, 0));
+  const size_t nodes = faces > 0 ? 2 * faces - 1 : 0;
+  return sizeof(ObjectCollisionModel) + sizeof(ObjectBvh) + vertices * sizeof(fcl::Vector3d) +
+         faces * sizeof(fcl::Triangle) +
+         nodes * (sizeof(fcl::BVNode<fcl::OBBd>) + sizeof(unsigned));
+}
+
 namespace {
 
 std::shared_ptr<ObjectBvh> mesh_bvh(const Mesh& mesh) {

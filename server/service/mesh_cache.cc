@@ -23,13 +23,13 @@ size_t estimate_bytes(const Segmentation& s) {
   return bytes;
 }
 
-size_t estimate_bytes(const PlanningContext& c, size_t faces) {
+size_t estimate_bytes(const PlanningContext& c) {
   size_t bytes = sizeof(PlanningContext) + capacity_bytes(c.mesh_surface.bvh.nodes) +
                  capacity_bytes(c.mesh_surface.bvh.triangles) +
                  capacity_bytes(c.face_moments.faces) + capacity_bytes(c.face_moments.centroids) +
                  capacity_bytes(c.face_moments.normals) + capacity_bytes(c.cluster_of_face);
   for (const auto& level : c.cluster_of_face) bytes += capacity_bytes(level);
-  if (c.collision) bytes += kFclBytesPerFace * faces;
+  if (c.collision) bytes += object_collision_model_bytes(*c.collision);
   return bytes;
 }
 
@@ -71,8 +71,7 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
   }
   attach_segmentation(p->context, *p->segmentation);
   p->segmentation_bytes = estimate_bytes(*p->segmentation);
-  p->bytes = sizeof(PreparedMesh) + p->segmentation_bytes +
-             estimate_bytes(p->context, p->imported->mesh.faces.size());
+  p->bytes = sizeof(PreparedMesh) + p->segmentation_bytes + estimate_bytes(p->context);
   p->segment_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return p;

@@ -20,8 +20,9 @@
 // after a plan charges its current size to the entry and evicts, least recently used
 // first (the entry itself last), until the cache fits again. A mesh is held while at
 // least one of its entries is, shelved or not. Estimates count the allocated arrays
-// (vectors by capacity) and, for the FCL model, kFclBytesPerFace (below); about 0.95 KB
-// per face in all for four levels (60 B shelved).
+// (vectors by capacity) and, for the FCL model, the arrays FCL allocated
+// (object_collision_model_bytes); about 0.9 KB per face in all for four levels (60 B
+// shelved).
 //
 // get_or_make() computes a missing entry once however many threads ask for it at the
 // same time (single flight): the others wait and share its result or its exception.
@@ -47,10 +48,6 @@
 #include "server/service/single_flight.h"
 
 namespace quadgrasp::server {
-
-// FCL's BVHModel<OBBd> (collision_filter.cc): 316 B a face measured with mallinfo2 on a
-// 19k-face cylinder, plus the margin the OBBRSS figure had (650 for 556 measured).
-constexpr size_t kFclBytesPerFace = 370;
 
 struct PreparedMesh {
   PreparedMesh() = default;

@@ -1,6 +1,8 @@
 // The collision filter: each rejection reason on a constructed case, and an
 // independent referee over every grasp planned with a table under the object.
 #include <gtest/gtest.h>
+#include <malloc.h>
+
 #include <numbers>
 
 #include <Eigen/Geometry>
@@ -51,6 +53,24 @@ Mesh make_stem_and_post() {
   beside.translation() = Eigen::Vector3d(0.030, 0, 0.025);
   return merged(transformed(make_cylinder(0.010, 0.05), up),
                 transformed(make_box({0.016, 0.04, 0.05}), beside));
+}
+
+// The count the mesh cache charges for the FCL model against what the allocator says
+// the model keeps: the heap in use (and mmapped) after the build less before it.
+TEST(CollisionFilter, TheModelsByteCountIsWhatTheHeapHolds) {
+  const Mesh mesh = make_pet_bottle(1.0);  // 19k faces
+  auto in_use = [] {
+    const struct mallinfo2 m = mallinfo2();
+    return m.uordblks + m.hblkhd;
+  };
+  const size_t before = in_use();
+  auto model = make_object_collision_model(mesh);
+  const size_t held = in_use() - before;
+  const size_t counted = object_collision_model_bytes(*model);
+  EXPECT_NEAR(double(counted), double(held), 0.02 * double(held))
+      << counted / mesh.faces.size() << " B a face counted, " << held / mesh.faces.size()
+      << " held";
+  EXPECT_GT(counted, 250 * mesh.faces.size());  // OBB nodes: 2 a face, 136 B each
 }
 
 TEST(CollisionFilter, FingerThroughANeighbouringSurface) {

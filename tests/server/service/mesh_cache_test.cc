@@ -307,8 +307,8 @@ TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
   imported->info.mesh_id = "sphere";
   const auto p = prepare_mesh(imported, {0.001, 0.002}, Deadline());
   const size_t faces = imported->mesh.faces.size();
-  // Face moments (280 B), BVH triangles (80 B), FCL (kFclBytesPerFace) and levels per face.
-  EXPECT_GT(p->bytes, faces * (280 + 80 + kFclBytesPerFace));
+  // Face moments (280 B), BVH triangles (80 B), FCL's model (~300 B) and levels per face.
+  EXPECT_GT(p->bytes, faces * (280 + 80) + object_collision_model_bytes(*p->context.collision));
   EXPECT_LT(p->bytes, faces * 2000);
   EXPECT_EQ(p->segmentation->levels.size(), 2u);
   EXPECT_EQ(p->context.mesh, &p->imported->mesh);
