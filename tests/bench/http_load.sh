@@ -7,6 +7,8 @@
 #   2. warm, every request pads of a different width: each one planned from scratch;
 #   2b. warm, every request a table at a different height (the same gripper: each one
 #      planned, the contacts from the mesh's evaluation cache, the collisions computed);
+#   2c. warm, every request fingers of a different length (another hand with the same
+#      pads: the contacts from the evaluation cache, every collision check computed);
 #   3. cold: segment+plan of meshes the server has never seen (raw STL, each request a
 #      different copy of the bottle), COLD_CONNECTIONS connections for DURATION;
 # and prints requests/s, latencies and errors of each. Run it by hand; the figures go
@@ -113,6 +115,18 @@ function request()
                     string.format("%.4f", z) .. '],"normal":[0,0,1]}]}')
 end
 LUA
+cat > "$work/fingers.lua" << LUA
+-- Fingers of a different length each request (a tenth of a micrometre apart), the same pads.
+local threads = 0
+function setup(thread) thread:set("first", threads * 100000); threads = threads + 1 end
+function init(args) counter = first or 0 end
+function request()
+  counter = counter + 1
+  local length = 0.06 + (counter % 200000) * 0.0000001
+  return wrk.format("POST", "/v1/plan", {["Content-Type"] = "application/json"},
+                    '{"mesh_id":"$mesh_id","gripper":{"finger_length":' .. string.format("%.7f", length) .. '}}')
+end
+LUA
 cat > "$work/cold.lua" << LUA
 -- Each request a mesh the server has not seen: copies 1..127, the threads 64 apart.
 local threads = 0
@@ -148,6 +162,9 @@ echo "$varied"
 echo "-- warm plans by mesh_id, a new table height each request, $connections connections, $duration"
 tables=$(wrk -t2 -c"$connections" -d"$duration" --timeout 10s --latency -s "$work/tables.lua" "$url/v1/plan")
 echo "$tables"
+echo "-- warm plans by mesh_id, new fingers (same pads) each request, $connections connections, $duration"
+fingers=$(wrk -t2 -c"$connections" -d"$duration" --timeout 10s --latency -s "$work/fingers.lua" "$url/v1/plan")
+echo "$fingers"
 echo "-- cold segment+plan (raw STL, new meshes), $cold_connections connections, $duration"
 cold=$(wrk -t2 -c"$cold_connections" -d"$duration" --timeout 30s --latency -s "$work/cold.lua" "$url/v1/plan")
 echo "$cold"
@@ -158,6 +175,7 @@ echo
 report "warm plans (the same request)" "$warm"
 report "warm plans (new pads each)" "$varied"
 report "warm plans (a new table height each)" "$tables"
+report "warm plans (new fingers, same pads, each)" "$fingers"
 report "cold segment+plan" "$cold"
 report "GET /healthz" "$health"
 curl -s "$url/metrics" | grep -E '^quadgrasp_(segmentations_total|cache_hits_total|cache_misses_total|cache_bytes|cache_evictions) '
