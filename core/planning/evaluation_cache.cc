@@ -73,8 +73,7 @@ const V* EvaluationCache::Tables<V>::find(const std::string& outer,
 }
 
 template <class V>
-size_t EvaluationCache::Tables<V>::insert(std::string outer, std::string inner, const V& value) {
-  const size_t before = bytes_;
+void EvaluationCache::Tables<V>::insert(std::string outer, std::string inner, const V& value) {
   auto table = tables_.begin();
   while (table != tables_.end() && table->key != outer) ++table;
   if (table == tables_.end()) {
@@ -91,7 +90,8 @@ size_t EvaluationCache::Tables<V>::insert(std::string outer, std::string inner, 
       inner.capacity() + sizeof(std::pair<const std::string, V>) + 4 * sizeof(void*);
   if (table->bytes + more <= kTableBytes && table->entries.emplace(std::move(inner), value).second)
     table->bytes += more, bytes_ += more;
-  return bytes_ - before;
+  while (bytes_ > kKindBytes && tables_.size() > 1)  // the front one is the one just used
+    bytes_ -= tables_.back().bytes, tables_.pop_back();
 }
 
 GraspEvaluation EvaluationCache::evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,

@@ -18,9 +18,11 @@
 // so a hand with other fingers, palm, clearance or friction but the same pads shares
 // them (evaluation_cache_test.cc checks that evaluate_grasp() reads no other field).
 // Collisions: every gripper field (a table per gripper), the pose, the width.
-// Bounded: per kind, the tables of the 2 most recently used pads or grippers, each
-// growing to at most 1 MiB (a plan on the shipped 19k-face bottle fills ~0.5 MiB of
-// contacts); bytes() is charged to the server's mesh cache with the plan memo.
+// Bounded: per kind, the tables of the 8 most recently used pads or grippers (a fleet
+// with several hands asks with each in turn), each growing to at most 1 MiB, all of
+// them to at most 4 MiB: the least recently used tables go first (a plan on the
+// shipped 19k-face bottle fills ~0.4 MiB of contacts, ~0.1 MiB of collisions). bytes()
+// is charged to the server's mesh cache with the plan memo.
 // Thread-safe: a value is computed outside the lock, so two workers may compute one
 // pose at once (the same answer).
 #pragma once
@@ -38,8 +40,9 @@ namespace quadgrasp {
 
 class EvaluationCache {
  public:
-  static constexpr size_t kTables = 2;
-  static constexpr size_t kTableBytes = size_t(1) << 20;
+  static constexpr size_t kTables = 8;                    // per kind
+  static constexpr size_t kTableBytes = size_t(1) << 20;  // each table
+  static constexpr size_t kKindBytes = size_t(4) << 20;   // all the tables of a kind
 
   // evaluate_grasp(X_OG, s, gripper, sampling); `level` is the segmentation level whose
   // cluster ids s.target_clusters name (any number when there is no target).
@@ -55,13 +58,15 @@ class EvaluationCache {
  private:
   // Values by an outer key (the gripper's part that matters) and an inner one (the
   // pose's), the kTables most recently used outer keys kept, each table at most
-  // kTableBytes. Not locked itself.
+  // kTableBytes, all of them at most kKindBytes (the least recently used dropped, never
+  // the one just used). Not locked itself.
   template <class V>
   class Tables {
    public:
     const V* find(const std::string& outer, const std::string& inner) const;
-    // Stores the value unless its table is full; returns the bytes it added.
-    size_t insert(std::string outer, std::string inner, const V& value);
+    // Stores the value unless its table is full, then drops the least recently used
+    // tables while the kind holds more than kKindBytes.
+    void insert(std::string outer, std::string inner, const V& value);
     size_t bytes() const { return bytes_; }
 
    private:

@@ -110,7 +110,9 @@ BENCHMARK(BM_PlanSegmentedBottle)
 //      rescaled;
 //   2  the pads' width: nothing is shared, a whole plan plus filling the cache;
 //   3  the fingers' length (another hand with the same pads): the contacts from the
-//      cache, every collision check computed.
+//      cache, every collision check computed;
+//   4  three hands with pads of their own asking in turn, each on a new table height:
+//      each hand's contacts and collisions from the cache.
 void BM_PlanNewQuestion(benchmark::State& state) {
   const auto& b = bottle();
   PlanningContext context = make_planning_context(b.mesh, b.segmentation);
@@ -129,20 +131,25 @@ void BM_PlanNewQuestion(benchmark::State& state) {
       options.gripper.friction = 0.5 + 1e-6 * double(i);
     else if (change == 2)
       options.gripper.pad_width = 0.022 + 1e-7 * double(i);
-    else
+    else if (change == 3)
       options.gripper.finger_length = 0.06 + 1e-7 * double(i);
+    else {
+      options.gripper.pad_width = 0.018 + 0.002 * double(i % 3);
+      std::get<ObstaclePlane>(options.scene.obstacles[0]).point_W.z() = -1e-5 * double(i % 2000);
+    }
     const PlanResult r = run_in_pool(pool, [&] { return plan(context, options, &pool); });
     benchmark::DoNotOptimize(r.grasps.data());
   }
   state.counters["cpu_ms"] =
       1e3 * double(std::clock() - cpu_start) / CLOCKS_PER_SEC / double(state.iterations());
   state.counters["cache_KiB"] = double(plan_memo_bytes(context)) / 1024;
-  const char* what[] = {"table height", "friction", "pad width", "finger length"};
+  const char* what[] = {"table height", "friction", "pad width", "finger length",
+                        "table height for one of three hands"};
   state.SetLabel(std::to_string(state.range(0)) + " workers, a new " + what[change] +
                  " each request");
 }
 BENCHMARK(BM_PlanNewQuestion)
-    ->ArgsProduct({{1, 2}, {0, 1, 2, 3}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2, 3, 4}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

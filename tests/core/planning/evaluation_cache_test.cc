@@ -48,7 +48,7 @@ TEST(EvaluationCache, AnotherTableReusesTheContactsAndAnswersExactlyAsAFullPlan)
   }
   // The same poses on the same surfaces: a higher table adds only backed-off poses.
   EXPECT_LT(context.evaluations->bytes(), 3 * filled);
-  EXPECT_LE(context.evaluations->bytes(), EvaluationCache::kTables * EvaluationCache::kTableBytes);
+  EXPECT_LE(context.evaluations->bytes(), 2 * EvaluationCache::kKindBytes);
   EXPECT_LE(context.evaluations->bytes(), plan_memo_bytes(context));
 }
 
@@ -63,8 +63,53 @@ TEST(EvaluationCache, OtherPadsGetTheirOwnEvaluations) {
   narrow.gripper.closing_depth = 0.0015;
   testing::expect_identical_plans(plan(context, narrow), plan_uncached(context, narrow),
                                   "a shallower press");
-  // Three pads seen, two tables kept.
-  EXPECT_LE(context.evaluations->bytes(), EvaluationCache::kTables * EvaluationCache::kTableBytes);
+  EXPECT_LE(context.evaluations->bytes(), 2 * EvaluationCache::kKindBytes);
+}
+
+// A fleet with three hands asks in turn: each hand's plans are remembered beside the
+// others', so the fourth request (the first hand again) computes nothing new.
+TEST(EvaluationCache, HandsAskingInTurnKeepTheirEvaluations) {
+  const SegmentedMesh& b = segmented_bottle();
+  PlanningContext context = make_planning_context(b.mesh, b.segmentation);
+  ThreadPool pool(2);
+  std::vector<PlanOptions> hands(3, on_table(0.0));
+  hands[1].gripper.pad_width = 0.018;
+  hands[2].gripper.pad_length = 0.03, hands[2].gripper.finger_length = 0.05;
+  for (const PlanOptions& hand : hands) plan(context, hand, &pool);
+  const size_t filled = context.evaluations->bytes();
+  for (int turn = 0; turn < 2; ++turn)
+    for (size_t h = 0; h < hands.size(); ++h) {
+      PlanOptions again = hands[h];  // another table: the plan memo does not answer it
+      std::get<ObstaclePlane>(again.scene.obstacles[0]).point_W.z() = 0.001 * (turn + 1);
+      testing::expect_identical_plans(plan(context, again, &pool),
+                                      plan_uncached(context, again, &pool),
+                                      "hand " + std::to_string(h) + " again");
+    }
+  // The same poses at another table height: at most the backed-off ones are new.
+  EXPECT_LT(context.evaluations->bytes(), filled + filled / 4);
+  EXPECT_LE(context.evaluations->bytes(), 2 * EvaluationCache::kKindBytes);
+}
+
+// Many pads, one after another: the 8 most recent are kept, within the bound of their
+// kind; an older one is computed again.
+TEST(EvaluationCache, TheMostRecentPadsAreKeptWithinTheBound) {
+  const SegmentedMesh& b = segmented_bottle();
+  PlanningContext context = make_planning_context(b.mesh, b.segmentation);
+  ThreadPool pool(2);
+  PlanOptions o = on_table(0.0);
+  auto with_pads = [&](int k, double mass_kg) {
+    o.gripper.pad_width = 0.016 + 0.001 * k;
+    o.figures.load->mass_kg = mass_kg;  // another load: the plan memo does not answer
+    plan(context, o, &pool);
+    return context.evaluations->bytes();
+  };
+  size_t most = 0;
+  for (int k = 0; k < 12; ++k) most = std::max(most, with_pads(k, 0.3));
+  EXPECT_LE(most, 2 * EvaluationCache::kKindBytes);
+  const size_t kept = context.evaluations->bytes();
+  for (int k = 12 - int(EvaluationCache::kTables); k < 12; ++k)
+    EXPECT_EQ(with_pads(k, 0.4), kept) << "pads " << k << " were computed again";
+  EXPECT_NE(with_pads(0, 0.4), kept) << "the oldest pads were kept beyond the bound";
 }
 
 TEST(EvaluationCache, EvaluateGraspReadsNoGripperFieldButThePadsAndTheFriction) {
