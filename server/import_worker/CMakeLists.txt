@@ -3,7 +3,8 @@
 # assimp: untrusted bytes never reach assimp inside the server process.
 # libseccomp: the worker's system call filter (sandbox.h).
 find_library(SECCOMP_LIBRARY seccomp REQUIRED)
-add_executable(quadgrasp-import import_worker_main.cc assimp_reader.cc gltf_bounds.cc sandbox.cc)
+add_executable(quadgrasp-import import_worker_main.cc assimp_reader.cc gltf_bounds.cc
+                                huge_page_heap.cc sandbox.cc)
 target_link_libraries(quadgrasp-import PRIVATE quadgrasp_import assimp::assimp
                       nlohmann_json::nlohmann_json ${SECCOMP_LIBRARY})
 # Under UBSan (scripts/sanitize.sh) the worker goes without the vptr check: it cannot match

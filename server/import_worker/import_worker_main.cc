@@ -34,6 +34,7 @@
 #include "core/import/import_worker_protocol.h"
 #include "core/import/mesh_import.h"
 #include "server/import_worker/assimp_reader.h"
+#include "server/import_worker/huge_page_heap.h"
 #include "server/import_worker/sandbox.h"
 
 // assimp's internal assertions call this; Debian builds them in and the default handler
@@ -187,6 +188,9 @@ int reply_error(iw::Status status, std::string message, int status_fd) {
 }
 
 int run(const Request& args, int status_fd) {
+  // The input, assimp's copy of it, and for OBJ its 16 MiB read cache (huge_page_heap.h).
+  const size_t obj_cache = args.format == quadgrasp::MeshFormat::obj ? size_t(16) << 20 : 0;
+  quadgrasp::reserve_huge_page_heap(2 * args.input_bytes + obj_cache + (size_t(2) << 20));
   std::vector<char> input(args.input_bytes + 1);  // one spare byte detects excess input
   size_t have = 0;
   for (;;) {

@@ -1,8 +1,8 @@
 // The canonical form (mesh_canonical.h) on a ~100k-face bottle: welding, orientation,
 // sorting and hashing, from a triangle soup as the import worker sends it (three
 // corners per face, as STL holds them) and from an indexed mesh, outward and inside out.
-// And a whole import of a binary STL through a pool of workers started ahead, as the
-// server imports (its parts as counters, in ms).
+// And a whole import (binary STL, OBJ, ASCII PLY) through a pool of workers started
+// ahead, as the server imports (its parts as counters, in ms).
 #include <benchmark/benchmark.h>
 
 #include "core/import/import_worker_pool.h"
@@ -60,17 +60,23 @@ void BM_CanonicalIndexed(benchmark::State& state) {
 BENCHMARK(BM_CanonicalSoup)->Args({100000, 0})->Args({100000, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CanonicalIndexed)->Args({100000, 0})->Args({100000, 1})->Unit(benchmark::kMillisecond);
 
-// import_mesh() of the bottle as a binary STL, each import a pooled worker (the pool
-// of 2 refills beside the next import, as in the server).
-void BM_ImportStlPooled(benchmark::State& state) {
-  const std::string stl = to_binary_stl(bottle(int(state.range(0))));
+// import_mesh() of the bottle as a file of the format (0: binary STL, 1: OBJ, 2: ASCII
+// PLY), each import a pooled worker (the pool of 2 refills beside the next import, as in
+// the server).
+void BM_ImportPooled(benchmark::State& state) {
+  const Mesh mesh = bottle(int(state.range(0)));
   ImportOptions options;
+  const int format = int(state.range(1));
+  const std::string file = format == 0   ? to_binary_stl(mesh)
+                           : format == 1 ? to_obj(mesh)
+                                         : to_ascii_ply(mesh);
+  options.format = format == 0 ? MeshFormat::stl : format == 1 ? MeshFormat::obj : MeshFormat::ply;
   ImportWorkerPool pool(2, options);
   options.worker_pool = &pool;
   ImportStats sum, st;
   double pooled = 0;
   for (auto _ : state) {
-    const ImportedMesh m = import_mesh(stl, options, &st);
+    const ImportedMesh m = import_mesh(file, options, &st);
     benchmark::DoNotOptimize(m.mesh.faces.data());
     sum.precheck_seconds += st.precheck_seconds, sum.worker_seconds += st.worker_seconds;
     sum.canonical_seconds += st.canonical_seconds, pooled += st.worker_pooled;
@@ -80,8 +86,11 @@ void BM_ImportStlPooled(benchmark::State& state) {
   state.counters["worker_ms"] = 1e3 * sum.worker_seconds / n;
   state.counters["canonical_ms"] = 1e3 * sum.canonical_seconds / n;
   state.counters["pooled"] = pooled / n;
+  state.SetLabel(format == 0 ? "binary STL" : format == 1 ? "OBJ" : "ASCII PLY");
 }
-BENCHMARK(BM_ImportStlPooled)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ImportPooled)
+    ->ArgsProduct({{10000, 100000}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace quadgrasp
