@@ -3,7 +3,8 @@
 // A worker is a new process for every file, so every page its parse touches is a page
 // fault, and on a virtual machine a fault costs microseconds: assimp 5.2's OBJ importer
 // alone allocates and fills a 16 MiB read cache (IOStreamBuffer) for any file however
-// small, 4,096 faults that made a 9k-face OBJ's import take 70-80 ms instead of ~35.
+// small, 4,096 faults at 8.8 µs each on the development VM: a 9k-face OBJ's import took
+// 68 ms instead of 28.
 // reserve_huge_page_heap() grows the heap by `bytes` up front, asks the kernel for
 // transparent huge pages there (madvise; a no-op where they are off) and leaves it free
 // for the parse, so that its large buffers fault 2 MiB at a time. Memory is committed

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "core/common/sanitizers.h"
 #include "core/planning/collision_filter.h"
 #include "core/planning/planner.h"
 #include "core/shapes/mesh_generators.h"
@@ -58,6 +59,8 @@ Mesh make_stem_and_post() {
 // The count the mesh cache charges for the FCL model against what the allocator says
 // the model keeps: the heap in use (and mmapped) after the build less before it.
 TEST(CollisionFilter, TheModelsByteCountIsWhatTheHeapHolds) {
+  if (kSanitizerBuild)
+    GTEST_SKIP() << "the sanitizers' allocator is not glibc's: mallinfo2 misses it";
   const Mesh mesh = make_pet_bottle(1.0);  // 19k faces
   auto in_use = [] {
     const struct mallinfo2 m = mallinfo2();
