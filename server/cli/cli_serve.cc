@@ -95,6 +95,7 @@ int run_serve(server::ServeConfig& config, const std::function<void(int port)>& 
             {"queue", config.queue},
             {"http_threads", config.http_threads},
             {"cache_bytes", config.cache_bytes},
+            {"cache_shelf_percent", config.cache_shelf_percent},
             {"import_pool", config.import_pool},
             {"max_body_bytes", config.max_body_bytes},
             {"api_key", !config.api_key_file.empty()},

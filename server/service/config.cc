@@ -44,6 +44,11 @@ void add_serve_options(CLI::App& app, ServeConfig& c) {
   flag(app, "--cache-bytes", c.cache_bytes, "QUADGRASP_CACHE_BYTES",
        "Memory for cached meshes and segmentations (LRU); 0 caches nothing")
       ->transform(bytes);
+  flag(app, "--cache-shelf-percent", c.cache_shelf_percent, "QUADGRASP_CACHE_SHELF_PERCENT",
+       "Share of --cache-bytes that evicted meshes may keep shelved (their mesh and segmentation, "
+       "~0.1 KB a face: the next request rebuilds only the planning structures); 0 drops them "
+       "at once")
+      ->check(CLI::Range(size_t{0}, size_t{100}));
   flag(app, "--import-pool", c.import_pool, "QUADGRASP_IMPORT_POOL",
        "Import worker processes kept started ahead, so that a new mesh does not wait for one to "
        "start (each still parses one mesh and exits); 0 starts one per mesh")

@@ -34,8 +34,9 @@ struct ServeConfig {
   size_t max_faces = 250'000;   // and as many vertices
   double timeout_seconds = 30;  // per request, from its first byte; 504 past it
   size_t cache_bytes = 256u << 20;
-  size_t import_pool = 2;    // import workers started ahead (each still parses one mesh)
-  std::string api_key_file;  // empty: no key needed
+  size_t cache_shelf_percent = 25;  // of cache_bytes, at most, for shelved entries (MeshCache)
+  size_t import_pool = 2;           // import workers started ahead (each still parses one mesh)
+  std::string api_key_file;         // empty: no key needed
 
   double keep_alive_seconds = 5;      // an idle connection is closed after this
   size_t keep_alive_requests = 1000;  // requests per connection

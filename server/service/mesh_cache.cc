@@ -189,7 +189,7 @@ void MeshCache::evict_to_fit_locked(size_t keep) {
     ++shelf_drops_;
   };
   while (bytes_ > capacity_) {
-    if (!shelf_lru_.empty() && shelf_bytes_ > capacity_ / kShelfShare) {
+    if (!shelf_lru_.empty() && shelf_bytes_ > shelf_capacity_) {
       drop_shelved();
     } else if (lru_.size() > keep) {
       const std::string key = lru_.back();
@@ -201,6 +201,8 @@ void MeshCache::evict_to_fit_locked(size_t keep) {
       break;
     }
   }
+  // What shelving just added may put the shelf past its share with room to spare.
+  while (!shelf_lru_.empty() && shelf_bytes_ > shelf_capacity_) drop_shelved();
 }
 
 bool MeshCache::shelve_locked(const std::string& key) {

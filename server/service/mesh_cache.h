@@ -11,10 +11,11 @@
 // face) stay, so the mesh id stays valid and the next request for it rebuilds only the
 // planning structures from the shelved segmentation (shelved(), then prepare_mesh() with
 // it: the same entry, tens of milliseconds instead of an import and a segmentation).
-// The shelf keeps to a quarter of the capacity (kShelfShare, counting the meshes only
-// shelved entries hold): beyond it, or when no entry with a context is left to shelve
-// (beyond the ones spared), shelved entries are dropped, least recently shelved first.
-// An entry without a segmentation (a test's stand-in) is dropped, not shelved.
+// The shelf keeps to a share of the capacity (shelf_capacity(): a quarter by default,
+// --cache-shelf-percent; counting the meshes only shelved entries hold): beyond it after
+// an eviction, or when no entry with a context is left to shelve (beyond the ones
+// spared), shelved entries are dropped, least recently shelved first. An entry without
+// a segmentation (a test's stand-in) is dropped, not shelved.
 //
 // An entry's plan memo (planner.h) grows as plans on it are remembered: charge_memo()
 // after a plan charges its current size to the entry and evicts, least recently used
@@ -74,7 +75,11 @@ size_t estimate_bytes(const ImportedMesh& mesh);
 
 class MeshCache {
  public:
-  explicit MeshCache(size_t capacity_bytes) : capacity_(capacity_bytes) {}
+  // shelf_percent: the share of the capacity shelved entries may hold (0 to 100).
+  explicit MeshCache(size_t capacity_bytes, size_t shelf_percent = kShelfPercent)
+      : capacity_(capacity_bytes),
+        shelf_capacity_(capacity_bytes / 100 * shelf_percent +
+                        capacity_bytes % 100 * shelf_percent / 100) {}
   MeshCache(const MeshCache&) = delete;  // one cache, one bound
   MeshCache& operator=(const MeshCache&) = delete;
 
@@ -122,6 +127,7 @@ class MeshCache {
   bool erase(const std::string& mesh_id);
 
   size_t capacity() const { return capacity_; }
+  size_t shelf_capacity() const { return shelf_capacity_; }
   size_t bytes() const;
   size_t entries() const;  // with a planning context
   size_t shelved() const;  // on the shelf
@@ -132,7 +138,7 @@ class MeshCache {
   // The shelf's share of the capacity: beyond it, shelved entries are dropped first
   // (least recently shelved first), so that a working set of whole entries is not
   // shelved to keep meshes nobody asks for.
-  static constexpr size_t kShelfShare = 4;  // a quarter
+  static constexpr size_t kShelfPercent = 25;  // the default share of the shelf
 
  private:
   struct Slot {
@@ -163,6 +169,7 @@ class MeshCache {
   void count_whole_locked(MeshRecord& mesh, int change);
 
   const size_t capacity_;
+  const size_t shelf_capacity_;  // shelved entries may hold this much of it
   mutable std::mutex mutex_;
   std::list<std::string> lru_;        // keys with a context, most recently used first
   std::list<std::string> shelf_lru_;  // shelved keys, most recently shelved first

@@ -18,6 +18,9 @@
 #include "server/service/problem.h"
 
 namespace quadgrasp::server {
+
+static_assert(ServeConfig{}.cache_shelf_percent == MeshCache::kShelfPercent,
+              "--cache-shelf-percent's default is the cache's");
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -60,7 +63,9 @@ std::string first_line_of(const std::string& path) {
 }  // namespace
 
 Service::Service(const ServeConfig& config, Metrics& metrics, SharedStore::Log store_log)
-    : metrics_(metrics), compute_(config.workers, config.queue), cache_(config.cache_bytes) {
+    : metrics_(metrics),
+      compute_(config.workers, config.queue),
+      cache_(config.cache_bytes, config.cache_shelf_percent) {
   import_options_.limits.max_faces = config.max_faces;
   import_options_.limits.max_vertices = config.max_faces;
   import_options_.limits.max_input_bytes = config.max_body_bytes;

@@ -559,6 +559,21 @@ TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound)
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_entries"), 1);
 }
 
+// --cache-shelf-percent 0: an evicted mesh is not shelved, its id is a 404 at once.
+TEST(ServerCache, WithoutAShelfAnEvictedMeshIsGoneAtOnce) {
+  ServerProcess server({"--cache-bytes", "30MiB", "--cache-shelf-percent", "0"});
+  auto c = server.client();
+  const std::string first = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"))["mesh_id"];
+  const std::string moved = to_binary_stl(
+      transformed(make_pet_bottle(), Eigen::Isometry3d(Eigen::Translation3d(0.01, 0, 0))));
+  ASSERT_EQ(c->Post("/v1/segment", moved, "model/stl")->status, 200);
+  EXPECT_EQ(c->Get(("/v1/meshes/" + first).c_str())->status, 404);
+  const std::string metrics = c->Get("/metrics")->body;
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_shelved"), 0);
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_evictions"), 1);
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_entries"), 1);
+}
+
 // Every bad input of the importer's tests, over HTTP, raw and as base64 JSON: a 4xx
 // problem with the importer's message, and the server stays up.
 TEST(ServerInput, TheImportersBadInputsGet4xxAndTheServerStaysUp) {

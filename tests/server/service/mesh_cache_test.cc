@@ -292,13 +292,38 @@ TEST(MeshCache, TheShelfKeepsToItsShareAndWholeEntriesKeepTheRest) {
     if (auto info = cache.describe(name(i)))
       for (const auto& s : info->segmentations)
         if (s.shelved) shelf_bytes += s.bytes;
-  EXPECT_LE(shelf_bytes, cache.capacity() / MeshCache::kShelfShare);
+  EXPECT_LE(shelf_bytes, cache.shelf_capacity());
   // The most recent whole, the oldest shelved gone.
   EXPECT_TRUE(cache.find(name(k - 1), "0.002"));
   EXPECT_TRUE(cache.shelved(name(k - 3), "0.002"));
   EXPECT_FALSE(cache.find_mesh(name(0)));
   EXPECT_FALSE(cache.find_mesh(name(2)));
   EXPECT_TRUE(cache.find_mesh(name(3)));
+}
+
+// The shelf's share is the caller's: none drops an evicted entry at once, a whole cache
+// of shelf keeps every evicted entry that fits.
+TEST(MeshCache, TheShelfsShareIsTheCallers) {
+  MeshCache probe(size_t{1} << 30);
+  put_prepared(probe, "probe", make_sphere(0.04));
+  const size_t whole = probe.bytes();
+  const auto name = [](int k) { return "sphere " + std::to_string(k); };
+  for (size_t percent : {size_t{0}, size_t{100}}) {
+    MeshCache cache(whole * 16 / 5, percent);
+    EXPECT_NEAR(double(cache.shelf_capacity()), double(cache.capacity()) * percent / 100, 1);
+    for (int k = 0; k < 12; ++k) {
+      put_prepared(cache, name(k), make_sphere(0.04 + 1e-4 * k));
+      ASSERT_LE(cache.bytes(), cache.capacity());
+    }
+    EXPECT_GE(cache.entries(), 1u) << percent << " %";
+    if (percent == 0) {
+      EXPECT_EQ(cache.shelved(), 0u);
+      EXPECT_FALSE(cache.find_mesh(name(0)));
+    } else {
+      EXPECT_GE(cache.shelved(), 8u);  // ~60 B a face shelved against ~0.9 KB whole
+      EXPECT_TRUE(cache.shelved(name(0), "0.002"));
+    }
+  }
 }
 
 TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
