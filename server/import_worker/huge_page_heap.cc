@@ -11,13 +11,13 @@ namespace quadgrasp {
 
 void reserve_huge_page_heap(size_t bytes) {
   constexpr size_t kHugePage = size_t(2) << 20;
-  constexpr size_t kMostBytes = size_t(32) << 20;
-  bytes = std::min(bytes, kMostBytes);
+  constexpr size_t kThreshold = size_t(32) << 20;   // glibc's largest mmap threshold
+  bytes = std::min(bytes, kThreshold - kHugePage);  // below it: from the heap
   if (bytes < 2 * kHugePage) return;
-  // Blocks up to `bytes` from the heap rather than mmaps of their own, and the heap is
-  // not given back when they are freed.
-  mallopt(M_MMAP_THRESHOLD, static_cast<int>(kMostBytes));
-  mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * kMostBytes));
+  // Blocks below the threshold from the heap rather than mmaps of their own, and the
+  // heap is not given back when they are freed.
+  mallopt(M_MMAP_THRESHOLD, static_cast<int>(kThreshold));
+  mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * kThreshold));
   char* block = static_cast<char*>(std::malloc(bytes));
   if (!block) return;
   const uintptr_t begin = reinterpret_cast<uintptr_t>(block), end = begin + bytes;

@@ -15,7 +15,8 @@
 
 namespace quadgrasp {
 
-// At most 32 MiB (glibc's largest mmap threshold: larger blocks get mmaps of their own).
+// At most 30 MiB (below glibc's largest mmap threshold, 32 MiB: larger blocks get mmaps
+// of their own).
 // Call before the allocations it is for, once.
 void reserve_huge_page_heap(size_t bytes);
 
