@@ -89,19 +89,26 @@ wrk.method = "POST"
 wrk.body = '{"mesh_id":"$mesh_id"}'
 wrk.headers["Content-Type"] = "application/json"
 LUA
-cat > "$work/varied.lua" << LUA
--- Pads of a different width each request (a tenth of a micrometre apart): nothing of
--- one plan (memo, evaluation cache) serves the next.
+# A script that sends, each request, one gripper field at a new value: BASE plus a
+# tenth of a micrometre per request ($1 file, $2 field, $3 base, $4 what the comment says).
+gripper_field_lua() {
+  cat > "$1" << LUA
+-- $4
 local threads = 0
 function setup(thread) thread:set("first", threads * 100000); threads = threads + 1 end
 function init(args) counter = first or 0 end
 function request()
   counter = counter + 1
-  local width = 0.02 + (counter % 200000) * 0.0000001
+  local value = $3 + (counter % 200000) * 0.0000001
   return wrk.format("POST", "/v1/plan", {["Content-Type"] = "application/json"},
-                    '{"mesh_id":"$mesh_id","gripper":{"pad_width":' .. string.format("%.7f", width) .. '}}')
+                    '{"mesh_id":"$mesh_id","gripper":{"$2":' .. string.format("%.7f", value) .. '}}')
 end
 LUA
+}
+gripper_field_lua "$work/varied.lua" pad_width 0.02 \
+  "Pads of a different width each request: nothing of one plan (memo, evaluation cache) serves the next."
+gripper_field_lua "$work/fingers.lua" finger_length 0.06 \
+  "Fingers of a different length each request, the same pads: the contacts are shared."
 cat > "$work/tables.lua" << LUA
 -- A table at a different height each request (a tenth of a millimetre apart).
 local threads = 0
@@ -113,18 +120,6 @@ function request()
   return wrk.format("POST", "/v1/plan", {["Content-Type"] = "application/json"},
                     '{"mesh_id":"$mesh_id","obstacles":[{"type":"plane","point":[0,0,' ..
                     string.format("%.4f", z) .. '],"normal":[0,0,1]}]}')
-end
-LUA
-cat > "$work/fingers.lua" << LUA
--- Fingers of a different length each request (a tenth of a micrometre apart), the same pads.
-local threads = 0
-function setup(thread) thread:set("first", threads * 100000); threads = threads + 1 end
-function init(args) counter = first or 0 end
-function request()
-  counter = counter + 1
-  local length = 0.06 + (counter % 200000) * 0.0000001
-  return wrk.format("POST", "/v1/plan", {["Content-Type"] = "application/json"},
-                    '{"mesh_id":"$mesh_id","gripper":{"finger_length":' .. string.format("%.7f", length) .. '}}')
 end
 LUA
 cat > "$work/cold.lua" << LUA
