@@ -18,9 +18,6 @@
 #include "server/service/problem.h"
 
 namespace quadgrasp::server {
-
-static_assert(ServeConfig{}.cache_shelf_percent == MeshCache::kShelfPercent,
-              "--cache-shelf-percent's default is the cache's");
 namespace {
 
 using Clock = std::chrono::steady_clock;

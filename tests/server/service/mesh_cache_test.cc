@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "core/shapes/mesh_generators.h"
+#include "server/service/config.h"
 #include "server/service/problem.h"
 
 namespace quadgrasp::server {
@@ -324,6 +325,10 @@ TEST(MeshCache, TheShelfsShareIsTheCallers) {
       EXPECT_TRUE(cache.shelved(name(0), "0.002"));
     }
   }
+}
+
+TEST(MeshCache, TheServersDefaultShelfIsTheCaches) {
+  EXPECT_EQ(ServeConfig{}.cache_shelf_percent, MeshCache::kShelfPercent);
 }
 
 TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
