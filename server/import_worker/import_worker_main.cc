@@ -188,9 +188,12 @@ int reply_error(iw::Status status, std::string message, int status_fd) {
 }
 
 int run(const Request& args, int status_fd) {
-  // The input, assimp's copy of it, and for OBJ its 16 MiB read cache (huge_page_heap.h).
+  // The input, assimp's copy of it, and for OBJ its 16 MiB read cache (huge_page_heap.h);
+  // at least 8 MiB, which a small file's scene and reply fit in (a 10k-face STL imports
+  // in 20.5 ms instead of 22.4, an ASCII PLY in 23.0 instead of 28.8).
   const size_t obj_cache = args.format == quadgrasp::MeshFormat::obj ? size_t(16) << 20 : 0;
-  quadgrasp::reserve_huge_page_heap(2 * args.input_bytes + obj_cache + (size_t(2) << 20));
+  quadgrasp::reserve_huge_page_heap(
+      std::max(size_t(8) << 20, 2 * args.input_bytes + obj_cache + (size_t(2) << 20)));
   std::vector<char> input(args.input_bytes + 1);  // one spare byte detects excess input
   size_t have = 0;
   for (;;) {
