@@ -53,17 +53,24 @@ struct MeshTouch {
   double any = kNoHit, target = kNoHit;
 };
 
-MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP, double width,
-                     double length) {
+// Each ray looks only as far as a hit could still matter: a hit no nearer than the
+// target's changes neither figure (any <= target), nor does one closing_depth or more
+// past the nearest hit (a target there is off target, as is none): the same two
+// figures, or the same rejection, as casting every ray to the end.
+MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP,
+                     const GripperParams& g) {
   constexpr int ny = 3, nz = 5;
   MeshTouch touch;
   const Eigen::Vector3d d = X_OP.linear().col(0);
   for (int iy = 0; iy < ny; ++iy)
     for (int iz = 0; iz < nz; ++iz) {
-      const double y = width * (double(iy) / (ny - 1) - 0.5),
-                   z = length * (double(iz) / (nz - 1) - 0.5);
+      const double y = g.pad_width * (double(iy) / (ny - 1) - 0.5),
+                   z = g.pad_length * (double(iz) / (nz - 1) - 0.5);
       const Eigen::Vector3d p = X_OP * Eigen::Vector3d(0, y, z);
-      const RayHit hit = first_front_hit(s.mesh_surface->bvh, p, d);
+      // Twice the depth and a nanometre past the nearest hit: clear of rounding in the
+      // test evaluate_grasp() makes of them, however small the depth.
+      const double reach = std::min(touch.target, touch.any + 2 * g.closing_depth + 1e-9);
+      const RayHit hit = first_front_hit(s.mesh_surface->bvh, p, d, reach);
       if (hit.face < 0) continue;
       touch.any = std::min(touch.any, hit.t);
       if (s.target_clusters.empty() ||
@@ -178,7 +185,7 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
     const int k = i == 0 ? 1 : -1;
     const Eigen::Isometry3d X_OP = open_pad_frame(X_OG, k, g.max_opening);
     // The mesh says where the pad first touches, and whether that is the target.
-    const MeshTouch touch = mesh_touch(s, X_OP, g.pad_width, g.pad_length);
+    const MeshTouch touch = mesh_touch(s, X_OP, g);
     if (!std::isfinite(touch.any)) {
       out.reject = RejectReason::no_contact;
       return out;
