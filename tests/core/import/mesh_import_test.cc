@@ -112,6 +112,22 @@ TEST(MeshImport, EveryFormatOfABoxGivesTheSameWeldedMeshAndId) {
   }
 }
 
+// Blender 2.4x wrote its banner into the PLY header without the comment keyword;
+// assimp skips such a line (assimp-testmodels' PLY/Wuson.ply), and so do the checks.
+TEST(MeshImport, APlyHeaderLineWithoutAKeywordIsSkippedAsAComment) {
+  const TinyMesh box = testing::tiny_box();
+  const std::string plain = testing::ascii_ply(box);
+  const std::string comment = "comment tiny\n";
+  std::string blender = plain;
+  ASSERT_NE(blender.find(comment), std::string::npos);
+  blender.replace(blender.find(comment), comment.size(),
+                  "Created by Blender3D 247 - www.blender.org, source file: \n");
+  const ImportedMesh a = import_mesh(plain, options_for(MeshFormat::ply));
+  const ImportedMesh b = import_mesh(blender, options_for(MeshFormat::ply));
+  EXPECT_EQ(b.mesh.faces.size(), 12u);
+  EXPECT_EQ(b.info.mesh_id, a.info.mesh_id);
+}
+
 TEST(MeshImport, ASphereInEveryFormatGivesTheSameId) {
   const TinyMesh sphere = testing::tiny_sphere(12, 16);
   std::string first_id;
