@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <tuple>
 
 namespace quadgrasp {
 
@@ -115,44 +117,105 @@ void constriction_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
     add_perpendicular_pairs(out, source, s->center, s->axis_major, s->axis_minor);
 }
 
-void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
-                           const SegmentationLevel& level, int level_index,
-                           const GripperParams& g) {
-  const double cos_facing = std::cos(10.0 * std::numbers::pi / 180.0);
-  for (const Cluster& p : level.clusters) {
-    if (p.form.type != QuadricType::plane || !cluster_can_hold_a_pad(p, g)) continue;
-    const Eigen::Vector3d n_p = axis(p.form, 2), u = axis(p.form, 0), v = axis(p.form, 1);
-    for (const Cluster& q : level.clusters) {
-      if (q.id <= p.id || q.form.type != QuadricType::plane || !cluster_can_hold_a_pad(q, g))
-        continue;
-      const Eigen::Vector3d n_q = axis(q.form, 2);
-      if (n_p.dot(n_q) > -cos_facing) continue;
-      // The object lies between them: each outward normal points away from the other.
-      const double gap = (p.form.center - q.form.center).dot(n_p);
-      if (!(gap > 0) || gap > g.max_opening) continue;
-      // Overlap of the two clusters projected on p's plane axes.
-      double lo[2] = {-1e300, -1e300}, hi[2] = {1e300, 1e300};
-      for (const Cluster* c : {&p, &q}) {
-        double clo[2] = {1e300, 1e300}, chi[2] = {-1e300, -1e300};
-        for (int32_t vi : c->vertices) {
-          const Eigen::Vector3d d = mesh.vertices[vi] - p.form.center;
-          const double s[2] = {d.dot(u), d.dot(v)};
-          for (int k = 0; k < 2; ++k)
-            clo[k] = std::min(clo[k], s[k]), chi[k] = std::max(chi[k], s[k]);
-        }
-        for (int k = 0; k < 2; ++k)
-          lo[k] = std::max(lo[k], clo[k]), hi[k] = std::min(hi[k], chi[k]);
-      }
-      if (hi[0] - lo[0] < g.pad_width / 2 || hi[1] - lo[1] < g.pad_width / 2) continue;
-      const Eigen::Vector3d tcp =
-          p.form.center - 0.5 * gap * n_p + 0.5 * (lo[0] + hi[0]) * u + 0.5 * (lo[1] + hi[1]) * v;
-      const GraspSource source{
-          GraspSourceType::plane_pair, level_index, {p.id, q.id}, std::nullopt};
-      for (const Eigen::Vector3d& approach : {u, v})
-        for (double sa : {1.0, -1.0})
-          for (double sc : {1.0, -1.0})
-            out.push_back({source, grasp_pose(tcp, sa * approach, sc * n_p)});
+// A plane that can carry a pad, with what the pair search reads.
+struct PlaneEntry {
+  const Cluster* cluster;
+  Eigen::Vector3d n;  // outward normal
+  // √2 times the largest distance of a vertex from the centre, grown by more than the
+  // rounding of the search's distances (relative to the centre's distance from O).
+  double reach;
+};
+
+// The grasp point of a plane pair, p's side first, or none: the two face each other
+// across the object (outward normals apart, a gap the stroke spans) and their
+// projections on p's plane overlap by half a pad's width both ways.
+std::optional<Eigen::Vector3d> plane_pair_tcp(const Mesh& mesh, const PlaneEntry& pe,
+                                              const PlaneEntry& qe, const GripperParams& g) {
+  const Cluster &p = *pe.cluster, &q = *qe.cluster;
+  const Eigen::Vector3d& n_p = pe.n;
+  // The object lies between them: each outward normal points away from the other.
+  const double gap = (p.form.center - q.form.center).dot(n_p);
+  if (!(gap > 0) || gap > g.max_opening) return std::nullopt;
+  // Overlap of the two clusters projected on p's plane axes.
+  const Eigen::Vector3d u = axis(p.form, 0), v = axis(p.form, 1);
+  double lo[2] = {-1e300, -1e300}, hi[2] = {1e300, 1e300};
+  for (const Cluster* c : {&p, &q}) {
+    double clo[2] = {1e300, 1e300}, chi[2] = {-1e300, -1e300};
+    for (int32_t vi : c->vertices) {
+      const Eigen::Vector3d d = mesh.vertices[vi] - p.form.center;
+      const double s[2] = {d.dot(u), d.dot(v)};
+      for (int k = 0; k < 2; ++k) clo[k] = std::min(clo[k], s[k]), chi[k] = std::max(chi[k], s[k]);
     }
+    for (int k = 0; k < 2; ++k) lo[k] = std::max(lo[k], clo[k]), hi[k] = std::min(hi[k], chi[k]);
+  }
+  if (hi[0] - lo[0] < g.pad_width / 2 || hi[1] - lo[1] < g.pad_width / 2) return std::nullopt;
+  return p.form.center - 0.5 * gap * n_p + 0.5 * (lo[0] + hi[0]) * u + 0.5 * (lo[1] + hi[1]) * v;
+}
+
+// Facing planes, each side of the object, a pad on each. A CAD model can have tens of
+// thousands of planes (45k a level on assimp's 2CylinderEngine read in metres), so not
+// every pair is tried: a pair needs its projections to overlap (each centre offset
+// along an in-plane axis at most the sum of the radii R) and a gap of at most
+// max_opening, so |c_p − c_q| ≤ √2 (R_p + R_q) + max_opening; the pairs that close are
+// found by a sweep over the centres' x. The candidates come in the order of trying
+// every pair (by cluster order, the lower id first), whatever order the sweep finds them in.
+void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
+                           const SegmentationLevel& level, int level_index, const GripperParams& g,
+                           const Deadline& deadline) {
+  const double cos_facing = std::cos(10.0 * std::numbers::pi / 180.0);
+  std::vector<PlaneEntry> planes;
+  for (const Cluster& c : level.clusters) {
+    if (c.form.type != QuadricType::plane || !cluster_can_hold_a_pad(c, g)) continue;
+    double r2 = 0;
+    for (int32_t vi : c.vertices)
+      r2 = std::max(r2, (mesh.vertices[vi] - c.form.center).squaredNorm());
+    const double slack = 1e-9 * (c.form.center.norm() + std::sqrt(r2) + g.max_opening) + 1e-12;
+    planes.push_back({&c, axis(c.form, 2), std::sqrt(2 * r2) + slack});
+  }
+  const double half_gap = g.max_opening / 2;
+  const auto lo = [&](uint32_t i) {
+    return planes[i].cluster->form.center.x() - planes[i].reach - half_gap;
+  };
+  const auto hi = [&](uint32_t i) {
+    return planes[i].cluster->form.center.x() + planes[i].reach + half_gap;
+  };
+  std::vector<uint32_t> order(planes.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = uint32_t(i);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return lo(a) < lo(b); });
+  struct Found {
+    uint32_t p, q;  // indices into planes, p's id the lower
+    Eigen::Vector3d tcp;
+  };
+  std::vector<Found> found;
+  std::vector<uint32_t> active;  // the planes whose x interval reaches the sweep
+  for (size_t k = 0; k < order.size(); ++k) {
+    if ((k & 15) == 0) deadline.check();
+    const uint32_t b = order[k];
+    const double start = lo(b);
+    std::erase_if(active, [&](uint32_t a) { return hi(a) < start; });
+    for (uint32_t a : active) {
+      if (planes[a].n.dot(planes[b].n) > -cos_facing) continue;
+      const double reach = planes[a].reach + planes[b].reach + 2 * half_gap;
+      if ((planes[a].cluster->form.center - planes[b].cluster->form.center).squaredNorm() >
+          reach * reach)
+        continue;
+      const bool a_first = planes[a].cluster->id < planes[b].cluster->id;
+      const uint32_t p = a_first ? a : b, q = a_first ? b : a;
+      if (const auto tcp = plane_pair_tcp(mesh, planes[p], planes[q], g))
+        found.push_back({p, q, *tcp});
+    }
+    active.push_back(b);
+  }
+  std::sort(found.begin(), found.end(),
+            [](const Found& x, const Found& y) { return std::tie(x.p, x.q) < std::tie(y.p, y.q); });
+  for (const Found& f : found) {
+    const Cluster &p = *planes[f.p].cluster, &q = *planes[f.q].cluster;
+    const Eigen::Vector3d u = axis(p.form, 0), v = axis(p.form, 1), n_p = planes[f.p].n;
+    const GraspSource source{GraspSourceType::plane_pair, level_index, {p.id, q.id}, std::nullopt};
+    for (const Eigen::Vector3d& approach : {u, v})
+      for (double sa : {1.0, -1.0})
+        for (double sc : {1.0, -1.0})
+          out.push_back({source, grasp_pose(f.tcp, sa * approach, sc * n_p)});
   }
 }
 
@@ -172,7 +235,7 @@ bool same_grasp_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 }
 
 CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation,
-                                 const GripperParams& gripper) {
+                                 const GripperParams& gripper, const Deadline& deadline) {
   std::vector<GraspCandidate> all;
   for (size_t li = 0; li < segmentation.levels.size(); ++li) {
     const SegmentationLevel& level = segmentation.levels[li];
@@ -201,7 +264,7 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
         continue;
       constriction_candidates(all, mesh, level, int(li), b, gripper);
     }
-    plane_pair_candidates(all, mesh, level, int(li), gripper);
+    plane_pair_candidates(all, mesh, level, int(li), gripper, deadline);
   }
   // Repeats: keep the first (the finest level's) of each. Candidates sorted by their
   // TCP's x are only compared within 1 mm of it.

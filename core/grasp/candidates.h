@@ -24,6 +24,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/deadline.h"
 #include "core/common/mesh.h"
 #include "core/grasp/constriction.h"
 #include "core/grasp/gripper.h"
@@ -67,8 +68,10 @@ struct CandidateSet {
 // enough faces to be fitted at all: segmentation.h calls smaller clusters planes).
 bool cluster_can_hold_a_pad(const Cluster& cluster, const GripperParams& gripper);
 
+// Past the deadline it throws DeadlineExceeded (a mesh with tens of thousands of plane
+// clusters compares every pair of them).
 CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentation,
-                                 const GripperParams& gripper);
+                                 const GripperParams& gripper, const Deadline& deadline = {});
 
 // The same grasp: TCP within 1 mm, approach within 5°, closing axis within 5° either
 // way (the gripper is symmetric under a half turn about its approach: the fingers swap).

@@ -373,7 +373,7 @@ PlanResult plan_with(const PlanningContext& c, const PlanOptions& options, Threa
   validate_ranking(options);
   PlanResult result;
   const GripperParams& g = options.gripper;
-  CandidateSet set = generate_candidates(*c.mesh, *c.segmentation, g);
+  CandidateSet set = generate_candidates(*c.mesh, *c.segmentation, g, options.deadline);
   result.stats.candidates = set.candidates.size() + set.duplicates;
   result.stats.duplicates = set.duplicates;
   for (RejectReason r : {RejectReason::width, RejectReason::no_contact, RejectReason::off_target,

@@ -264,6 +264,88 @@ TEST_P(Candidates, BoxGivesPlanePairsAcrossTheFacesThatFitTheStroke) {
   }
 }
 
+// Many boxes in a row, some 20 mm apart (closer than the stroke), some half a metre:
+// each gives its own two pairs and no pair spans two boxes (their facing sides' normals
+// point at each other: the gap between boxes is not an object). The plane pairs are
+// looked for among nearby planes only: this checks that nothing near is missed.
+TEST_P(Candidates, ARowOfBoxesGivesEachBoxsPairsAndNoneAcrossBoxes) {
+  const Mesh box_L = make_box({0.06, 0.04, 0.10});
+  constexpr int kBoxes = 40;
+  Mesh mesh;
+  std::vector<Cluster> clusters;
+  double x = 0;
+  for (int b = 0; b < kBoxes; ++b) {
+    Eigen::Isometry3d X = X_OL();
+    X.translation() += x * col(X_OL(), 0);
+    x += 0.06 + (b % 3 == 2 ? 0.5 : 0.02);
+    const int32_t v0 = int32_t(mesh.vertices.size()), f0 = int32_t(mesh.faces.size());
+    for (const Eigen::Vector3d& p : box_L.vertices) mesh.vertices.push_back(X * p);
+    for (const Face& f : box_L.faces) mesh.faces.push_back({f[0] + v0, f[1] + v0, f[2] + v0});
+    for (Cluster c : box_faces(box_L, X)) {
+      c.id = int32_t(clusters.size());
+      for (int32_t& v : c.vertices) v += v0;
+      for (int32_t& f : c.faces) f += f0;
+      clusters.push_back(std::move(c));
+    }
+  }
+  const CandidateSet set = generate_candidates(mesh, one_level(clusters), GripperParams{});
+  EXPECT_EQ(set.candidates.size() + set.duplicates, size_t(kBoxes) * 16);
+  EXPECT_EQ(set.candidates.size(), size_t(kBoxes) * 8);
+  for (const GraspCandidate& g : set.candidates) {
+    ASSERT_EQ(g.source.clusters.size(), 2u);
+    EXPECT_EQ(g.source.clusters[0] / 6, g.source.clusters[1] / 6) << "both sides of one box";
+  }
+}
+
+// Two 200 mm plates 50 mm apart facing away from each other, offset in-plane so that
+// only a 20 mm square of them overlaps: their centres are 259 mm apart, far more than
+// the stroke, and they still make a pair (the search's bound is on the plates' sizes,
+// not on the stroke alone).
+TEST_P(Candidates, FarApartCentresOfOverlappingPlatesStillPair) {
+  const Eigen::Isometry3d X = X_OL();
+  Mesh plates_L;
+  const double h = 0.1, dz = 0.05, off = 0.18;
+  plates_L.vertices = {{-h, -h, 0},
+                       {h, -h, 0},
+                       {h, h, 0},
+                       {-h, h, 0},
+                       {off - h, off - h, dz},
+                       {off + h, off - h, dz},
+                       {off + h, off + h, dz},
+                       {off - h, off + h, dz}};
+  plates_L.faces = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}};  // −z below, +z above
+  auto plane = [](const Eigen::Vector3d& center, const Eigen::Vector3d& n) {
+    CanonicalForm form = form_of(QuadricType::plane, Eigen::Vector3d::Zero());
+    form.center = center;
+    const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+    form.R_CO.row(0) = u.transpose(), form.R_CO.row(1) = v.transpose();
+    form.R_CO.row(2) = n.transpose();
+    return form;
+  };
+  std::vector<Cluster> clusters = {
+      cluster_of(
+          plates_L, X, [](int32_t f) { return f < 2; },
+          plane(Eigen::Vector3d::Zero(), -Eigen::Vector3d::UnitZ()), 0),
+      cluster_of(
+          plates_L, X, [](int32_t f) { return f >= 2; },
+          plane(Eigen::Vector3d(off, off, dz), Eigen::Vector3d::UnitZ()), 1)};
+  ASSERT_GT((clusters[0].form.center - clusters[1].form.center).norm(), 0.25);
+  const CandidateSet set =
+      generate_candidates(transformed(plates_L, X), one_level(clusters), GripperParams{});
+  EXPECT_EQ(set.candidates.size() + set.duplicates, 8u);
+  for (const GraspCandidate& g : set.candidates)
+    EXPECT_NEAR((g.X_OG.translation() - X * Eigen::Vector3d(0.09, 0.09, dz / 2)).norm(), 0, 1e-9)
+        << "the middle of the overlap";
+}
+
+TEST(Candidates, ThePairSearchStopsAtTheDeadline) {
+  const Mesh box = make_box({0.06, 0.04, 0.10});
+  const Deadline passed(Deadline::Clock::now() - std::chrono::seconds(1));
+  EXPECT_THROW(generate_candidates(box, one_level(box_faces(box, Eigen::Isometry3d::Identity())),
+                                   GripperParams{}, passed),
+               DeadlineExceeded);
+}
+
 TEST(Candidates, SegmentedBoxGivesTheSamePlanePairsOnceAcrossItsLevels) {
   const Mesh box = make_box({0.06, 0.04, 0.10});
   const Segmentation s = segment(box, SegmentationOptions{});
