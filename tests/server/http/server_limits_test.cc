@@ -382,6 +382,30 @@ TEST_F(ServerLimits, ASlowClientDoesNotStallOthers) {
   expect_alive();
 }
 
+// A client that sends "Expect: 100-continue" (curl does for any body over 1 MB) gets
+// "100 Continue" at once; its answer, written when the work ends, is a write of its
+// own: it gets --receive-timeout to go out from then, not from the 100 Continue (a plan
+// that took longer than that was dropped, the client seeing an empty reply).
+TEST(ServerContinue, AnAnswerAfterA100ContinueIsSentHoweverLongTheWorkTook) {
+  ServerProcess server({"--receive-timeout", "1", "--max-body-bytes", "16000000"});
+  const std::string stl = to_binary_stl(make_sphere(0.04, 14));  // ~80k faces: ~1 s of work
+  ASSERT_GT(stl.size(), size_t(3) << 20);
+  RawConnection raw(server.port());
+  ASSERT_TRUE(
+      raw.send("POST /v1/plan HTTP/1.1\r\nHost: x\r\nContent-Type: model/stl\r\n"
+               "Connection: close\r\nExpect: 100-continue\r\nContent-Length: " +
+               std::to_string(stl.size()) + "\r\n\r\n"));
+  const std::string interim = raw.receive_all(0.3);
+  EXPECT_EQ(interim.rfind("HTTP/1.1 100", 0), 0u) << interim;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // inside the 1 s to send it
+  ASSERT_TRUE(raw.send(stl));
+  const auto t = Clock::now();
+  const std::string response = raw.receive_all(60 * kSlack);
+  EXPECT_GT(seconds_since(t), 0.2) << "the work outlasted the 1 s since the 100 Continue";
+  EXPECT_EQ(status_of(response), 200) << response.substr(0, 300);
+  EXPECT_NE(body_of(response).find("\"grasps\""), std::string::npos);
+}
+
 // 64 keep-alive clients on 8 HTTP threads: the idle ones give their threads up to
 // newcomers instead of making them wait for the keep-alive timeout.
 TEST(ServerConnections, IdleKeepAliveClientsDoNotStarveNewOnes) {
