@@ -38,7 +38,7 @@ Json segment_answer(const ImportedMesh& imported, const Segmentation& segmentati
     levels.push_back(
         {{"max_error", level.max_error_m}, {"clusters", clusters}, {"adjacency", adjacency}});
   }
-  const MeshInfo& info = imported.info;
+  const MeshInfo& info = options.info ? *options.info : imported.info;
   const std::string unit = options.unit.empty() ? info.unit : options.unit;
   Json answer = {
       {"mesh_id", info.mesh_id},

@@ -26,6 +26,9 @@ struct SegmentAnswerOptions {
   // The unit this request read the mesh in (a cached mesh remembers the unit it was
   // first sent in); empty: MeshInfo::unit.
   std::string unit = {};
+  // This request's file's facts (a cached mesh may have come from another file of it:
+  // its reoriented and dropped faces); null: the mesh's own MeshInfo.
+  const MeshInfo* info = nullptr;
 };
 
 Json segment_answer(const ImportedMesh& mesh, const Segmentation& segmentation, bool cached,

@@ -99,7 +99,7 @@ std::shared_ptr<const ImportedMesh> MeshCache::find_mesh(const std::string& mesh
   return it == meshes_.end() ? nullptr : it->second.imported;
 }
 
-std::optional<std::string> MeshCache::mesh_id_for_source(const std::string& digest) {
+std::optional<MeshCache::Source> MeshCache::source(const std::string& digest) {
   std::lock_guard lock(mutex_);
   auto it = sources_.find(digest);
   if (it == sources_.end()) return std::nullopt;
@@ -108,7 +108,8 @@ std::optional<std::string> MeshCache::mesh_id_for_source(const std::string& dige
 
 MeshCache::Entry MeshCache::get_or_make(const std::string& mesh_id, const std::string& levels_key,
                                         const std::function<std::shared_ptr<PreparedMesh>()>& make,
-                                        Outcome* outcome, const std::string& digest) {
+                                        Outcome* outcome, const std::string& digest,
+                                        const SourceFacts* facts) {
   const std::string key = mesh_id + "|" + levels_key;
   bool ran = false, stored = true;
   Entry entry = find(mesh_id, levels_key);
@@ -120,21 +121,21 @@ MeshCache::Entry MeshCache::get_or_make(const std::string& mesh_id, const std::s
       Entry fresh = make();
       ran = true;
       std::lock_guard lock(mutex_);
-      insert_locked(key, fresh, digest);
+      insert_locked(key, fresh, digest, facts ? *facts : SourceFacts{});
       return fresh;
     });
   }
   if (!digest.empty() && !ran) {
     std::lock_guard lock(mutex_);
     if (auto it = meshes_.find(mesh_id); it != meshes_.end())
-      remember_locked(it->second, digest, mesh_id);
+      remember_locked(it->second, digest, mesh_id, facts ? *facts : SourceFacts{});
   }
   if (outcome) *outcome = stored ? Outcome::stored : ran ? Outcome::made : Outcome::joined;
   return entry;
 }
 
-void MeshCache::insert_locked(const std::string& key, const Entry& entry,
-                              const std::string& digest) {
+void MeshCache::insert_locked(const std::string& key, const Entry& entry, const std::string& digest,
+                              const SourceFacts& facts) {
   const std::string& mesh_id = entry->imported->info.mesh_id;
   auto mesh = meshes_.find(mesh_id);
   const size_t mesh_bytes = mesh == meshes_.end() ? estimate_bytes(*entry->imported) : 0;
@@ -152,7 +153,7 @@ void MeshCache::insert_locked(const std::string& key, const Entry& entry,
     bytes_ += entry->bytes + slot.memo_bytes;
     ++restores_;
     count_whole_locked(mesh->second, +1);
-    remember_locked(mesh->second, digest, mesh_id);
+    remember_locked(mesh->second, digest, mesh_id, facts);
     evict_to_fit_locked(1);
     return;
   }
@@ -162,7 +163,7 @@ void MeshCache::insert_locked(const std::string& key, const Entry& entry,
   }
   count_whole_locked(mesh->second, +1);
   ++mesh->second.entries;
-  remember_locked(mesh->second, digest, mesh_id);
+  remember_locked(mesh->second, digest, mesh_id, facts);
   lru_.push_front(key);
   const size_t memo_bytes = plan_memo_bytes(entry->context);
   Slot slot;
@@ -257,14 +258,14 @@ void MeshCache::remove_locked(const std::string& key) {
 }
 
 void MeshCache::remember_locked(MeshRecord& record, const std::string& digest,
-                                const std::string& mesh_id) {
+                                const std::string& mesh_id, const SourceFacts& facts) {
   if (digest.empty() || sources_.count(digest)) return;
   if (record.digests.size() >= kMaxDigestsPerMesh) {
     sources_.erase(record.digests.front());
     record.digests.erase(record.digests.begin());
   }
   record.digests.push_back(digest);
-  sources_.emplace(digest, mesh_id);
+  sources_.emplace(digest, Source{mesh_id, facts});
 }
 
 std::optional<MeshCache::MeshInfo> MeshCache::describe(const std::string& mesh_id) {

@@ -95,17 +95,27 @@ class MeshCache {
   std::optional<Shelved> shelved(const std::string& mesh_id, const std::string& levels_key);
   // A held mesh (by any of its entries), or null.
   std::shared_ptr<const ImportedMesh> find_mesh(const std::string& mesh_id);
-  std::optional<std::string> mesh_id_for_source(const std::string& digest);
+  // What one source (a body in its unit) says about its mesh that the canonical form
+  // does not: two files of one mesh can differ in both (one inside out, one with
+  // slivers), and each request reports its own file's.
+  struct SourceFacts {
+    size_t degenerate_faces_dropped = 0, faces_reoriented = 0;
+  };
+  struct Source {
+    std::string mesh_id;
+    SourceFacts facts;
+  };
+  std::optional<Source> source(const std::string& digest);
 
   // Where get_or_make()'s entry came from.
   enum class Outcome { stored, made, joined };  // joined: made by a concurrent call
 
   // The entry, made by make() if it is not stored (make()'s exceptions propagate, to
   // every call that joined it too). `digest`, if not empty, is remembered as a source
-  // of the mesh.
+  // of the mesh, with *facts (read after make(), which may import the source itself).
   Entry get_or_make(const std::string& mesh_id, const std::string& levels_key,
                     const std::function<std::shared_ptr<PreparedMesh>()>& make, Outcome* outcome,
-                    const std::string& digest = {});
+                    const std::string& digest = {}, const SourceFacts* facts = nullptr);
 
   struct SegmentationInfo {
     std::vector<double> levels;
@@ -159,9 +169,11 @@ class MeshCache {
     std::vector<std::string> digests;
   };
 
-  void insert_locked(const std::string& key, const Entry& entry, const std::string& digest);
+  void insert_locked(const std::string& key, const Entry& entry, const std::string& digest,
+                     const SourceFacts& facts);
   void remove_locked(const std::string& key);
-  void remember_locked(MeshRecord& record, const std::string& digest, const std::string& mesh_id);
+  void remember_locked(MeshRecord& record, const std::string& digest, const std::string& mesh_id,
+                       const SourceFacts& facts);
   void evict_to_fit_locked(size_t keep);       // keep: entries spared, most recent first
   bool shelve_locked(const std::string& key);  // false: nothing to shelve it as
   // A slot of the mesh got (+1) or lost (−1) its context: the mesh's bytes move between
@@ -175,7 +187,7 @@ class MeshCache {
   std::list<std::string> shelf_lru_;  // shelved keys, most recently shelved first
   std::unordered_map<std::string, Slot> slots_;
   std::unordered_map<std::string, MeshRecord> meshes_;
-  std::unordered_map<std::string, std::string> sources_;  // digest -> mesh id
+  std::unordered_map<std::string, Source> sources_;  // by digest
   // shelf_bytes_: the shelved slots and the meshes only they hold.
   size_t bytes_ = 0, shelf_bytes_ = 0, evictions_ = 0, shelf_drops_ = 0, restores_ = 0;
   SingleFlight<PreparedMesh> flight_;

@@ -22,6 +22,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+MeshCache::SourceFacts source_facts(const MeshInfo& info) {
+  return {info.degenerate_faces_dropped, info.faces_reoriented};
+}
+
 // SHA-256 of what a mesh was sent as: its kind, format and unit, then its bytes.
 std::string source_digest(const api::MeshPayload& payload, LengthUnit unit) {
   Sha256 sha;
@@ -161,7 +165,7 @@ Service::Resolved Service::prepared(const std::string& mesh_id, const std::strin
                                     const std::vector<double>& levels,
                                     std::shared_ptr<const ImportedMesh> mesh,
                                     const api::MeshRef& ref, const std::string& digest,
-                                    const RequestClock& clock) {
+                                    MeshCache::SourceFacts* facts, const RequestClock& clock) {
   Resolved r;
   const auto start = Clock::now();
   MeshCache::Outcome outcome = MeshCache::Outcome::stored;
@@ -174,12 +178,15 @@ Service::Resolved Service::prepared(const std::string& mesh_id, const std::strin
                               nullptr, shelf->segmentation);
         // No mesh in hand: asked for by id, or the entry found earlier was evicted meanwhile.
         if (!mesh) mesh = cache_.find_mesh(mesh_id);
-        if (!mesh && ref.payload) mesh = import(*ref.payload, ref.unit, clock.deadline);
+        if (!mesh && ref.payload) {
+          mesh = import(*ref.payload, ref.unit, clock.deadline);
+          if (facts) *facts = source_facts(mesh->info);
+        }
         if (!mesh && store_) mesh = store_->get_mesh(mesh_id);  // another replica's
         if (!mesh) throw MeshNotFound(mesh_id);
         return make_entry(mesh, key, levels, clock);
       },
-      &outcome, digest);
+      &outcome, digest, facts);
   r.cached = outcome == MeshCache::Outcome::stored;
   r.segment_ms = r.cached ? 0 : ms_since(start);
   return r;
@@ -189,16 +196,18 @@ Service::Resolved Service::resolve(const api::MeshRef& ref, const std::vector<do
                                    const RequestClock& clock, RequestTrace& trace) {
   const std::string key = api::levels_key(levels);
   Resolved r;
+  std::optional<MeshCache::SourceFacts> facts;  // this request's file's, once known
   if (ref.mesh_id) {
     trace.mesh_id = *ref.mesh_id;
-    r = prepared(*ref.mesh_id, key, levels, nullptr, ref, {}, clock);
+    r = prepared(*ref.mesh_id, key, levels, nullptr, ref, {}, nullptr, clock);
   } else {
     const std::string digest = source_digest(*ref.payload, ref.unit);
-    if (auto known = cache_.mesh_id_for_source(digest)) {  // sent before: no import
-      if (cache_.find(*known, key)) {
-        r = prepared(*known, key, levels, nullptr, ref, digest, clock);
-      } else if (auto mesh = cache_.find_mesh(*known)) {
-        r = prepared(*known, key, levels, mesh, ref, digest, clock);
+    if (auto known = cache_.source(digest)) {  // sent before: no import
+      facts = known->facts;
+      if (cache_.find(known->mesh_id, key)) {
+        r = prepared(known->mesh_id, key, levels, nullptr, ref, digest, &*facts, clock);
+      } else if (auto mesh = cache_.find_mesh(known->mesh_id)) {
+        r = prepared(known->mesh_id, key, levels, mesh, ref, digest, &*facts, clock);
       }
     }
     if (!r.entry) {
@@ -213,19 +222,26 @@ Service::Resolved Service::resolve(const api::MeshRef& ref, const std::vector<do
             double import_ms = 0;
             auto mesh = import(*ref.payload, ref.unit, clock.deadline, &import_ms);
             if (store_) store_->put_mesh(*mesh);  // before the answer: any replica can use the id
-            lead = prepared(mesh->info.mesh_id, key, levels, mesh, ref, digest, clock);
+            facts = source_facts(mesh->info);
+            lead = prepared(mesh->info.mesh_id, key, levels, mesh, ref, digest, &*facts, clock);
             lead.import_ms = import_ms;
             return lead.entry;
           },
           &leader);
       if (leader) {
         r = lead;
-      } else {
+      } else {  // the same body as the leader's: its facts
         r.entry = entry;
         r.segment_ms = ms_since(start);
+        if (auto known = cache_.source(digest)) facts = known->facts;
       }
     }
     trace.mesh_id = r.entry->imported->info.mesh_id;
+  }
+  r.info = r.entry->imported->info;
+  if (facts) {
+    r.info.degenerate_faces_dropped = facts->degenerate_faces_dropped;
+    r.info.faces_reoriented = facts->faces_reoriented;
   }
   trace.cache_hit = r.cached;
   if (r.cached)
@@ -256,8 +272,9 @@ api::Json Service::segment(const api::SegmentRequest& request, const RequestCloc
   const api::Json timing = timing_json(r.timing(clock));
   // The cached mesh remembers the unit it was first sent in; this request's is the one to report.
   const std::string unit = request.mesh.payload ? std::string(to_string(request.mesh.unit)) : "";
-  api::Json answer = api::segment_answer(*r.entry->imported, *r.entry->segmentation, r.cached,
-                                         {request.face_ids, request.geometry, unit}, timing);
+  api::Json answer =
+      api::segment_answer(*r.entry->imported, *r.entry->segmentation, r.cached,
+                          {request.face_ids, request.geometry, unit, &r.info}, timing);
   answer["timing_ms"]["total"] = ms_since(clock.start);
   return answer;
 }
@@ -284,7 +301,7 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
   cache_.charge_memo(r.entry);  // the plan may have been memoised: the cache counts it
   const api::Json timing = timing_json(r.timing(clock), "plan", ms_since(start));
   const ImportedMesh& imported = *r.entry->imported;
-  const auto warnings = api::answer_warnings({.info = &imported.info,
+  const auto warnings = api::answer_warnings({.info = &r.info,
                                               .unit = request_unit(request.mesh),
                                               .mesh = &imported.mesh,
                                               .scene = &options.scene,
@@ -322,7 +339,7 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
       clock.deadline);
   const api::Json timing = timing_json(r.timing(clock), "score", ms_since(start));
   const ImportedMesh& imported = *r.entry->imported;
-  const auto warnings = api::answer_warnings({.info = &imported.info,
+  const auto warnings = api::answer_warnings({.info = &r.info,
                                               .unit = request_unit(request.mesh),
                                               .mesh = &imported.mesh,
                                               .scene = &scene_W,

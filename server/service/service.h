@@ -80,6 +80,9 @@ class Service {
  private:
   struct Resolved {
     MeshCache::Entry entry;
+    // The mesh's facts as this request's file gave them (its own reoriented and dropped
+    // faces: the cached mesh may have come from another file); the mesh's, by id.
+    MeshInfo info;
     bool cached = false;
     double import_ms = 0, segment_ms = 0;
     PathTiming timing(const RequestClock& clock) const {
@@ -89,10 +92,12 @@ class Service {
   Resolved resolve(const api::MeshRef& ref, const std::vector<double>& levels,
                    const RequestClock& clock, RequestTrace& trace);
   // The cache entry for (mesh id, levels), made from `mesh` (or the held mesh, or
-  // ref's payload) if it is not stored.
+  // ref's payload) if it is not stored. `digest` (with *facts, updated if the payload
+  // is imported here) is remembered as a source of the mesh.
   Resolved prepared(const std::string& mesh_id, const std::string& key,
                     const std::vector<double>& levels, std::shared_ptr<const ImportedMesh> mesh,
-                    const api::MeshRef& ref, const std::string& digest, const RequestClock& clock);
+                    const api::MeshRef& ref, const std::string& digest,
+                    MeshCache::SourceFacts* facts, const RequestClock& clock);
   // The entry for a mesh in hand: segmented here, or with the store's segmentation.
   std::shared_ptr<PreparedMesh> make_entry(std::shared_ptr<const ImportedMesh> mesh,
                                            const std::string& key,

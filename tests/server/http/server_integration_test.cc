@@ -969,6 +969,42 @@ Mesh scaled_to(const Mesh& mesh, double side_m) {
   return transformed(mesh, X);
 }
 
+// Three files of one box: as it is, inside out, and with a sliver triangle. They share
+// a mesh id, so all but the first answer from the cache; each answer still reports what
+// its own file needed (faces reoriented, faces dropped), not the first file's.
+TEST(ServerWarnings, EachFileOfACachedMeshReportsItsOwnImportFacts) {
+  ServerProcess server;
+  auto c = server.client();
+  const Mesh box = make_box({0.06, 0.04, 0.10});
+  Mesh inside_out = box, with_sliver = box;
+  for (Face& f : inside_out.faces) std::swap(f[1], f[2]);
+  with_sliver.faces.push_back({0, 0, 1});  // two corners the same: no area
+  const std::string reoriented = std::to_string(box.faces.size()) + " faces were reoriented";
+  auto segment = [&](const Mesh& m) {
+    auto r = c->Post("/v1/segment", to_binary_stl(m), "model/stl");
+    EXPECT_TRUE(r && r->status == 200);
+    return r ? json_of(r) : Json();
+  };
+  const Json first = segment(inside_out);
+  EXPECT_FALSE(first["cached"].get<bool>());
+  EXPECT_TRUE(has_warning(first, reoriented)) << first["warnings"];
+  const Json plain = segment(box);
+  EXPECT_TRUE(plain["cached"].get<bool>());
+  EXPECT_EQ(plain["mesh_id"], first["mesh_id"]);
+  EXPECT_FALSE(has_warning(plain, "reoriented")) << plain["warnings"];
+  EXPECT_EQ(plain["mesh"]["degenerate_faces_dropped"], 0);
+  const Json sliver = segment(with_sliver);
+  EXPECT_EQ(sliver["mesh_id"], first["mesh_id"]);
+  EXPECT_EQ(sliver["mesh"]["degenerate_faces_dropped"], 1);
+  EXPECT_TRUE(has_warning(segment(inside_out), reoriented)) << "sent before";
+  auto plan = c->Post("/v1/plan", to_binary_stl(box), "model/stl");
+  ASSERT_TRUE(plan && plan->status == 200);
+  EXPECT_FALSE(has_warning(json_of(plan), "reoriented")) << json_of(plan)["warnings"];
+  auto plan_inside_out = c->Post("/v1/plan", to_binary_stl(inside_out), "model/stl");
+  ASSERT_TRUE(plan_inside_out && plan_inside_out->status == 200);
+  EXPECT_TRUE(has_warning(json_of(plan_inside_out), reoriented));
+}
+
 // issue 9: every answer has `warnings`; an empty plan says why, and a mesh in the wrong
 // unit or posed through the table says so.
 TEST(ServerWarnings, EveryAnswerHasWarningsAndEveryEmptyPlanNamesItsCause) {
