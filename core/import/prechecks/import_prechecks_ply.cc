@@ -73,9 +73,6 @@ Header parse_header(std::string_view bytes) {
     const std::string_view key = t.next();
     if (key == "end_header") break;
     if (key.empty() || key == "comment" || key == "obj_info") continue;
-    // Any other line that is not format, element or property is skipped as assimp
-    // skips it: Blender 2.4x wrote its banner ("Created by Blender3D 247 ...") without
-    // the comment keyword.
     if (key == "format") {
       const std::string_view enc = t.next(), version = t.next();
       if (enc == "ascii")
@@ -118,6 +115,14 @@ Header parse_header(std::string_view bytes) {
         e.index_list = static_cast<int>(e.properties.size());
       }
       e.properties.push_back(p);
+    } else if (h.elements.empty()) {
+      // Before the first element another line is skipped, as assimp skips it: Blender
+      // 2.4x wrote its banner there ("Created by Blender3D 247 ...") without the comment
+      // keyword. After one, assimp would end that element's properties at it and drop
+      // the ones that follow: the body would be read otherwise than checked here.
+      continue;
+    } else {
+      malformed(where + "unexpected " + quoted(key));
     }
   }
   if (!have_format) malformed("the PLY header has no format line");

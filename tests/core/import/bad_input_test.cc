@@ -333,7 +333,12 @@ TEST(BadInput, StructuralDamageGetsAPreciseMessage) {
            MeshFormat::stl),
        "expected 'endloop'"},
       {run(replace_once(testing::ascii_ply(box), "end_header", "end_headr"), MeshFormat::ply),
-       "no end_header line"},
+       "PLY header line 10: unexpected 'end_headr'"},
+      // assimp would end the vertex's properties there and read x alone
+      {run(replace_once(testing::ascii_ply(box), "property float y",
+                        "Created by\nproperty float y"),
+           MeshFormat::ply),
+       "PLY header line 6: unexpected 'Created'"},
       {run(replace_once(testing::ascii_ply(box), "element face 12", "element face twelve"),
            MeshFormat::ply),
        "PLY header line 8: an element needs a name and a count, found 'twelve'"},

@@ -112,9 +112,10 @@ TEST(MeshImport, EveryFormatOfABoxGivesTheSameWeldedMeshAndId) {
   }
 }
 
-// Blender 2.4x wrote its banner into the PLY header without the comment keyword;
-// assimp skips such a line (assimp-testmodels' PLY/Wuson.ply), and so do the checks.
-TEST(MeshImport, APlyHeaderLineWithoutAKeywordIsSkippedAsAComment) {
+// Blender 2.4x wrote its banner into the PLY header, before the first element, without
+// the comment keyword; assimp skips such a line (assimp-testmodels' PLY/Wuson.ply), and
+// so do the checks (after an element started they refuse it: bad_input_test.cc).
+TEST(MeshImport, APlyHeaderLineWithoutAKeywordBeforeTheElementsIsSkipped) {
   const TinyMesh box = testing::tiny_box();
   const std::string plain = testing::ascii_ply(box);
   const std::string comment = "comment tiny\n";
