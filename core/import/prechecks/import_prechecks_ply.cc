@@ -66,13 +66,18 @@ Header parse_header(std::string_view bytes) {
   std::string_view line;
   if (!lines.next(line) || line != "ply") malformed("not a PLY file: it does not start with 'ply'");
   bool have_format = false;
+  // A line other than a comment, format, element or property (obj_info, Blender 2.4x's
+  // banner "Created by Blender3D 247 ...") is skipped, as assimp skips it; but within an
+  // element assimp ends the element's properties there and drops any that follow, so a
+  // property after one would be read otherwise than checked here: it is refused.
+  size_t ended_at = 0;  // the line that ended the current element's properties, or 0
   for (;;) {
     if (!lines.next(line)) malformed("the PLY header has no end_header line");
     const std::string where = "PLY header line " + std::to_string(lines.number()) + ": ";
     Tokens t(line);
     const std::string_view key = t.next();
     if (key == "end_header") break;
-    if (key.empty() || key == "comment" || key == "obj_info") continue;
+    if (key.empty() || key == "comment") continue;
     if (key == "format") {
       const std::string_view enc = t.next(), version = t.next();
       if (enc == "ascii")
@@ -95,8 +100,12 @@ Header parse_header(std::string_view bytes) {
       e.count = static_cast<uint64_t>(*n);
       e.header_line = lines.number();
       h.elements.push_back(e);
+      ended_at = 0;
     } else if (key == "property") {
       if (h.elements.empty()) malformed(where + "a property before any element");
+      if (ended_at)
+        malformed(where + "a property after line " + std::to_string(ended_at) +
+                  ", which ends the element's properties for the importer");
       Property p;
       std::string_view type = t.next();
       if (type == "list") {
@@ -115,14 +124,8 @@ Header parse_header(std::string_view bytes) {
         e.index_list = static_cast<int>(e.properties.size());
       }
       e.properties.push_back(p);
-    } else if (h.elements.empty()) {
-      // Before the first element another line is skipped, as assimp skips it: Blender
-      // 2.4x wrote its banner there ("Created by Blender3D 247 ...") without the comment
-      // keyword. After one, assimp would end that element's properties at it and drop
-      // the ones that follow: the body would be read otherwise than checked here.
-      continue;
-    } else {
-      malformed(where + "unexpected " + quoted(key));
+    } else if (!h.elements.empty() && !ended_at) {
+      ended_at = lines.number();
     }
   }
   if (!have_format) malformed("the PLY header has no format line");

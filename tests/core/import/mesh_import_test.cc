@@ -112,10 +112,11 @@ TEST(MeshImport, EveryFormatOfABoxGivesTheSameWeldedMeshAndId) {
   }
 }
 
-// Blender 2.4x wrote its banner into the PLY header, before the first element, without
-// the comment keyword; assimp skips such a line (assimp-testmodels' PLY/Wuson.ply), and
-// so do the checks (after an element started they refuse it: bad_input_test.cc).
-TEST(MeshImport, APlyHeaderLineWithoutAKeywordBeforeTheElementsIsSkipped) {
+// Blender 2.4x wrote its banner into the PLY header without the comment keyword;
+// assimp skips such a line (assimp-testmodels' PLY/Wuson.ply), and obj_info, before the
+// first element or after an element's properties, and so do the checks (a property
+// after one they refuse: bad_input_test.cc).
+TEST(MeshImport, PlyHeaderLinesWithoutAKeywordAreSkippedOutsideAPropertyList) {
   const TinyMesh box = testing::tiny_box();
   const std::string plain = testing::ascii_ply(box);
   const std::string comment = "comment tiny\n";
@@ -123,10 +124,17 @@ TEST(MeshImport, APlyHeaderLineWithoutAKeywordBeforeTheElementsIsSkipped) {
   ASSERT_NE(blender.find(comment), std::string::npos);
   blender.replace(blender.find(comment), comment.size(),
                   "Created by Blender3D 247 - www.blender.org, source file: \n");
+  std::string between = plain;
+  const std::string last_vertex_property = "property float z\n";
+  ASSERT_NE(between.find(last_vertex_property), std::string::npos);
+  between.insert(between.find(last_vertex_property) + last_vertex_property.size(),
+                 "obj_info scanned\nCreated by hand\n");
   const ImportedMesh a = import_mesh(plain, options_for(MeshFormat::ply));
-  const ImportedMesh b = import_mesh(blender, options_for(MeshFormat::ply));
-  EXPECT_EQ(b.mesh.faces.size(), 12u);
-  EXPECT_EQ(b.info.mesh_id, a.info.mesh_id);
+  for (const std::string& file : {blender, between}) {
+    const ImportedMesh b = import_mesh(file, options_for(MeshFormat::ply));
+    EXPECT_EQ(b.mesh.faces.size(), 12u);
+    EXPECT_EQ(b.info.mesh_id, a.info.mesh_id);
+  }
 }
 
 TEST(MeshImport, ASphereInEveryFormatGivesTheSameId) {
