@@ -69,6 +69,21 @@ class RawConnection {
     }
     return out;
   }
+  // What arrives until `marker` has (or the peer closes, or `seconds` pass).
+  std::string receive_until(const std::string& marker, double seconds) {
+    std::string out;
+    const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+    while (out.find(marker) == std::string::npos) {
+      const int left = int(std::chrono::duration<double, std::milli>(until - Clock::now()).count());
+      pollfd p{fd_, POLLIN, 0};
+      if (left <= 0 || ::poll(&p, 1, left) <= 0) break;
+      char buf[4096];
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      out.append(buf, size_t(n));
+    }
+    return out;
+  }
   bool closed() const { return closed_; }
 
  private:
@@ -387,21 +402,28 @@ TEST_F(ServerLimits, ASlowClientDoesNotStallOthers) {
 // own: it gets --receive-timeout to go out from then, not from the 100 Continue (a plan
 // that took longer than that was dropped, the client seeing an empty reply).
 TEST(ServerContinue, AnAnswerAfterA100ContinueIsSentHoweverLongTheWorkTook) {
-  ServerProcess server({"--receive-timeout", "1", "--max-body-bytes", "16000000"});
-  const std::string stl = to_binary_stl(make_sphere(0.04, 14));  // ~80k faces: ~1 s of work
-  ASSERT_GT(stl.size(), size_t(3) << 20);
+  // Half a second to send the request in (1 s under ThreadSanitizer); the work takes
+  // several times that.
+  const double receive_s = 0.5 * kSlack;
+  ServerProcess server(
+      {"--receive-timeout", std::to_string(receive_s), "--max-body-bytes", "16000000"});
+  const std::string stl = to_binary_stl(make_sphere(0.04, 20));  // ~100k faces: ~1 s of work
+  ASSERT_GT(stl.size(), size_t(4) << 20);
   RawConnection raw(server.port());
+  const auto start = Clock::now();
   ASSERT_TRUE(
       raw.send("POST /v1/plan HTTP/1.1\r\nHost: x\r\nContent-Type: model/stl\r\n"
                "Connection: close\r\nExpect: 100-continue\r\nContent-Length: " +
                std::to_string(stl.size()) + "\r\n\r\n"));
-  const std::string interim = raw.receive_all(0.3);
+  const std::string interim = raw.receive_until("\r\n\r\n", receive_s);
   EXPECT_EQ(interim.rfind("HTTP/1.1 100", 0), 0u) << interim;
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // inside the 1 s to send it
+  // The body well inside the receive timeout, the work then outlasting it.
+  std::this_thread::sleep_until(start + std::chrono::duration<double>(0.3 * receive_s));
   ASSERT_TRUE(raw.send(stl));
-  const auto t = Clock::now();
+  const auto sent = Clock::now();
   const std::string response = raw.receive_all(60 * kSlack);
-  EXPECT_GT(seconds_since(t), 0.2) << "the work outlasted the 1 s since the 100 Continue";
+  EXPECT_GT(seconds_since(start), receive_s) << "the answer came after the receive timeout";
+  EXPECT_LT(seconds_since(sent), 60 * kSlack);
   EXPECT_EQ(status_of(response), 200) << response.substr(0, 300);
   EXPECT_NE(body_of(response).find("\"grasps\""), std::string::npos);
 }
