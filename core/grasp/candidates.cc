@@ -166,6 +166,9 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
   std::vector<PlaneEntry> planes;
   for (const Cluster& c : level.clusters) {
     if (c.form.type != QuadricType::plane || !cluster_can_hold_a_pad(c, g)) continue;
+    // A plane without a finite centre fails the pair test's gap anyway (NaN); left
+    // out, it cannot make the sweep's sort meet a NaN.
+    if (!c.form.center.allFinite()) continue;
     double r2 = 0;
     for (int32_t vi : c.vertices)
       r2 = std::max(r2, (mesh.vertices[vi] - c.form.center).squaredNorm());
