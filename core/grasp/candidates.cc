@@ -120,17 +120,17 @@ void constriction_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
 // A plane that can carry a pad, with what the pair search reads.
 struct PlaneEntry {
   const Cluster* cluster;
-  Eigen::Vector3d n;  // outward normal
-  // √2 times the largest distance of a vertex from the centre, grown by more than the
-  // rounding of the search's distances (relative to the centre's distance from O).
+  Eigen::Vector3d n;  // outward normal, in O
+  // √2 times the largest distance of a vertex from the centre (metres), grown by more
+  // than the rounding of the search's distances (relative to the centre's distance from O).
   double reach;
 };
 
-// The grasp point of a plane pair, p's side first, or none: the two face each other
-// across the object (outward normals apart, a gap the stroke spans) and their
-// projections on p's plane overlap by half a pad's width both ways.
-std::optional<Eigen::Vector3d> plane_pair_tcp(const Mesh& mesh, const PlaneEntry& pe,
-                                              const PlaneEntry& qe, const GripperParams& g) {
+// The grasp point p_OT of a plane pair (object frame, metres), p's side first, or none:
+// the two face each other across the object (outward normals apart, a gap the stroke
+// spans) and their projections on p's plane overlap by half a pad's width both ways.
+std::optional<Eigen::Vector3d> plane_pair_p_OT(const Mesh& mesh, const PlaneEntry& pe,
+                                               const PlaneEntry& qe, const GripperParams& g) {
   const Cluster &p = *pe.cluster, &q = *qe.cluster;
   const Eigen::Vector3d& n_p = pe.n;
   // The object lies between them: each outward normal points away from the other.
@@ -186,8 +186,8 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
   for (size_t i = 0; i < order.size(); ++i) order[i] = uint32_t(i);
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return lo(a) < lo(b); });
   struct Found {
-    uint32_t p, q;  // indices into planes, p's id the lower
-    Eigen::Vector3d tcp;
+    uint32_t p, q;         // indices into planes, p's id the lower
+    Eigen::Vector3d p_OT;  // the grasp point, object frame, metres
   };
   std::vector<Found> found;
   std::vector<uint32_t> active;  // the planes whose x interval reaches the sweep
@@ -204,8 +204,8 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
         continue;
       const bool a_first = planes[a].cluster->id < planes[b].cluster->id;
       const uint32_t p = a_first ? a : b, q = a_first ? b : a;
-      if (const auto tcp = plane_pair_tcp(mesh, planes[p], planes[q], g))
-        found.push_back({p, q, *tcp});
+      if (const auto p_OT = plane_pair_p_OT(mesh, planes[p], planes[q], g))
+        found.push_back({p, q, *p_OT});
     }
     active.push_back(b);
   }
@@ -218,7 +218,7 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
     for (const Eigen::Vector3d& approach : {u, v})
       for (double sa : {1.0, -1.0})
         for (double sc : {1.0, -1.0})
-          out.push_back({source, grasp_pose(f.tcp, sa * approach, sc * n_p)});
+          out.push_back({source, grasp_pose(f.p_OT, sa * approach, sc * n_p)});
   }
 }
 

@@ -52,10 +52,12 @@ class RawConnection {
     return ::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) == ssize_t(bytes.size());
   }
   // Everything until the peer closes or `seconds` pass.
-  std::string receive_all(double seconds) {
+  std::string receive_all(double seconds) { return receive_until({}, seconds); }
+  // What arrives until it holds `marker` (empty: never), the peer closes, or `seconds` pass.
+  std::string receive_until(const std::string& marker, double seconds) {
     std::string out;
     const auto until = Clock::now() + std::chrono::duration<double>(seconds);
-    for (;;) {
+    while (marker.empty() || out.find(marker) == std::string::npos) {
       const int left = int(std::chrono::duration<double, std::milli>(until - Clock::now()).count());
       pollfd p{fd_, POLLIN, 0};
       if (left <= 0 || ::poll(&p, 1, left) <= 0) break;
@@ -65,21 +67,6 @@ class RawConnection {
         closed_ = true;
         break;
       }
-      out.append(buf, size_t(n));
-    }
-    return out;
-  }
-  // What arrives until `marker` has (or the peer closes, or `seconds` pass).
-  std::string receive_until(const std::string& marker, double seconds) {
-    std::string out;
-    const auto until = Clock::now() + std::chrono::duration<double>(seconds);
-    while (out.find(marker) == std::string::npos) {
-      const int left = int(std::chrono::duration<double, std::milli>(until - Clock::now()).count());
-      pollfd p{fd_, POLLIN, 0};
-      if (left <= 0 || ::poll(&p, 1, left) <= 0) break;
-      char buf[4096];
-      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) break;
       out.append(buf, size_t(n));
     }
     return out;
