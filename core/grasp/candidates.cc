@@ -128,7 +128,7 @@ struct PlaneEntry {
 
 // The grasp point p_OT of a plane pair (object frame, metres), p's side first, or none:
 // the two face each other across the object (outward normals apart, a gap the stroke
-// spans) and their projections on p's plane overlap by half a pad's width both ways.
+// spans) and their projections on p's plane overlap by a quarter pad's width both ways.
 std::optional<Eigen::Vector3d> plane_pair_p_OT(const Mesh& mesh, const PlaneEntry& pe,
                                                const PlaneEntry& qe, const GripperParams& g) {
   const Cluster &p = *pe.cluster, &q = *qe.cluster;
@@ -148,7 +148,8 @@ std::optional<Eigen::Vector3d> plane_pair_p_OT(const Mesh& mesh, const PlaneEntr
     }
     for (int k = 0; k < 2; ++k) lo[k] = std::max(lo[k], clo[k]), hi[k] = std::min(hi[k], chi[k]);
   }
-  if (hi[0] - lo[0] < g.pad_width / 2 || hi[1] - lo[1] < g.pad_width / 2) return std::nullopt;
+  const double overlap = kPadShare * g.pad_width;
+  if (hi[0] - lo[0] < overlap || hi[1] - lo[1] < overlap) return std::nullopt;
   return p.form.center - 0.5 * gap * n_p + 0.5 * (lo[0] + hi[0]) * u + 0.5 * (lo[1] + hi[1]) * v;
 }
 
@@ -227,7 +228,7 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
 bool cluster_can_hold_a_pad(const Cluster& c, const GripperParams& g) {
   Eigen::Vector3d extent = c.form.extent_max - c.form.extent_min;
   std::sort(extent.data(), extent.data() + 3);
-  return c.area_m2 >= 0.25 * g.pad_width * g.pad_width && extent[1] >= 0.25 * g.pad_width;
+  return c.area_m2 >= kPadShare * g.pad_width * g.pad_width && extent[1] >= kPadShare * g.pad_width;
 }
 
 bool same_grasp_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {

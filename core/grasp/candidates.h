@@ -60,6 +60,11 @@ struct CandidateSet {
   size_t duplicates = 0;  // dropped as repeats across levels
 };
 
+// A pad's contact needs a quarter of the pad's width both ways: each cluster it lands on
+// measures that much (cluster_can_hold_a_pad()), and two facing planes overlap by that
+// much, so an 8 mm strip under a 22 mm pad is pinched, a 3 mm chamfer is not.
+inline constexpr double kPadShare = 0.25;
+
 // Whether a cluster is big enough to carry a pad's contact: its area is at least a
 // quarter of the pad's square (pad_width²/4) and its bounded extent (DESIGN §1.3) is at
 // least a quarter pad wide in its second-largest direction (a 3 mm chamfer or fillet

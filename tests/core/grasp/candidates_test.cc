@@ -264,6 +264,26 @@ TEST_P(Candidates, BoxGivesPlanePairsAcrossTheFacesThatFitTheStroke) {
   }
 }
 
+// An 8 × 8 × 200 mm rod, narrower than the 22 mm pad: each pair of long sides faces
+// over 8 mm, more than the quarter pad width (5.5 mm) a contact needs, so both pairs
+// are pinched; the 8 mm ends cannot carry a pad. A 5 mm rod gives none.
+TEST_P(Candidates, ASquareRodNarrowerThanThePadIsPinchedAcrossBothPairs) {
+  const Eigen::Isometry3d X = X_OL();
+  const Mesh rod_L = make_box({0.008, 0.008, 0.2});
+  const CandidateSet set =
+      generate_candidates(transformed(rod_L, X), one_level(box_faces(rod_L, X)), GripperParams{});
+  auto expected = expected_poses({X.translation()}, {col(X, 1), col(X, 2)}, {col(X, 0)});  // x pair
+  for (const auto& p :
+       expected_poses({X.translation()}, {col(X, 0), col(X, 2)}, {col(X, 1)}))  // y pair
+    expected.push_back(p);
+  expect_poses_match(set, expected, GraspSourceType::plane_pair);
+  const Mesh thin_L = make_box({0.005, 0.005, 0.2});
+  EXPECT_EQ(
+      generate_candidates(transformed(thin_L, X), one_level(box_faces(thin_L, X)), GripperParams{})
+          .candidates.size(),
+      0u);
+}
+
 // Many boxes in a row, some 20 mm apart (closer than the stroke), some half a metre:
 // each gives its own two pairs and no pair spans two boxes (their facing sides' normals
 // point at each other: the gap between boxes is not an object). The plane pairs are
