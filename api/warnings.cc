@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "core/grasp/candidates.h"
 #include "core/import/mesh_import.h"
 
 namespace quadgrasp::api {
@@ -79,6 +80,12 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
     out += ")";
     if (reasons[0].second == RejectReason::width)
       out += "; the object is " + format_box(size) + " (bounding box), the stroke " + stroke(g);
+    if (s.too_thin > 0)
+      out +=
+          "; " + std::to_string(s.too_thin) + " closed on a part as thin as " +
+          format_length(s.thinnest_m) + ", under min_opening + 2 × closing_depth (" +
+          format_length(g.min_opening + 2 * g.closing_depth) +
+          "): each pad presses closing_depth deep; a smaller closing_depth pinches thinner parts";
     return out;
   }
   if (s.candidates > 0)  // every candidate a repeat of another: cannot happen without a kept one
@@ -96,10 +103,15 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
         if (!largest || c.area_m2 > largest->area_m2) largest = &c;
       }
   if (!largest) return "no grasp: no candidate: the segmentation has no cluster";
+  // cluster_can_hold_a_pad()'s two measures: the largest cluster's and what a pad needs.
+  Eigen::Vector3d extent = largest->form.extent_max - largest->form.extent_min;
+  std::sort(extent.data(), extent.data() + 3);
   return "no grasp: no candidate: no cluster is large enough to carry a pad (the largest has " +
          std::to_string(largest->faces.size()) + " face" + (largest->faces.size() == 1 ? "" : "s") +
-         " and " + format_area(largest->area_m2) + "; the pad is " + format_length(g.pad_width) +
-         " × " + format_length(g.pad_length) + ")";
+         ", " + format_area(largest->area_m2) + " and is " + format_length(extent[1]) +
+         " across; a pad of " + format_length(g.pad_width) + " × " + format_length(g.pad_length) +
+         " needs " + format_area(kPadShare * g.pad_width * g.pad_width) + " (pad_width²/4) and " +
+         format_length(kPadShare * g.pad_width) + " across (pad_width/4))";
 }
 
 std::string unit_hint(double largest_side_m, std::string_view unit) {

@@ -71,10 +71,19 @@ struct GraspSurfaces {
 struct GraspEvaluation {
   RejectReason reject = RejectReason::none;
   Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();  // re-centred
+  // The width the pads close to (m). Rejected for width, it is what they closed to when
+  // that is under min_opening + 2·closing_depth (the part is too thin: too_thin()), 0
+  // when a pad starts inside the object (it is wider than the stroke).
   double width_m = 0;
   std::array<PadContact, 2> contacts;  // [0]: finger k = +1 (at +x_G), [1]: k = −1
   double stability_index = 0;          // μ (e_n,1 + e_n,2), metres
 };
+
+// Rejected because the pads, each pressed closing_depth deep, would close past
+// min_opening: the object is thinner there than the stroke allows.
+inline bool too_thin(const GraspEvaluation& e) {
+  return e.reject == RejectReason::width && e.width_m > 0;
+}
 
 GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& surfaces,
                                const GripperParams& gripper, const PadSampling& sampling = {});

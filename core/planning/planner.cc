@@ -196,10 +196,12 @@ Seeds seed_candidates(const PlanningContext& c, const CandidateSet& set, const P
     seeds.evaluations[i] = checker.seed(set.candidates[i].X_OG, seeds.surfaces[i]);
   });
   for (size_t i = 0; i < n; ++i) {
-    if (seeds.evaluations[i].reject == RejectReason::none)
+    const GraspEvaluation& e = seeds.evaluations[i];
+    if (e.reject == RejectReason::none)
       seeds.alive.push_back(i);
     else
-      ++stats.rejected[seeds.evaluations[i].reject];
+      ++stats.rejected[e.reject];
+    if (too_thin(e)) ++stats.too_thin, stats.thinnest_m = std::min(stats.thinnest_m, e.width_m);
   }
   return seeds;
 }

@@ -57,6 +57,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -182,6 +183,10 @@ struct PlanStats {
   // grasps dropped for min_separation (down to the last one returned).
   size_t duplicates = 0;
   size_t refined = 0;  // every survivor of the seed checks
+  // Of the seeds rejected for width, those the pads closed on but too thin (too_thin():
+  // under min_opening + 2·closing_depth), and the least width they closed to (m).
+  size_t too_thin = 0;
+  double thinnest_m = std::numeric_limits<double>::infinity();
 };
 
 struct PlanResult {

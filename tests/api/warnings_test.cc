@@ -64,6 +64,25 @@ TEST(Warnings, EveryCandidateRejectedNamesTheReasonsByDecreasingCount) {
   EXPECT_TRUE(answer_warnings({.info = &info, .gripper = &gripper, .plan = &result}).empty());
 }
 
+// A 2 mm plate: the pads close on it, but each pressed closing_depth (2 mm) deep they
+// would pass each other. The hint says so, and what to change.
+TEST(Warnings, WidthRejectionsOnAThinPartSayWhatThePadsWouldPressPast) {
+  const MeshInfo info = info_of(make_box({0.1, 0.06, 0.002}, 0.3));
+  const GripperParams gripper;
+  PlanResult result;
+  result.stats.candidates = 4;
+  result.stats.rejected = {{RejectReason::width, 4}};
+  result.stats.too_thin = 4;
+  result.stats.thinnest_m = 0.002;
+  const auto w = answer_warnings({.info = &info, .gripper = &gripper, .plan = &result});
+  ASSERT_EQ(w.size(), 1u) << all(w);
+  EXPECT_EQ(w[0],
+            "no grasp: 4 candidates rejected (width 4); the object is 100 × 60 × 2 mm (bounding "
+            "box), the stroke [0 mm, 85 mm]; 4 closed on a part as thin as 2 mm, under "
+            "min_opening + 2 × closing_depth (4 mm): each pad presses closing_depth deep; a "
+            "smaller closing_depth pinches thinner parts");
+}
+
 TEST(Warnings, NoCandidateSaysTheObjectIsWiderThanTheStroke) {
   const MeshInfo info = info_of(make_box({0.2, 0.15, 0.3}, 0.3));
   const GripperParams gripper;
@@ -82,7 +101,9 @@ TEST(Warnings, NoCandidateSaysNoClusterIsLargeEnough) {
   segmentation.levels.resize(1);
   Cluster small;
   small.faces = {0, 1};
-  small.area_m2 = 0.0016;
+  small.area_m2 = 0.00016;  // a 40 × 4 mm strip: enough area, too narrow
+  small.form.extent_min = {-0.02, -0.002, 0};
+  small.form.extent_max = {0.02, 0.002, 0};
   segmentation.levels[0].clusters = {small, small};
   const GripperParams gripper;
   const PlanResult empty;
@@ -91,8 +112,8 @@ TEST(Warnings, NoCandidateSaysNoClusterIsLargeEnough) {
   ASSERT_EQ(w.size(), 1u) << all(w);
   EXPECT_EQ(w[0],
             "no grasp: no candidate: no cluster is large enough to carry a pad (the largest has 2 "
-            "faces and 16 cm²; "
-            "the pad is 22 mm × 38 mm)");
+            "faces, 1.6 cm² and is 4 mm across; a pad of 22 mm × 38 mm needs 1.21 cm² "
+            "(pad_width²/4) and 5.5 mm across (pad_width/4))");
 }
 
 TEST(Warnings, ARejectedScorePoseSaysWhy) {

@@ -198,6 +198,27 @@ TEST(Planner, GraspsTooWideForTheStrokeAreRejected) {
   EXPECT_TRUE(r.grasps.empty());
   EXPECT_GT(
       r.stats.rejected.at(RejectReason::width) + r.stats.rejected.at(RejectReason::no_contact), 0u);
+  EXPECT_EQ(r.stats.too_thin, 0u) << "wider than the stroke, not too thin";
+}
+
+// A 2 mm plate: the pads close on its faces, but pressed 2 mm deep each (closing_depth)
+// they would pass each other, so the seeds are rejected for width as too thin, 2 mm
+// thin; with 0.9 mm of closing depth they pinch it.
+TEST(Planner, APartThinnerThanTwiceTheClosingDepthIsTooThin) {
+  const Mesh plate = make_box({0.1, 0.06, 0.002});
+  const Segmentation s = segment(plate, SegmentationOptions{});
+  const PlanningContext context = make_planning_context(plate, s);
+  PlanOptions options;
+  const PlanResult r = plan(context, options);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_GT(r.stats.too_thin, 0u);
+  EXPECT_EQ(r.stats.too_thin, r.stats.rejected.at(RejectReason::width));
+  EXPECT_NEAR(r.stats.thinnest_m, 0.002, 1e-6);
+  options.gripper.closing_depth = 0.0009;
+  const PlanResult pinched = plan(context, options);
+  ASSERT_FALSE(pinched.grasps.empty());
+  EXPECT_NEAR(pinched.grasps[0].width_m, 0.002, 1e-6);
+  EXPECT_EQ(pinched.stats.too_thin, 0u);
 }
 
 }  // namespace
