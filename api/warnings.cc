@@ -80,6 +80,9 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
     out += ")";
     if (reasons[0].second == RejectReason::width)
       out += "; the object is " + format_box(size) + " (bounding box), the stroke " + stroke(g);
+    else if (size.minCoeff() > g.max_opening)  // whatever else rejected them
+      out += "; the object is " + format_box(size) + " (bounding box), wider than max_opening " +
+             format_length(g.max_opening) + " along every side";
     if (s.too_thin > 0)
       out +=
           "; " + std::to_string(s.too_thin) + " closed on a part as thin as " +

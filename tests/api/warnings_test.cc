@@ -83,6 +83,21 @@ TEST(Warnings, WidthRejectionsOnAThinPartSayWhatThePadsWouldPressPast) {
             "smaller closing_depth pinches thinner parts");
 }
 
+// A 102 mm can: its candidates (rims, lids) fail for other reasons, and the hint says
+// too that no side of it fits the stroke.
+TEST(Warnings, RejectedCandidatesOnAnObjectWiderThanTheStrokeSaySo) {
+  const MeshInfo info = info_of(make_cylinder(0.051, 0.14, 0.3));
+  const GripperParams gripper;
+  PlanResult result;
+  result.stats.candidates = 16;
+  result.stats.rejected = {{RejectReason::no_contact, 8}, {RejectReason::collision, 8}};
+  const auto w = answer_warnings({.info = &info, .gripper = &gripper, .plan = &result});
+  ASSERT_EQ(w.size(), 1u) << all(w);
+  EXPECT_EQ(w[0],
+            "no grasp: 16 candidates rejected (no_contact 8, collision 8); the object is 102 × "
+            "102 × 140 mm (bounding box), wider than max_opening 85 mm along every side");
+}
+
 TEST(Warnings, NoCandidateSaysTheObjectIsWiderThanTheStroke) {
   const MeshInfo info = info_of(make_box({0.2, 0.15, 0.3}, 0.3));
   const GripperParams gripper;
