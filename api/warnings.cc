@@ -223,10 +223,18 @@ std::vector<std::string> answer_warnings(const WarningInputs& in) {
 
   if (in.plan && in.gripper && in.plan->grasps.empty()) out.push_back(plan_no_grasp(in, size));
   if (in.score && in.score->reject != RejectReason::none) {
-    std::string why = "no grasp: this pose is rejected (" +
-                      std::string(to_string(in.score->reject)) + ": " +
-                      std::string(reject_explanation(in.score->reject));
-    if (in.score->reject == RejectReason::width && in.gripper) why += " " + stroke(*in.gripper);
+    std::string why =
+        "no grasp: this pose is rejected (" + std::string(to_string(in.score->reject)) + ": ";
+    const double closed = in.score->grasp.width_m;  // a width rejection's, when too thin
+    if (in.score->reject == RejectReason::width && closed > 0 && in.gripper)
+      why += "the pads close on a part " + format_length(closed) +
+             " thin, under min_opening + 2 × closing_depth (" +
+             format_length(in.gripper->min_opening + 2 * in.gripper->closing_depth) +
+             "): each pad presses closing_depth deep";
+    else
+      why += std::string(reject_explanation(in.score->reject));
+    if (in.score->reject == RejectReason::width && !(closed > 0) && in.gripper)
+      why += " " + stroke(*in.gripper);
     out.push_back(why + ")");
   }
   {

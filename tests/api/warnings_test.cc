@@ -141,6 +141,12 @@ TEST(Warnings, ARejectedScorePoseSaysWhy) {
   EXPECT_EQ(w[0],
             "no grasp: this pose is rejected (width: what lies between the pads is outside the "
             "stroke [0 mm, 85 mm])");
+  score.grasp.width_m = 0.002;  // the pads closed, on a part too thin for their depth
+  const auto thin = answer_warnings({.info = &info, .gripper = &gripper, .score = &score});
+  ASSERT_EQ(thin.size(), 1u) << all(thin);
+  EXPECT_EQ(thin[0],
+            "no grasp: this pose is rejected (width: the pads close on a part 2 mm thin, under "
+            "min_opening + 2 × closing_depth (4 mm): each pad presses closing_depth deep)");
   score.reject = RejectReason::none;
   EXPECT_TRUE(answer_warnings({.info = &info, .gripper = &gripper, .score = &score}).empty());
 }
