@@ -173,6 +173,11 @@ bool figures_finite(const PadContact& pad) {
          std::isfinite(pad.area) && pad.area >= 0 && pad.p_OC.allFinite() && pad.n_O.allFinite();
 }
 
+// Whether the open pad's face (the origin of X_OP) lies inside the object.
+bool starts_inside(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP) {
+  return inside_mesh(s.mesh_surface->bvh, X_OP.translation(), -X_OP.linear().col(0));
+}
+
 }  // namespace
 
 GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
@@ -187,7 +192,8 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
     // The mesh says where the pad first touches, and whether that is the target.
     const MeshTouch touch = mesh_touch(s, X_OP, g);
     if (!std::isfinite(touch.any)) {
-      out.reject = RejectReason::no_contact;
+      // Nothing ahead of a pad that starts inside the object: wider than the stroke.
+      out.reject = starts_inside(s, X_OP) ? RejectReason::width : RejectReason::no_contact;
       return out;
     }
     if (!std::isfinite(touch.target) || touch.any < touch.target - g.closing_depth) {
@@ -215,7 +221,7 @@ GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurface
     }
     t[i] = pad.first_touch_m;
     // A pad that starts inside the object: the object is wider than the stroke there.
-    if (t[i] <= 0 || inside_mesh(s.mesh_surface->bvh, X_OP.translation(), -X_OP.linear().col(0))) {
+    if (t[i] <= 0 || starts_inside(s, X_OP)) {
       out.reject = RejectReason::width;
       return out;
     }

@@ -196,8 +196,10 @@ TEST(Planner, GraspsTooWideForTheStrokeAreRejected) {
   options.gripper = small;
   const PlanResult r = plan(context, options);
   EXPECT_TRUE(r.grasps.empty());
-  EXPECT_GT(
-      r.stats.rejected.at(RejectReason::width) + r.stats.rejected.at(RejectReason::no_contact), 0u);
+  // The open pads start inside the sphere: rejected for width, whether or not they see
+  // a surface ahead (none: nothing is "not touched on the way in").
+  EXPECT_GT(r.stats.rejected.at(RejectReason::width), 0u);
+  EXPECT_EQ(r.stats.rejected.at(RejectReason::no_contact), 0u);
   EXPECT_EQ(r.stats.too_thin, 0u) << "wider than the stroke, not too thin";
 }
 
