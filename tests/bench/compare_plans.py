@@ -2,7 +2,8 @@
 """Two `quadgrasp` binaries' plans, side by side, on every mesh at hand.
 
 For a change meant to keep every answer (a speed-up said to be exact): each plan's JSON
-answer, timings left out, must be byte for byte the same from both. For one that may
+answer, timings left out, must be byte for byte the same from both (a change of the
+stats or warnings only shows as "the same grasps"). For one that may
 change them: how much the returned grasps' stability indices move (the first, and the
 sum of all returned), per plan and over all of them. Plans: the shipped meshes, and the
 analytic and scanned ones of ../shared/meshes where that exists, each with the default
@@ -61,17 +62,21 @@ def main():
         for variant in VARIANTS:
             a, b = answer(before, [mesh] + variant), answer(after, [mesh] + variant)
             same = json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+            same_grasps = json.dumps(a.get("grasps"), sort_keys=True) == json.dumps(
+                b.get("grasps"), sort_keys=True)
             ia = [g["stability_index"] for g in a.get("grasps", [])]
             ib = [g["stability_index"] for g in b.get("grasps", [])]
             first = change(ia[0], ib[0]) if ia and ib else float("nan")
             total = change(sum(ia), sum(ib)) if ia and ib else float("nan")
             name = os.path.basename(mesh) + " " + " ".join(variant)
-            rows.append((name, same, len(ia), len(ib), first, total))
+            rows.append((name, same, len(ia), len(ib), first, total, same_grasps))
             if not same:
-                print("%-60s grasps %2d -> %2d  first %+7.2f%%  sum %+7.2f%%"
-                      % (name[:60], len(ia), len(ib), first, total))
+                print("%-60s grasps %2d -> %2d  first %+7.2f%%  sum %+7.2f%%%s"
+                      % (name[:60], len(ia), len(ib), first, total,
+                         "  (the same grasps)" if same_grasps else ""))
     same = sum(r[1] for r in rows)
-    print("%d plans, %d the same byte for byte" % (len(rows), same))
+    print("%d plans, %d the same byte for byte, %d with the same grasps array"
+          % (len(rows), same, sum(r[6] for r in rows)))
     moved = [r for r in rows if not r[1] and r[4] == r[4]]
     if moved:
         firsts, totals = [r[4] for r in moved], [r[5] for r in moved]
