@@ -113,6 +113,18 @@ void precheck_ascii_stl(std::string_view bytes, const ImportLimits& limits, Assi
   if (facets == 0) malformed("the ASCII STL has no facets");
 }
 
+// A compressed file or an archive sent as it is: said so, rather than "truncated" or
+// "not a PLY". (A binary STL's 80-byte header may begin with anything: precheck_stl()
+// asks only once the file is not a well-formed STL.)
+void refuse_archive(std::string_view bytes) {
+  if (bytes.starts_with("\x1f\x8b"))
+    malformed(
+        "the input is gzip-compressed (it starts with 1f 8b): send the mesh file "
+        "uncompressed");
+  if (bytes.starts_with("PK\x03\x04"))
+    malformed("the input is a zip archive (it starts with PK): send the mesh file itself");
+}
+
 }  // namespace
 
 void precheck_stl(std::string_view bytes, const ImportLimits& limits, AssimpNumberFix* fix) {
@@ -129,6 +141,7 @@ void precheck_stl(std::string_view bytes, const ImportLimits& limits, AssimpNumb
   }
   if (starts_with_solid(bytes) && looks_like_text(bytes))
     return precheck_ascii_stl(bytes, limits, fix);
+  refuse_archive(bytes);
   if (bytes.size() < 84)
     malformed("not an STL file: " + std::to_string(bytes.size()) +
               " bytes, neither ASCII (\"solid ...\") nor binary (84 bytes or more)");
@@ -168,6 +181,7 @@ void precheck_glb(std::string_view bytes, const ImportLimits&) {
 void precheck_mesh_bytes(std::string_view bytes, MeshFormat format, const ImportLimits& limits,
                          AssimpNumberFix* fix) {
   if (bytes.empty()) malformed("the input is empty");
+  if (format != MeshFormat::stl) refuse_archive(bytes);
   switch (format) {
     case MeshFormat::stl:
       return precheck_stl(bytes, limits, fix);

@@ -184,6 +184,32 @@ TEST(BadInput, GarbageBytesAreRefusedWhateverTheFormatHint) {
                            std::string(to_string(f)) + (prechecks ? "" : " (worker only)"));
 }
 
+// A gzip-compressed file or a zip archive sent as it is gets a message that says so in
+// every format, not "truncated" or "not a PLY"; a binary STL whose free 80-byte header
+// happens to begin with gzip's magic bytes is still read.
+TEST(BadInput, CompressedFilesAndArchivesAreNamed) {
+  std::string gzip = "\x1f\x8b\x08\x00", zip = "PK\x03\x04";
+  std::mt19937 rng(20261224);
+  for (int i = 0; i < 2000; ++i) {
+    gzip += static_cast<char>(rng() & 0xff);
+    zip += static_cast<char>(rng() & 0xff);
+  }
+  for (MeshFormat f : kFormats) {
+    const std::string what(to_string(f));
+    const Outcome g = run(gzip, f), z = run(zip, f);
+    expect_refused(g, "gzip as " + what);
+    expect_refused(z, "zip as " + what);
+    EXPECT_EQ(g.kind, InputErrorKind::malformed) << what;
+    EXPECT_NE(g.message.find("gzip-compressed"), std::string::npos) << what << ": " << g.message;
+    EXPECT_NE(z.message.find("zip archive"), std::string::npos) << what << ": " << z.message;
+  }
+  std::string stl = testing::binary_stl(testing::tiny_box());
+  stl.replace(0, 2, "\x1f\x8b");
+  const Outcome read = run(stl, MeshFormat::stl);
+  EXPECT_TRUE(read.imported) << read.message;
+  EXPECT_EQ(read.faces, 12u);
+}
+
 TEST(BadInput, EmptyInputIsRefused) {
   for (MeshFormat f : kFormats)
     for (bool prechecks : {true, false})
