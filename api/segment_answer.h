@@ -2,6 +2,7 @@
 //
 //   mesh_id, cached,
 //   mesh {vertices, faces, unit, bbox_min, bbox_max, degenerate_faces_dropped,
+//         duplicate_faces_dropped,
 //         geometry (on request: api/mesh_geometry_json.h)},
 //   levels[] {max_error, clusters[] {id, type, face_count, rms_error, coefficients[10],
 //             center[3], axes[3][3] (rows), q[3], radii[3] (null where q ≈ 0),

@@ -262,6 +262,11 @@ std::vector<std::string> answer_warnings(const WarningInputs& in) {
     out.insert(out.end(), planes.begin(), planes.end());
   }
 
+  if (info.duplicate_faces_dropped > 0)
+    out.push_back(std::to_string(info.duplicate_faces_dropped) +
+                  (info.duplicate_faces_dropped == 1 ? " face was" : " faces were") +
+                  " dropped as copies of another on the same corners (a face written twice, or "
+                  "a double-sided mesh's reversed copy)");
   if (info.faces_reoriented > 0)
     out.push_back(std::to_string(info.faces_reoriented) +
                   (info.faces_reoriented == 1 ? " face was" : " faces were") +

@@ -28,6 +28,10 @@ struct MeshInfo {
   std::string mesh_id;     // hex SHA-256 of the canonical binary form
   std::string unit = "m";  // the unit the input was written in (vertices are metres)
   size_t degenerate_faces_dropped = 0;
+  // Faces on the corners of another, dropped: written twice the same way round, or
+  // both ways round when that is at least half the mesh (a double-sided export; one of
+  // each pair kept, then oriented with the rest). mesh_canonical.cc: drop_repeated_faces().
+  size_t duplicate_faces_dropped = 0;
   // Faces whose winding was reversed so that every closed component faces outward
   // (positive signed volume, neighbours agreeing); open components keep the winding
   // they came with, unless the file's closed components were inside out for most of

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "core/common/errors.h"
 #include "core/common/sha256.h"
@@ -446,6 +448,50 @@ std::vector<Face> drop_degenerate_faces(const std::vector<Face>& faces,
   return kept;
 }
 
+// Faces on the same three corners (each starts at its smallest index, as
+// drop_degenerate_faces() leaves them). A face written twice the same way round is
+// kept once: the copy only doubles its area and makes its edges non-manifold. Faces
+// there both ways round are a double-sided surface (an exporter's "double-sided"
+// option writes every face twice, once each way) when they are at least half the
+// mesh: one of each pair is kept, (a, b, c) with b < c, for orient_faces_outward() to
+// turn; fewer are left as they are (two solids that share a face). The kept faces keep
+// their order; *dropped counts the others.
+std::vector<Face> drop_repeated_faces(const std::vector<Face>& faces, size_t* dropped) {
+  const auto corners = [&](size_t i) {
+    const Face& f = faces[i];
+    return std::array<int32_t, 3>{f[0], std::min(f[1], f[2]), std::max(f[1], f[2])};
+  };
+  const auto reversed = [&](size_t i) { return faces[i][1] > faces[i][2]; };
+  std::vector<size_t> order(faces.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return std::make_pair(corners(a), reversed(a)) < std::make_pair(corners(b), reversed(b));
+  });
+  std::vector<char> drop(faces.size(), 0);
+  std::vector<size_t> twins;  // of each corner set there both ways, the reversed face kept
+  size_t kept = faces.size();
+  for (size_t g = 0; g < order.size();) {
+    size_t end = g + 1;
+    while (end < order.size() && corners(order[end]) == corners(order[g])) ++end;
+    // order[g, end): one corner set, the faces wound (a, b, c) with b < c first.
+    for (size_t k = g + 1; k < end; ++k)
+      if (reversed(order[k]) == reversed(order[k - 1])) drop[order[k]] = 1, --kept;
+    if (reversed(order[end - 1]) && !reversed(order[g]))
+      twins.push_back(*std::find_if(order.begin() + g, order.begin() + end,
+                                    [&](size_t i) { return reversed(i) && !drop[i]; }));
+    g = end;
+  }
+  if (4 * twins.size() >= kept)  // 2 · twins faces of the kept ones have a twin: at least half
+    for (size_t i : twins) drop[i] = 1, --kept;
+  *dropped = faces.size() - kept;
+  if (*dropped == 0) return faces;
+  std::vector<Face> out;
+  out.reserve(kept);
+  for (size_t i = 0; i < faces.size(); ++i)
+    if (!drop[i]) out.push_back(faces[i]);
+  return out;
+}
+
 // The vertices the kept faces use, in sorted order, and the faces renumbered onto them
 // (vertices only degenerate faces used go; compaction keeps the sorted order). Throws
 // when more distinct vertices remain than the limit allows.
@@ -493,8 +539,9 @@ ImportedMesh canonical_mesh(const std::vector<Eigen::Vector3d>& vertices_in_unit
     const WeldedVertices welded =
         weld_used_vertices(vertices_in_unit, faces, metres_per_unit(unit));
     const PositionOrder sorted = sort_positions(welded.positions);
-    out.mesh.faces =
-        drop_degenerate_faces(faces, welded, sorted, &out.info.degenerate_faces_dropped);
+    out.mesh.faces = drop_repeated_faces(
+        drop_degenerate_faces(faces, welded, sorted, &out.info.degenerate_faces_dropped),
+        &out.info.duplicate_faces_dropped);
     out.mesh.vertices = compact_vertices(out.mesh.faces, welded.positions, sorted, limits);
   }
   // Before the sort and the hash: a mesh and its mirror-wound copy are one geometry.

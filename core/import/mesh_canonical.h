@@ -3,7 +3,9 @@
 // canonical_mesh() turns raw triangles (from any reader, or from JSON arrays) into
 // the Mesh every later stage relies on: coordinates scaled to metres; vertices
 // welded by exact position; faces whose corners coincide or whose area is zero
-// (to round-off) dropped and counted; unused vertices removed; faces oriented
+// (to round-off) dropped and counted; faces on the corners of another dropped and
+// counted (a face written twice; a double-sided export's reversed copies, one of each
+// pair kept); unused vertices removed; faces oriented
 // outward (below); then vertices sorted by position and faces sorted, each rotated to
 // start at its smallest index (a rotation keeps the orientation). The mesh id is the
 // SHA-256 of that canonical binary form, so the same geometry sent as STL, OBJ or

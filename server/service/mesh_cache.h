@@ -99,7 +99,7 @@ class MeshCache {
   // does not: two files of one mesh can differ in both (one inside out, one with
   // slivers), and each request reports its own file's.
   struct SourceFacts {
-    size_t degenerate_faces_dropped = 0, faces_reoriented = 0;
+    size_t degenerate_faces_dropped = 0, duplicate_faces_dropped = 0, faces_reoriented = 0;
   };
   struct Source {
     std::string mesh_id;

@@ -23,7 +23,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 MeshCache::SourceFacts source_facts(const MeshInfo& info) {
-  return {info.degenerate_faces_dropped, info.faces_reoriented};
+  return {info.degenerate_faces_dropped, info.duplicate_faces_dropped, info.faces_reoriented};
 }
 
 // SHA-256 of what a mesh was sent as: its kind, format and unit, then its bytes.
@@ -241,6 +241,7 @@ Service::Resolved Service::resolve(const api::MeshRef& ref, const std::vector<do
   r.info = r.entry->imported->info;
   if (facts) {
     r.info.degenerate_faces_dropped = facts->degenerate_faces_dropped;
+    r.info.duplicate_faces_dropped = facts->duplicate_faces_dropped;
     r.info.faces_reoriented = facts->faces_reoriented;
   }
   trace.cache_hit = r.cached;
@@ -380,7 +381,8 @@ api::Json Service::mesh_status(const std::string& mesh_id) {
             {"unit", m.info.unit},
             {"bbox_min", api::to_json(m.info.bbox_min)},
             {"bbox_max", api::to_json(m.info.bbox_max)},
-            {"degenerate_faces_dropped", m.info.degenerate_faces_dropped}}},
+            {"degenerate_faces_dropped", m.info.degenerate_faces_dropped},
+            {"duplicate_faces_dropped", m.info.duplicate_faces_dropped}}},
           {"segmentations", segmentations},
           {"bytes", bytes}};
 }

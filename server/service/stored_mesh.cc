@@ -11,7 +11,7 @@ namespace {
 
 static_assert(sizeof(Eigen::Vector3d) == 24 && sizeof(Face) == 12, "copied as whole arrays");
 
-constexpr std::string_view kMeshMagic = "QGMESH1\n";
+constexpr std::string_view kMeshMagic = "QGMESH2\n";
 
 using binary::put;
 using binary::Reader;
@@ -37,6 +37,7 @@ std::string encode_stored_mesh(const ImportedMesh& m) {
   put(out, uint8_t(m.info.unit.size()));
   out += m.info.unit.substr(0, 255);
   put(out, uint64_t(m.info.degenerate_faces_dropped));
+  put(out, uint64_t(m.info.duplicate_faces_dropped));
   put(out, uint64_t(m.info.faces_reoriented));
   out += mesh_header_check(out);
   put(out, uint64_t(v.size()));
@@ -53,12 +54,12 @@ std::shared_ptr<ImportedMesh> decode_stored_mesh(std::string_view value, const s
   Reader in(value);
   std::string_view magic, unit;
   uint8_t unit_size = 0;
-  uint64_t dropped = 0, reoriented = 0, nv = 0, nf = 0;
+  uint64_t dropped = 0, duplicates = 0, reoriented = 0, nv = 0, nf = 0;
   if (!in.get(magic, kMeshMagic.size()) || magic != kMeshMagic)
     return refuse_mesh(why, "not a stored mesh of this version");
   std::string_view check;
-  if (!in.get(unit_size) || !in.get(unit, unit_size) || !in.get(dropped) || !in.get(reoriented) ||
-      !in.get(check, 16))
+  if (!in.get(unit_size) || !in.get(unit, unit_size) || !in.get(dropped) || !in.get(duplicates) ||
+      !in.get(reoriented) || !in.get(check, 16))
     return refuse_mesh(why, "cut short in its header");
   if (check != mesh_header_check(value.substr(0, value.size() - in.rest().size() - 16)))
     return refuse_mesh(why, "a header that fails its check");
@@ -89,6 +90,7 @@ std::shared_ptr<ImportedMesh> decode_stored_mesh(std::string_view value, const s
   out->info.mesh_id = mesh_id;
   out->info.unit = std::string(unit);
   out->info.degenerate_faces_dropped = dropped;
+  out->info.duplicate_faces_dropped = duplicates;
   out->info.faces_reoriented = reoriented;
   out->info.bbox_min = lo;
   out->info.bbox_max = hi;

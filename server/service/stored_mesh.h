@@ -1,9 +1,9 @@
 // The form a canonical mesh takes in the shared store, and the checks on reading it.
 //
 // Layout, little-endian (the machines quadgrasp builds for):
-//   "QGMESH1\n"                       8 bytes, the format and its version
+//   "QGMESH2\n"                       8 bytes, the format and its version
 //   uint8 n, n bytes                  the unit the mesh was first sent in ("m", "mm", ...)
-//   uint64 degenerate_faces_dropped, uint64 faces_reoriented
+//   uint64 degenerate_faces_dropped, uint64 duplicate_faces_dropped, uint64 faces_reoriented
 //   16 hex digits                     of the SHA-256 of the header so far (its own check)
 //   the canonical binary form itself  (mesh_canonical.h: counts, float64 vertices,
 //                                      int32 faces), so its SHA-256 is the mesh id

@@ -13,8 +13,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace quadgrasp;
   const std::string_view value(reinterpret_cast<const char*>(data), size);
-  // magic (8), unit length (1), unit, two counts (16), the header's check (16)
-  const size_t canonical_at = size > 8 ? 8 + 1 + data[8] + 16 + 16 : size;
+  // magic (8), unit length (1), unit, three counts (24), the header's check (16)
+  const size_t canonical_at = size > 8 ? 8 + 1 + data[8] + 24 + 16 : size;
   const std::string id =
       sha256_hex(canonical_at < size ? value.substr(canonical_at) : std::string_view());
   ImportLimits limits;

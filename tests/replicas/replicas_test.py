@@ -317,7 +317,7 @@ def main():
         snowman = seg["mesh_id"]
         key = "quadgrasp:mesh:" + snowman
         reply = resp(world.redis_port, "GETRANGE", key, 0, 15)
-        check(b"QGMESH1" in reply, f"no stored mesh under {key}: {reply[:40]}")
+        check(b"QGMESH2" in reply, f"no stored mesh under {key}: {reply[:40]}")
         resp(world.redis_port, "SETRANGE", key, 200, "corrupted!")
         rejected = metric(b, "quadgrasp_store_rejected_total")
         status, _, problem = request(b, "POST", "/v1/plan", {"mesh_id": snowman})

@@ -112,13 +112,16 @@ TEST(MeshOrientation, OpenComponentsFollowTheClosedOnesOfAnInsideOutFile) {
 }
 
 TEST(MeshOrientation, ASheetWeldedToItsOwnBackIsLeftAlone) {
-  // Two triangles with the same corners, facing away from each other: closed, no volume.
+  // A square written on both sides, each side cut along its other diagonal, the sides
+  // facing away from each other: closed, no volume, no face on another's corners (a
+  // triangle and its reversed copy are one sheet: mesh_repeats_test.cc).
   Mesh m;
-  m.vertices = {{0, 0, 0}, {0.05, 0, 0}, {0, 0.05, 0}};
-  m.faces = {{0, 1, 2}, {0, 2, 1}};
+  m.vertices = {{0, 0, 0}, {0.05, 0, 0}, {0.05, 0.05, 0}, {0, 0.05, 0}};
+  m.faces = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}};
   const ImportedMesh c = canonical(m);
   EXPECT_EQ(c.info.faces_reoriented, 0u);
-  EXPECT_EQ(c.mesh.faces.size(), 2u);
+  EXPECT_EQ(c.info.duplicate_faces_dropped, 0u);
+  EXPECT_EQ(c.mesh.faces.size(), 4u);
 }
 
 // What a planner makes of a mesh, reduced to what a client sees.

@@ -969,15 +969,16 @@ Mesh scaled_to(const Mesh& mesh, double side_m) {
   return transformed(mesh, X);
 }
 
-// Three files of one box: as it is, inside out, and with a sliver triangle. They share
-// a mesh id, so all but the first answer from the cache; each answer still reports what
-// its own file needed (faces reoriented, faces dropped), not the first file's.
+// Four files of one box: as it is, inside out, with a sliver triangle, and double-sided.
+// They share a mesh id, so all but the first answer from the cache; each answer still
+// reports what its own file needed (faces reoriented, faces dropped), not the first file's.
 TEST(ServerWarnings, EachFileOfACachedMeshReportsItsOwnImportFacts) {
   ServerProcess server;
   auto c = server.client();
   const Mesh box = make_box({0.06, 0.04, 0.10});
-  Mesh inside_out = box, with_sliver = box;
+  Mesh inside_out = box, with_sliver = box, double_sided = box;
   for (Face& f : inside_out.faces) std::swap(f[1], f[2]);
+  for (const Face& f : box.faces) double_sided.faces.push_back({f[0], f[2], f[1]});
   with_sliver.faces.push_back({0, 0, 1});  // two corners the same: no area
   const std::string reoriented = std::to_string(box.faces.size()) + " faces were reoriented";
   auto segment = [&](const Mesh& m) {
@@ -996,6 +997,12 @@ TEST(ServerWarnings, EachFileOfACachedMeshReportsItsOwnImportFacts) {
   const Json sliver = segment(with_sliver);
   EXPECT_EQ(sliver["mesh_id"], first["mesh_id"]);
   EXPECT_EQ(sliver["mesh"]["degenerate_faces_dropped"], 1);
+  EXPECT_EQ(sliver["mesh"]["duplicate_faces_dropped"], 0);
+  const Json both_sides = segment(double_sided);
+  EXPECT_EQ(both_sides["mesh_id"], first["mesh_id"]);
+  EXPECT_EQ(both_sides["mesh"]["duplicate_faces_dropped"], box.faces.size());
+  EXPECT_TRUE(has_warning(both_sides, "double-sided")) << both_sides["warnings"];
+  EXPECT_FALSE(has_warning(segment(box), "double-sided")) << "its own file's facts";
   EXPECT_TRUE(has_warning(segment(inside_out), reoriented)) << "sent before";
   auto plan = c->Post("/v1/plan", to_binary_stl(box), "model/stl");
   ASSERT_TRUE(plan && plan->status == 200);

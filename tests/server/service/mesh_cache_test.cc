@@ -126,13 +126,14 @@ TEST(MeshCache, AFailedMakeIsSharedWithItsWaitersAndNotRemembered) {
 TEST(MeshCache, SourceDigestsNameAHeldMeshUntilItIsEvicted) {
   MeshCache cache(1000);
   MeshCache::Outcome outcome;
-  const MeshCache::SourceFacts facts{3, 12};  // the file's dropped and reoriented faces
+  const MeshCache::SourceFacts facts{3, 5, 12};  // the file's dropped, repeated, reoriented faces
   cache.get_or_make(
       "a", "0.001", [&] { return fake_entry("a", 600); }, &outcome, "digest-of-a.stl", &facts);
   const auto source = cache.source("digest-of-a.stl");
   ASSERT_TRUE(source);
   EXPECT_EQ(source->mesh_id, "a");
   EXPECT_EQ(source->facts.degenerate_faces_dropped, 3u);
+  EXPECT_EQ(source->facts.duplicate_faces_dropped, 5u);
   EXPECT_EQ(source->facts.faces_reoriented, 12u);
   put(cache, "b", 600);  // evicts a
   EXPECT_FALSE(cache.source("digest-of-a.stl"));

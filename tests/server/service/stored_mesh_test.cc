@@ -16,7 +16,8 @@ ImportedMesh canonical_box(double size_m, LengthUnit unit = LengthUnit::mm) {
 }
 
 TEST(StoredMesh, ComesBackBitForBitWithItsInfo) {
-  const ImportedMesh m = canonical_box(0.05);
+  ImportedMesh m = canonical_box(0.05);
+  m.info.duplicate_faces_dropped = 12;  // as from a double-sided file
   const std::string value = encode_stored_mesh(m);
   std::string why;
   const auto back = decode_stored_mesh(value, m.info.mesh_id, ImportLimits{}, &why);
@@ -26,6 +27,7 @@ TEST(StoredMesh, ComesBackBitForBitWithItsInfo) {
   EXPECT_EQ(back->info.mesh_id, m.info.mesh_id);
   EXPECT_EQ(back->info.unit, "mm");
   EXPECT_EQ(back->info.degenerate_faces_dropped, m.info.degenerate_faces_dropped);
+  EXPECT_EQ(back->info.duplicate_faces_dropped, 12u);
   EXPECT_EQ(back->info.faces_reoriented, m.info.faces_reoriented);
   EXPECT_EQ(back->info.bbox_min, m.info.bbox_min);
   EXPECT_EQ(back->info.bbox_max, m.info.bbox_max);
@@ -81,9 +83,11 @@ TEST(StoredMesh, RefusesGarbageAndOtherVersions) {
   std::string why;
   EXPECT_FALSE(decode_stored_mesh("", m.info.mesh_id, {}, &why));
   EXPECT_FALSE(decode_stored_mesh("hello", m.info.mesh_id, {}, &why));
-  value[6] = '2';  // "QGMESH2\n": a later format this build cannot read
-  EXPECT_FALSE(decode_stored_mesh(value, m.info.mesh_id, {}, &why));
-  EXPECT_EQ(why, "not a stored mesh of this version");
+  for (char version : {'1', '3'}) {  // "QGMESH1\n" (without the repeated faces), a later one
+    value[6] = version;
+    EXPECT_FALSE(decode_stored_mesh(value, m.info.mesh_id, {}, &why)) << version;
+    EXPECT_EQ(why, "not a stored mesh of this version");
+  }
 }
 
 }  // namespace
