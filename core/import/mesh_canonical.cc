@@ -468,7 +468,7 @@ std::vector<Face> drop_repeated_faces(const std::vector<Face>& faces, size_t* dr
     return std::make_pair(corners(a), reversed(a)) < std::make_pair(corners(b), reversed(b));
   });
   std::vector<char> drop(faces.size(), 0);
-  std::vector<size_t> twins;  // of each corner set there both ways, the reversed face kept
+  std::vector<size_t> twins;  // of each corner set there both ways, its reversed face
   size_t kept = faces.size();
   for (size_t g = 0; g < order.size();) {
     size_t end = g + 1;
