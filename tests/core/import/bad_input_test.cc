@@ -188,7 +188,8 @@ TEST(BadInput, GarbageBytesAreRefusedWhateverTheFormatHint) {
 // every format, not "truncated" or "not a PLY"; a binary STL whose free 80-byte header
 // happens to begin with gzip's magic bytes is still read.
 TEST(BadInput, CompressedFilesAndArchivesAreNamed) {
-  std::string gzip = "\x1f\x8b\x08\x00", zip = "PK\x03\x04";
+  // gzip: its magic and method (deflate); zip: a local file header.
+  std::string gzip = "\x1f\x8b\x08", zip = "PK\x03\x04";
   std::mt19937 rng(20261224);
   for (int i = 0; i < 2000; ++i) {
     gzip += static_cast<char>(rng() & 0xff);
