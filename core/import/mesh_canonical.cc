@@ -18,6 +18,7 @@
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "core/common/errors.h"
@@ -457,28 +458,32 @@ std::vector<Face> drop_degenerate_faces(const std::vector<Face>& faces,
 // turn; fewer are left as they are (two solids that share a face). The kept faces keep
 // their order; *dropped counts the others.
 std::vector<Face> drop_repeated_faces(const std::vector<Face>& faces, size_t* dropped) {
-  const auto corners = [&](size_t i) {
-    const Face& f = faces[i];
-    return std::array<int32_t, 3>{f[0], std::min(f[1], f[2]), std::max(f[1], f[2])};
+  struct Key {
+    std::array<int32_t, 3> corners;  // a, then the other two ascending
+    bool reversed;                   // wound (a, c, b), c > b
+    size_t face;
   };
-  const auto reversed = [&](size_t i) { return faces[i][1] > faces[i][2]; };
-  std::vector<size_t> order(faces.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return std::make_pair(corners(a), reversed(a)) < std::make_pair(corners(b), reversed(b));
+  std::vector<Key> order(faces.size());
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const Face& f = faces[i];
+    order[i] = {{f[0], std::min(f[1], f[2]), std::max(f[1], f[2])}, f[1] > f[2], i};
+  }
+  std::sort(order.begin(), order.end(), [](const Key& x, const Key& y) {
+    return std::tie(x.corners, x.reversed) < std::tie(y.corners, y.reversed);
   });
   std::vector<char> drop(faces.size(), 0);
   std::vector<size_t> twins;  // of each corner set there both ways, its reversed face
   size_t kept = faces.size();
   for (size_t g = 0; g < order.size();) {
     size_t end = g + 1;
-    while (end < order.size() && corners(order[end]) == corners(order[g])) ++end;
+    while (end < order.size() && order[end].corners == order[g].corners) ++end;
     // order[g, end): one corner set, the faces wound (a, b, c) with b < c first.
     for (size_t k = g + 1; k < end; ++k)
-      if (reversed(order[k]) == reversed(order[k - 1])) drop[order[k]] = 1, --kept;
-    if (reversed(order[end - 1]) && !reversed(order[g]))
-      twins.push_back(*std::find_if(order.begin() + g, order.begin() + end,
-                                    [&](size_t i) { return reversed(i) && !drop[i]; }));
+      if (order[k].reversed == order[k - 1].reversed) drop[order[k].face] = 1, --kept;
+    if (order[end - 1].reversed && !order[g].reversed)
+      twins.push_back(std::find_if(order.begin() + g, order.begin() + end, [](const Key& k) {
+                        return k.reversed;
+                      })->face);
     g = end;
   }
   if (4 * twins.size() >= kept)  // 2 · twins faces of the kept ones have a twin: at least half
