@@ -246,17 +246,22 @@ std::vector<Cluster> box_faces(const Mesh& box_L, const Eigen::Isometry3d& X_OL)
   return out;
 }
 
+// The plane pairs of a box in frame X whose x and y sides fit the stroke, at its
+// centre: across x (approach along y or z), then across y (along x or z).
+std::vector<Eigen::Isometry3d> x_and_y_pair_poses(const Eigen::Isometry3d& X) {
+  auto out = expected_poses({X.translation()}, {col(X, 1), col(X, 2)}, {col(X, 0)});
+  for (const auto& p : expected_poses({X.translation()}, {col(X, 0), col(X, 2)}, {col(X, 1)}))
+    out.push_back(p);
+  return out;
+}
+
 TEST_P(Candidates, BoxGivesPlanePairsAcrossTheFacesThatFitTheStroke) {
   // 60 × 40 × 100 mm against an 85 mm stroke: the x and y pairs, not the z pair.
   const Eigen::Isometry3d X = X_OL();
   const Mesh box_L = make_box({0.06, 0.04, 0.10});
   const CandidateSet set =
       generate_candidates(transformed(box_L, X), one_level(box_faces(box_L, X)), GripperParams{});
-  auto expected = expected_poses({X.translation()}, {col(X, 1), col(X, 2)}, {col(X, 0)});  // x pair
-  for (const auto& p :
-       expected_poses({X.translation()}, {col(X, 0), col(X, 2)}, {col(X, 1)}))  // y pair
-    expected.push_back(p);
-  expect_poses_match(set, expected, GraspSourceType::plane_pair);
+  expect_poses_match(set, x_and_y_pair_poses(X), GraspSourceType::plane_pair);
   for (const GraspCandidate& g : set.candidates) {
     EXPECT_NEAR(g.X_OG.linear().col(0).dot(col(X, 2)), 0, 1e-9)
         << "closing across the 100 mm faces";
@@ -272,11 +277,7 @@ TEST_P(Candidates, ASquareRodNarrowerThanThePadIsPinchedAcrossBothPairs) {
   const Mesh rod_L = make_box({0.008, 0.008, 0.2});
   const CandidateSet set =
       generate_candidates(transformed(rod_L, X), one_level(box_faces(rod_L, X)), GripperParams{});
-  auto expected = expected_poses({X.translation()}, {col(X, 1), col(X, 2)}, {col(X, 0)});  // x pair
-  for (const auto& p :
-       expected_poses({X.translation()}, {col(X, 0), col(X, 2)}, {col(X, 1)}))  // y pair
-    expected.push_back(p);
-  expect_poses_match(set, expected, GraspSourceType::plane_pair);
+  expect_poses_match(set, x_and_y_pair_poses(X), GraspSourceType::plane_pair);
   const Mesh thin_L = make_box({0.005, 0.005, 0.2});
   EXPECT_EQ(
       generate_candidates(transformed(thin_L, X), one_level(box_faces(thin_L, X)), GripperParams{})
