@@ -58,6 +58,21 @@ std::string stroke(const GripperParams& g) {
   return "[" + format_length(g.min_opening) + ", " + format_length(g.max_opening) + "]";
 }
 
+// "under min_opening + 2 × closing_depth (4 mm): each pad presses closing_depth deep":
+// why the pads cannot pinch a part that thin (too_thin()).
+std::string under_the_pads_depth(const GripperParams& g) {
+  return "under min_opening + 2 × closing_depth (" +
+         format_length(g.min_opening + 2 * g.closing_depth) +
+         "): each pad presses closing_depth deep";
+}
+
+// "the object is 200 × 150 × 300 mm (bounding box), wider than max_opening 85 mm along
+// every side".
+std::string wider_than_the_stroke(const Eigen::Vector3d& size, const GripperParams& g) {
+  return "the object is " + format_box(size) + " (bounding box), wider than max_opening " +
+         format_length(g.max_opening) + " along every side";
+}
+
 std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) {
   const PlanStats& s = in.plan->stats;
   const GripperParams& g = *in.gripper;
@@ -81,22 +96,17 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
     if (reasons[0].second == RejectReason::width)
       out += "; the object is " + format_box(size) + " (bounding box), the stroke " + stroke(g);
     else if (size.minCoeff() > g.max_opening)  // whatever else rejected them
-      out += "; the object is " + format_box(size) + " (bounding box), wider than max_opening " +
-             format_length(g.max_opening) + " along every side";
+      out += "; " + wider_than_the_stroke(size, g);
     if (s.too_thin > 0)
-      out +=
-          "; " + std::to_string(s.too_thin) + " closed on a part as thin as " +
-          format_length(s.thinnest_m) + ", under min_opening + 2 × closing_depth (" +
-          format_length(g.min_opening + 2 * g.closing_depth) +
-          "): each pad presses closing_depth deep; a smaller closing_depth pinches thinner parts";
+      out += "; " + std::to_string(s.too_thin) + " closed on a part as thin as " +
+             format_length(s.thinnest_m) + ", " + under_the_pads_depth(g) +
+             "; a smaller closing_depth pinches thinner parts";
     return out;
   }
   if (s.candidates > 0)  // every candidate a repeat of another: cannot happen without a kept one
     return "no grasp: " + std::to_string(s.candidates) + " candidates, none kept";
   if (size.minCoeff() > g.max_opening)
-    return "no grasp: no candidate: the object is " + format_box(size) +
-           " (bounding box), wider than max_opening " + format_length(g.max_opening) +
-           " along every side";
+    return "no grasp: no candidate: " + wider_than_the_stroke(size, g);
   const Cluster* largest = nullptr;
   size_t clusters = 0;
   if (in.segmentation)
@@ -107,13 +117,12 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
       }
   if (!largest) return "no grasp: no candidate: the segmentation has no cluster";
   // cluster_can_hold_a_pad()'s two measures: the largest cluster's and what a pad needs.
-  Eigen::Vector3d extent = largest->form.extent_max - largest->form.extent_min;
-  std::sort(extent.data(), extent.data() + 3);
   return "no grasp: no candidate: no cluster is large enough to carry a pad (the largest has " +
          std::to_string(largest->faces.size()) + " face" + (largest->faces.size() == 1 ? "" : "s") +
-         ", " + format_area(largest->area_m2) + " and is " + format_length(extent[1]) +
-         " across; a pad of " + format_length(g.pad_width) + " × " + format_length(g.pad_length) +
-         " needs " + format_area(kPadShare * g.pad_width * g.pad_width) + " (pad_width²/4) and " +
+         ", " + format_area(largest->area_m2) + " and is " +
+         format_length(cluster_width(*largest)) + " across; a pad of " +
+         format_length(g.pad_width) + " × " + format_length(g.pad_length) + " needs " +
+         format_area(kPadShare * g.pad_width * g.pad_width) + " (pad_width²/4) and " +
          format_length(kPadShare * g.pad_width) + " across (pad_width/4))";
 }
 
@@ -225,16 +234,14 @@ std::vector<std::string> answer_warnings(const WarningInputs& in) {
   if (in.score && in.score->reject != RejectReason::none) {
     std::string why =
         "no grasp: this pose is rejected (" + std::string(to_string(in.score->reject)) + ": ";
-    const double closed = in.score->grasp.width_m;  // a width rejection's, when too thin
-    if (in.score->reject == RejectReason::width && closed > 0 && in.gripper)
-      why += "the pads close on a part " + format_length(closed) +
-             " thin, under min_opening + 2 × closing_depth (" +
-             format_length(in.gripper->min_opening + 2 * in.gripper->closing_depth) +
-             "): each pad presses closing_depth deep";
+    const bool width = in.score->reject == RejectReason::width && in.gripper;
+    const double closed = in.score->grasp.width_m;  // > 0: the pads closed, too thin
+    if (width && closed > 0)
+      why += "the pads close on a part " + format_length(closed) + " thin, " +
+             under_the_pads_depth(*in.gripper);
     else
-      why += std::string(reject_explanation(in.score->reject));
-    if (in.score->reject == RejectReason::width && !(closed > 0) && in.gripper)
-      why += " " + stroke(*in.gripper);
+      why += std::string(reject_explanation(in.score->reject)) +
+             (width ? " " + stroke(*in.gripper) : "");
     out.push_back(why + ")");
   }
   {

@@ -225,10 +225,15 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
 
 }  // namespace
 
-bool cluster_can_hold_a_pad(const Cluster& c, const GripperParams& g) {
+double cluster_width(const Cluster& c) {
   Eigen::Vector3d extent = c.form.extent_max - c.form.extent_min;
   std::sort(extent.data(), extent.data() + 3);
-  return c.area_m2 >= kPadShare * g.pad_width * g.pad_width && extent[1] >= kPadShare * g.pad_width;
+  return extent[1];
+}
+
+bool cluster_can_hold_a_pad(const Cluster& c, const GripperParams& g) {
+  return c.area_m2 >= kPadShare * g.pad_width * g.pad_width &&
+         cluster_width(c) >= kPadShare * g.pad_width;
 }
 
 bool same_grasp_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {

@@ -72,6 +72,8 @@ inline constexpr double kPadShare = 0.25;
 // two triangles, is as good as the same side cut into hundreds (a quadric type needs
 // enough faces to be fitted at all: segmentation.h calls smaller clusters planes).
 bool cluster_can_hold_a_pad(const Cluster& cluster, const GripperParams& gripper);
+// The second-largest side of a cluster's bounded extent (metres): how wide a strip it is.
+double cluster_width(const Cluster& cluster);
 
 // Past the deadline it throws DeadlineExceeded (a mesh with tens of thousands of plane
 // clusters compares every pair of them).

@@ -457,7 +457,7 @@ std::vector<Face> drop_degenerate_faces(const std::vector<Face>& faces,
 // mesh: one of each pair is kept, (a, b, c) with b < c, for orient_faces_outward() to
 // turn; fewer are left as they are (two solids that share a face). The kept faces keep
 // their order; *dropped counts the others.
-std::vector<Face> drop_repeated_faces(const std::vector<Face>& faces, size_t* dropped) {
+std::vector<Face> drop_repeated_faces(std::vector<Face> faces, size_t* dropped) {
   struct Key {
     std::array<int32_t, 3> corners;  // a, then the other two ascending
     bool reversed;                   // wound (a, c, b), c > b
@@ -489,12 +489,11 @@ std::vector<Face> drop_repeated_faces(const std::vector<Face>& faces, size_t* dr
   if (4 * twins.size() >= kept)  // 2 · twins faces of the kept ones have a twin: at least half
     for (size_t i : twins) drop[i] = 1, --kept;
   *dropped = faces.size() - kept;
-  if (*dropped == 0) return faces;
-  std::vector<Face> out;
-  out.reserve(kept);
+  size_t next = 0;
   for (size_t i = 0; i < faces.size(); ++i)
-    if (!drop[i]) out.push_back(faces[i]);
-  return out;
+    if (!drop[i]) faces[next++] = faces[i];
+  faces.resize(next);
+  return faces;
 }
 
 // The vertices the kept faces use, in sorted order, and the faces renumbered onto them
