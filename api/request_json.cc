@@ -143,10 +143,11 @@ std::optional<GraspSource> parse_source(const Json& j) {
       {"elliptic_cylinder", GraspSourceType::elliptic_cylinder},
       {"one_sheet_hyperboloid", GraspSourceType::one_sheet_hyperboloid},
       {"constriction", GraspSourceType::constriction},
-      {"plane_pair", GraspSourceType::plane_pair}};
+      {"plane_pair", GraspSourceType::plane_pair},
+      {"tapered", GraspSourceType::tapered}};
   if (!j.contains("type") || !j["type"].is_string() || !types.count(j["type"].get<std::string>()))
     bad("grasp.source.type: must be one of ellipsoid, elliptic_cylinder, one_sheet_hyperboloid, "
-        "constriction, plane_pair");
+        "constriction, plane_pair, tapered");
   s.type = types.at(j["type"].get<std::string>());
   if (!j.contains("level") || !j["level"].is_number_integer())
     bad("grasp.source.level: must be an integer");

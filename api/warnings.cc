@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <utility>
 
 #include "core/grasp/candidates.h"
@@ -116,6 +117,23 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
         if (!largest || c.area_m2 > largest->area_m2) largest = &c;
       }
   if (!largest) return "no grasp: no candidate: the segmentation has no cluster";
+  // Clusters that can carry a pad and still gave no candidate: their shapes are none
+  // that candidates.h grasps (its table), and no two of them face each other.
+  std::map<std::string_view, size_t> holding;
+  for (const auto& level : in.segmentation->levels)
+    for (const auto& c : level.clusters)
+      if (cluster_can_hold_a_pad(c, g)) ++holding[to_string(c.form.type)];
+  if (!holding.empty()) {
+    std::string out = "no grasp: no candidate: the clusters large enough to carry a pad (";
+    for (auto it = holding.begin(); it != holding.end(); ++it)
+      out += (it == holding.begin() ? "" : ", ") + std::string(it->first) + " " +
+             std::to_string(it->second);
+    return out +
+           ", over all levels) have no shape a grasp is planned on (an ellipsoid, a cylinder, a "
+           "hyperboloid with its waist inside, a taper, a constriction between two quadrics), "
+           "and no two planes face each other within max_opening " +
+           format_length(g.max_opening);
+  }
   // cluster_can_hold_a_pad()'s two measures: the largest cluster's and what a pad needs.
   return "no grasp: no candidate: no cluster is large enough to carry a pad (the largest has " +
          std::to_string(largest->faces.size()) + " face" + (largest->faces.size() == 1 ? "" : "s") +

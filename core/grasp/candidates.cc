@@ -6,6 +6,8 @@
 #include <optional>
 #include <tuple>
 
+#include <Eigen/Eigenvalues>
+
 namespace quadgrasp {
 
 std::string_view to_string(GraspSourceType type) {
@@ -20,6 +22,8 @@ std::string_view to_string(GraspSourceType type) {
       return "constriction";
     case GraspSourceType::plane_pair:
       return "plane_pair";
+    case GraspSourceType::tapered:
+      return "tapered";
   }
   return "ellipsoid";
 }
@@ -78,11 +82,79 @@ void cylinder_candidates(std::vector<GraspCandidate>& out, const GraspSource& so
                             axis(c.form, 1));
 }
 
+// Whether a hyperboloid cluster holds its waist: then it is a constriction.
+bool waist_inside(const Cluster& c) {
+  return c.form.extent_min[2] < 0 && c.form.extent_max[2] > 0;
+}
+
 void hyperboloid_candidates(std::vector<GraspCandidate>& out, const GraspSource& source,
                             const Cluster& c) {
-  if (!(c.form.extent_min[2] < 0 && c.form.extent_max[2] > 0))
-    return;  // waist outside: no constriction
   add_perpendicular_pairs(out, source, c.form.center, axis(c.form, 0), axis(c.form, 1));
+}
+
+// A tapered cluster's axis (object frame, metres): the middle of the axis over the
+// cluster, the axis, its length over the cluster and the section's two axes there, the
+// larger radius first.
+struct TaperedAxis {
+  Eigen::Vector3d middle, axis, a, b;
+  double length;
+};
+
+// A cluster whose quadric is tapered: the matrix of its quadratic terms has one
+// eigenvalue of the other sign than the other two, every section of the cluster across
+// that eigenvector is an ellipse, and the centre (a cone's apex, a hyperboloid's
+// centre) lies beyond the cluster. That is an "other" that is an elliptic cone (fitted
+// exactly to a cup's or a tumbler's side) or a hyperboloid of two sheets, or a
+// hyperboloid of one sheet without its waist (the same side with noise: a scan, or a
+// mesh far from the origin).
+// In the eigenvectors' coordinates u about the vertices' mean, f = Σ λᵢuᵢ² + βᵢuᵢ +
+// f(mean). The axis is the line through the sections' centres, uᵢ = −βᵢ/(2λᵢ) for the
+// two others; along it the section at u_k = s is Σ λᵢ(uᵢ − uᵢ⁰)² = −F(s) with
+// F(s) = λ_k s² + β_k s + f(mean) − Σ βᵢ²/(4λᵢ): an ellipse where λᵢF(s) < 0.
+std::optional<TaperedAxis> tapered_axis(const Mesh& mesh, const Cluster& c) {
+  const bool flaring = c.form.type == QuadricType::one_sheet_hyperboloid && !waist_inside(c);
+  if (!(c.form.type == QuadricType::other || flaring) || c.vertices.empty()) return std::nullopt;
+  const Eigen::Matrix3d A = quadratic_part(c.coefficients);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A);
+  const Eigen::Vector3d lambda = es.eigenvalues();  // increasing
+  const Eigen::Matrix3d R = es.eigenvectors();
+  int k;
+  if (lambda[0] < 0 && lambda[1] > 0)
+    k = 0;
+  else if (lambda[1] < 0 && lambda[2] > 0)
+    k = 2;
+  else
+    return std::nullopt;
+  const int i = k == 0 ? 1 : 0, j = k == 2 ? 1 : 2;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int32_t v : c.vertices) mean += mesh.vertices[v];
+  mean /= double(c.vertices.size());
+  const Eigen::Vector3d beta = R.transpose() * (2.0 * A * mean + c.coefficients.segment<3>(6));
+  double lo = 1e300, hi = -1e300;
+  for (int32_t v : c.vertices) {
+    const double s = R.col(k).dot(mesh.vertices[v] - mean);
+    lo = std::min(lo, s), hi = std::max(hi, s);
+  }
+  const double f0 = evaluate(c.coefficients, mean) - beta[i] * beta[i] / (4 * lambda[i]) -
+                    beta[j] * beta[j] / (4 * lambda[j]);
+  const auto F = [&](double s) { return lambda[k] * s * s + beta[k] * s + f0; };
+  const double apex = -beta[k] / (2 * lambda[k]);
+  if (!(lambda[i] * F(lo) < 0 && lambda[i] * F(hi) < 0 && (lo - apex) * (hi - apex) > 0))
+    return std::nullopt;
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  u[i] = -beta[i] / (2 * lambda[i]), u[j] = -beta[j] / (2 * lambda[j]), u[k] = (lo + hi) / 2;
+  const Eigen::Vector3d middle = mean + R * u;
+  if (!middle.allFinite()) return std::nullopt;
+  // The larger radius has the smaller |λ|.
+  const bool i_larger = std::abs(lambda[i]) <= std::abs(lambda[j]);
+  return TaperedAxis{middle, R.col(k), R.col(i_larger ? i : j), R.col(i_larger ? j : i), hi - lo};
+}
+
+// On the axis at the middle and ±l/4, approach and closing across it, as a cylinder's.
+void tapered_candidates(std::vector<GraspCandidate>& out, const GraspSource& source,
+                        const TaperedAxis& t) {
+  for (double s : {0.0, 0.25, -0.25})
+    add_perpendicular_pairs(out, source, t.middle + s * t.length * t.axis, t.a, t.b);
 }
 
 bool is_quadric(QuadricType t) {
@@ -260,8 +332,16 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
               all, {GraspSourceType::elliptic_cylinder, int(li), {c.id}, std::nullopt}, c);
           break;
         case QuadricType::one_sheet_hyperboloid:
-          hyperboloid_candidates(
-              all, {GraspSourceType::one_sheet_hyperboloid, int(li), {c.id}, std::nullopt}, c);
+          if (waist_inside(c)) {
+            hyperboloid_candidates(
+                all, {GraspSourceType::one_sheet_hyperboloid, int(li), {c.id}, std::nullopt}, c);
+            break;
+          }
+          [[fallthrough]];  // no waist: a flaring side, a taper
+        case QuadricType::other:
+          if (const auto axis = tapered_axis(mesh, c))
+            tapered_candidates(all, {GraspSourceType::tapered, int(li), {c.id}, std::nullopt},
+                               *axis);
           break;
         default:
           break;

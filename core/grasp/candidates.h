@@ -12,6 +12,10 @@
 //   plane_pair             two facing planar clusters: mid-plane, centre of their
 //                          overlap, approach along the overlap's axes, closing along
 //                          the normal                                                 8
+//   tapered                an "other" cluster that is an elliptic cone or a hyperboloid
+//   (beyond the paper)     of two sheets, on one side of its apex (a cup's, a tumbler's
+//                          or a funnel's side): on its axis at the middle and ±l/4, as
+//                          a cylinder's                                             24
 // Every level contributes; clusters too small to hold a pad are skipped
 // (cluster_can_hold_a_pad: by area and extent, never by face count).
 // Candidates that repeat another (same source type and same_grasp_pose: from another
@@ -37,7 +41,8 @@ enum class GraspSourceType {
   elliptic_cylinder,
   one_sheet_hyperboloid,
   constriction,
-  plane_pair
+  plane_pair,
+  tapered
 };
 std::string_view to_string(GraspSourceType type);
 

@@ -131,6 +131,36 @@ TEST(Warnings, NoCandidateSaysNoClusterIsLargeEnough) {
             "(pad_width²/4) and 5.5 mm across (pad_width/4))");
 }
 
+// Clusters large enough for a pad whose shapes give no candidate (a flaring hyperboloid
+// with its waist outside, a paraboloid's "other"): the hint says so, not that every
+// cluster is too small.
+TEST(Warnings, NoCandidateFromLargeClustersSaysTheirShapesGiveNone) {
+  const MeshInfo info = info_of(make_box({0.04, 0.04, 0.04}, 0.3));
+  Segmentation segmentation;
+  segmentation.levels.resize(2);
+  Cluster large;
+  large.faces = {0, 1, 2};
+  large.area_m2 = 0.004;
+  large.form.extent_min = {-0.03, -0.03, 0.01};
+  large.form.extent_max = {0.03, 0.03, 0.05};
+  large.form.type = QuadricType::one_sheet_hyperboloid;
+  Cluster other = large;
+  other.form.type = QuadricType::other;
+  segmentation.levels[0].clusters = {large, other};
+  segmentation.levels[1].clusters = {other};
+  const GripperParams gripper;
+  const PlanResult empty;
+  const auto w = answer_warnings(
+      {.info = &info, .gripper = &gripper, .segmentation = &segmentation, .plan = &empty});
+  ASSERT_EQ(w.size(), 1u) << all(w);
+  EXPECT_EQ(
+      w[0],
+      "no grasp: no candidate: the clusters large enough to carry a pad (one_sheet_hyperboloid "
+      "1, other 2, over all levels) have no shape a grasp is planned on (an ellipsoid, a "
+      "cylinder, a hyperboloid with its waist inside, a taper, a constriction between two "
+      "quadrics), and no two planes face each other within max_opening 85 mm");
+}
+
 TEST(Warnings, ARejectedScorePoseSaysWhy) {
   const MeshInfo info = info_of(make_box({0.06, 0.04, 0.1}, 0.3));
   const GripperParams gripper;

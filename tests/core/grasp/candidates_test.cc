@@ -183,6 +183,28 @@ TEST_P(Candidates, EllipticCylinderGives24PosesAtTheMiddleAndAQuarterLengthEachW
         << "an approach along the cylinder's axis";
 }
 
+// A quadric given in L by its symmetric 4 × 4 matrix (pᵀQ_L p = 0, p = [x, y, z, 1]),
+// in O through X_OL, as the fit's coefficients [x², y², z², xy, yz, zx, x, y, z, 1] of
+// f_O(p) = f_L(X_OL⁻¹ p).
+QuadricCoefficients coefficients_in_O(const Eigen::Matrix4d& Q_L, const Eigen::Isometry3d& X_OL) {
+  const Eigen::Matrix4d T = X_OL.inverse().matrix();
+  const Eigen::Matrix4d Q = T.transpose() * Q_L * T;
+  QuadricCoefficients f;
+  f << Q(0, 0), Q(1, 1), Q(2, 2), 2 * Q(0, 1), 2 * Q(1, 2), 2 * Q(0, 2), 2 * Q(0, 3), 2 * Q(1, 3),
+      2 * Q(2, 3), Q(3, 3);
+  return f;
+}
+
+// x²/a² + y²/b² − (z − z_apex)²/h² = 0 in L: a cone with semi-axes a and b at h from its
+// apex.
+QuadricCoefficients cone_coefficients(double a, double b, double h, double z_apex,
+                                      const Eigen::Isometry3d& X_OL) {
+  Eigen::Matrix4d Q_L = Eigen::Matrix4d::Zero();
+  Q_L(0, 0) = 1 / (a * a), Q_L(1, 1) = 1 / (b * b), Q_L(2, 2) = -1 / (h * h);
+  Q_L(2, 3) = Q_L(3, 2) = z_apex / (h * h), Q_L(3, 3) = -z_apex * z_apex / (h * h);
+  return coefficients_in_O(Q_L, X_OL);
+}
+
 TEST_P(Candidates, HyperboloidWithItsWaistInsideGives8PosesAtTheWaistCentre) {
   const Eigen::Isometry3d X = X_OL();
   const double a = 0.02, c = 0.03, half_height = 0.05;
@@ -199,26 +221,80 @@ TEST_P(Candidates, HyperboloidWithItsWaistInsideGives8PosesAtTheWaistCentre) {
       GraspSourceType::one_sheet_hyperboloid);
 }
 
-TEST_P(Candidates, HyperboloidWithItsWaistOutsideTheClusterGivesNone) {
-  // Only the flaring part above z = 15 mm: the narrowest section inside the cluster is
-  // its lower boundary, not a waist.
+TEST_P(Candidates, AHyperboloidWithItsWaistOutsideTheClusterIsATaperNotAWaist) {
+  // Only the flaring part above z = 15 mm of an elliptic hourglass: the narrowest
+  // section inside the cluster is its lower boundary, not a waist, so no waist pose;
+  // it is a tapered side (a cup's cone fitted with noise), held across its axis.
   const Eigen::Isometry3d X = X_OL();
-  const double a = 0.02, c = 0.03, half_height = 0.05;
-  const Mesh mesh_L = make_hourglass(a, c, half_height);
+  const double a = 0.02, b = 0.016, c = 0.03, half_height = 0.05;
+  Mesh mesh_L = make_hourglass(a, c, half_height);
+  for (auto& v : mesh_L.vertices) v.y() *= b / a;
   auto above = [&](int32_t f) {
     if (std::abs(face_normal(mesh_L, f).z()) >= 0.9) return false;
     for (int k = 0; k < 3; ++k)
       if (mesh_L.vertices[mesh_L.faces[f][k]].z() < 0.015) return false;
     return true;
   };
-  const Cluster upper = cluster_of(
+  Cluster upper = cluster_of(
       mesh_L, X, above,
-      form_of(QuadricType::one_sheet_hyperboloid, {1 / (a * a), 1 / (a * a), -1 / (c * c)}), 0);
+      form_of(QuadricType::one_sheet_hyperboloid, {1 / (a * a), 1 / (b * b), -1 / (c * c)}), 0);
+  Eigen::Matrix4d Q_L = Eigen::Matrix4d::Zero();
+  Q_L.diagonal() << 1 / (a * a), 1 / (b * b), -1 / (c * c), -1;
+  upper.coefficients = coefficients_in_O(Q_L, X);
   ASSERT_GT(upper.form.extent_min[2], 0.01);
-  ASSERT_GT(upper.area_m2, 10 * 0.022 * 0.022)
-      << "big enough to hold a pad: refused for its waist only";
+  ASSERT_GT(upper.area_m2, 10 * 0.022 * 0.022) << "big enough to hold a pad";
   const CandidateSet set =
       generate_candidates(transformed(mesh_L, X), one_level({upper}), GripperParams{});
+  const double lo = upper.form.extent_min[2], hi = upper.form.extent_max[2];
+  const Eigen::Vector3d axis = col(X, 2), middle = X * Eigen::Vector3d(0, 0, (lo + hi) / 2);
+  expect_poses_match(
+      set,
+      expected_poses({middle, middle + (hi - lo) / 4 * axis, middle - (hi - lo) / 4 * axis},
+                     {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)}),
+      GraspSourceType::tapered);
+}
+
+// A cup's side: a frustum from radius 27 mm (x) × 22 mm (y) at z = 0 to 40 × 32.6 mm at
+// z = 90 mm, the apex below it at z = −186.9 mm. Segmentation calls an exact cone
+// "other" (DESIGN §1.3); the planner grasps it like a cylinder, on its axis.
+TEST_P(Candidates, ATaperedClusterGives24PosesOnItsAxisAtTheMiddleAndAQuarterLengthEachWay) {
+  const Eigen::Isometry3d X = X_OL();
+  const double r0 = 0.027, r1 = 0.04, height = 0.09, squash = 0.815;
+  const double z_apex = -r0 * height / (r1 - r0);
+  Mesh mesh_L =
+      make_revolution({[&](double z) { return r0 + (r1 - r0) * z / height; }, 0, height}, 30, 96);
+  for (auto& v : mesh_L.vertices) v.y() *= squash;
+  Cluster side = cluster_of(
+      mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.9; },
+      form_of(QuadricType::other, Eigen::Vector3d::Zero()), 0);
+  side.coefficients = cone_coefficients(r0, squash * r0, -z_apex, z_apex, X);
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
+  const Eigen::Vector3d axis = col(X, 2), middle = X * Eigen::Vector3d(0, 0, height / 2);
+  expect_poses_match(
+      set,
+      expected_poses({middle, middle + height / 4 * axis, middle - height / 4 * axis},
+                     {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)}),
+      GraspSourceType::tapered);
+  // The larger radius (x) is the first approach, as a cylinder's.
+  ASSERT_FALSE(set.candidates.empty());
+  EXPECT_NEAR(std::abs(set.candidates[0].X_OG.linear().col(2).dot(col(X, 0))), 1, 1e-9);
+}
+
+// Both nappes of a cone in one cluster (its apex inside): a point, not a side to hold.
+TEST_P(Candidates, ATaperedClusterAcrossItsApexGivesNone) {
+  const Eigen::Isometry3d X = X_OL();
+  const double slope = 0.4, half_height = 0.05;
+  const Mesh mesh_L = make_revolution(
+      {[&](double z) { return 0.001 + slope * std::abs(z); }, -half_height, half_height, {0.0}}, 40,
+      96);
+  Cluster side = cluster_of(
+      mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.9; },
+      form_of(QuadricType::other, Eigen::Vector3d::Zero()), 0);
+  side.coefficients = cone_coefficients(slope, slope, 1.0, 0.0, X);
+  ASSERT_GT(side.area_m2, 10 * 0.022 * 0.022);
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
   EXPECT_EQ(set.candidates.size(), 0u);
   EXPECT_EQ(set.duplicates, 0u);
 }

@@ -223,6 +223,79 @@ TEST(Planner, APartThinnerThanTwiceTheClosingDepthIsTooThin) {
   EXPECT_EQ(pinched.stats.too_thin, 0u);
 }
 
+// A tumbler, 61.5 mm across at the bottom and 63 mm at the top, 100 mm tall: its side is
+// an exact cone, which the segmentation calls "other" (DESIGN §1.3), and before the
+// tapered candidates it got no grasp at all. Now it is held across its side, its pads'
+// width along the axis, each pad first touching at its wider edge; and so slight a
+// taper holds within 3 % of a straight cylinder as wide as its top.
+TEST(Planner, ATaperedTumblerIsHeldAcrossItsSideAsACylinderNearlyIs) {
+  const double r0 = 0.03075, r1 = 0.0315, height = 0.1;
+  const auto radius = [&](double z) { return r0 + (r1 - r0) * z / height; };
+  const Mesh tumbler = make_revolution({radius, 0, height}, 40, 96);
+  const Segmentation s = segment(tumbler, SegmentationOptions{});
+  for (const auto& level : s.levels) {
+    const auto side =
+        std::max_element(level.clusters.begin(), level.clusters.end(),
+                         [](const Cluster& a, const Cluster& b) { return a.area_m2 < b.area_m2; });
+    ASSERT_EQ(side->form.type, QuadricType::other) << "the side is not a cone: not this test";
+  }
+  const PlanningContext context = make_planning_context(tumbler, s);
+  const PlanOptions options;
+  const PlanResult r = plan(context, options);
+  ASSERT_FALSE(r.grasps.empty());
+  const Grasp& best = r.grasps[0];
+  ASSERT_TRUE(best.source);
+  EXPECT_EQ(best.source->type, GraspSourceType::tapered);
+  const Eigen::Vector3d p = best.X_OG.translation();
+  EXPECT_LT(p.head<2>().norm(), 1e-4) << "on the axis";
+  EXPECT_NEAR(best.X_OG.linear().col(2).z(), 0, 1e-9) << "the approach across the axis";
+  EXPECT_NEAR(best.X_OG.linear().col(0).z(), 0, 1e-9) << "the closing across the axis";
+  const double wide_edge = std::min(height, p.z() + options.gripper.pad_width / 2);
+  EXPECT_NEAR(best.width_m, 2 * radius(wide_edge), 2e-4);
+  // The independent referee (rasterised pads, no rays, no fitted surface) agrees.
+  const auto ref = referee_score(tumbler, best.X_OG, options.gripper);
+  EXPECT_NEAR(best.width_m, ref.width_m, 1e-4);
+  EXPECT_NEAR(best.stability_index / ref.stability_index, 1, 0.02);
+
+  const Mesh cylinder = make_cylinder(r1, height);
+  const Segmentation sc = segment(cylinder, SegmentationOptions{});
+  const PlanResult straight = plan(make_planning_context(cylinder, sc), options);
+  ASSERT_FALSE(straight.grasps.empty());
+  EXPECT_NEAR(best.stability_index / straight.grasps[0].stability_index, 1, 0.03);
+}
+
+// A cup 54 mm across at the bottom and 80 mm at the top, at the origin and 583 m from
+// it with its coordinates rounded to float32 as an STL stores them (~30 µm of noise):
+// the noisy side fits a hyperboloid without its waist rather than a cone, and is held
+// across its side all the same, as well as at the origin.
+TEST(Planner, ACupFarFromTheOriginIsHeldAsAtTheOrigin) {
+  const auto radius = [](double z) { return 0.027 + 0.013 * z / 0.09; };
+  const Mesh cup = make_revolution({radius, 0, 0.09}, 10, 96);
+  const Eigen::Vector3d far(500, -300, 20);
+  Mesh moved = cup;
+  for (auto& v : moved.vertices) v = (v + far).cast<float>().cast<double>();
+  const PlanOptions options;
+  double index[2];
+  for (const Mesh* m : {&cup, static_cast<const Mesh*>(&moved)}) {
+    const Segmentation s = segment(*m, SegmentationOptions{});
+    const auto side =
+        std::max_element(s.levels[0].clusters.begin(), s.levels[0].clusters.end(),
+                         [](const Cluster& a, const Cluster& b) { return a.area_m2 < b.area_m2; });
+    ASSERT_EQ(side->form.type, m == &cup ? QuadricType::other : QuadricType::one_sheet_hyperboloid)
+        << "not the fits this test is about";
+    const PlanResult r = plan(make_planning_context(*m, s), options);
+    ASSERT_FALSE(r.grasps.empty()) << (m == &cup ? "at the origin" : "far away");
+    ASSERT_TRUE(r.grasps[0].source);
+    EXPECT_EQ(r.grasps[0].source->type, GraspSourceType::tapered);
+    const Eigen::Vector3d p =
+        r.grasps[0].X_OG.translation() - (m == &cup ? Eigen::Vector3d::Zero() : far);
+    EXPECT_LT(p.head<2>().norm(), 1e-3) << "on the axis";
+    EXPECT_NEAR(r.grasps[0].width_m, 2 * radius(std::min(0.09, p.z() + 0.011)), 3e-4);
+    index[m == &cup ? 0 : 1] = r.grasps[0].stability_index;
+  }
+  EXPECT_NEAR(index[1] / index[0], 1, 0.01);
+}
+
 }  // namespace
 }  // namespace quadgrasp
 
