@@ -5,17 +5,17 @@
 //                          ± one of the other two                                   24
 //   elliptic_cylinder      on the axis at the middle and ±l/4; approach ±r₁ or ±r₂,
 //                          closing ± the other                                      24
-//   one_sheet_hyperboloid  waist centre (only when the waist lies inside the cluster);
+//   one_sheet_hyperboloid  waist centre (when the waist lies inside the cluster; else tapered);
 //                          approach ±r₁ or ±r₂ of the waist, closing ± the other      8
 //   constriction           two adjacent quadrics: at each one's section by the common
 //                          cutting plane, approach and closing along its axes       16
 //   plane_pair             two facing planar clusters: mid-plane, centre of their
 //                          overlap, approach along the overlap's axes, closing along
 //                          the normal                                                 8
-//   tapered                an "other" cluster that is an elliptic cone or a hyperboloid
-//   (beyond the paper)     of two sheets, on one side of its apex (a cup's, a tumbler's
-//                          or a funnel's side): on its axis at the middle and ±l/4, as
-//                          a cylinder's                                             24
+//   tapered                an "other" that is an elliptic cone or a hyperboloid of two
+//   (beyond the paper)     sheets, or a hyperboloid of one sheet without its waist, on
+//                          one side of its apex (a cup's, a tumbler's or a funnel's
+//                          side): on its axis at the middle and ±l/4, as a cylinder's 24
 // Every level contributes; clusters too small to hold a pad are skipped
 // (cluster_can_hold_a_pad: by area and extent, never by face count).
 // Candidates that repeat another (same source type and same_grasp_pose: from another
