@@ -198,11 +198,18 @@ struct PlaneEntry {
   double reach;
 };
 
-// The grasp point p_OT of a plane pair (object frame, metres), p's side first, or none:
-// the two face each other across the object (outward normals apart, a gap the stroke
-// spans) and their projections on p's plane overlap by a quarter pad's width both ways.
-std::optional<Eigen::Vector3d> plane_pair_p_OT(const Mesh& mesh, const PlaneEntry& pe,
-                                               const PlaneEntry& qe, const GripperParams& g) {
+// Where a plane pair is grasped: the centre of the overlap on the mid-plane (object
+// frame, metres) and the overlap's half-sides along p's plane axes u and v (metres).
+struct PairOverlap {
+  Eigen::Vector3d p_OT;
+  double half[2];
+};
+
+// The overlap of a plane pair, p's side first, or none: the two face each other across
+// the object (outward normals apart, a gap the stroke spans) and their projections on
+// p's plane overlap by a quarter pad's width both ways.
+std::optional<PairOverlap> plane_pair_overlap(const Mesh& mesh, const PlaneEntry& pe,
+                                              const PlaneEntry& qe, const GripperParams& g) {
   const Cluster &p = *pe.cluster, &q = *qe.cluster;
   const Eigen::Vector3d& n_p = pe.n;
   // The object lies between them: each outward normal points away from the other.
@@ -222,7 +229,9 @@ std::optional<Eigen::Vector3d> plane_pair_p_OT(const Mesh& mesh, const PlaneEntr
   }
   const double overlap = kPadShare * g.pad_width;
   if (hi[0] - lo[0] < overlap || hi[1] - lo[1] < overlap) return std::nullopt;
-  return p.form.center - 0.5 * gap * n_p + 0.5 * (lo[0] + hi[0]) * u + 0.5 * (lo[1] + hi[1]) * v;
+  return PairOverlap{
+      p.form.center - 0.5 * gap * n_p + 0.5 * (lo[0] + hi[0]) * u + 0.5 * (lo[1] + hi[1]) * v,
+      {0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1])}};
 }
 
 // Facing planes, each side of the object, a pad on each. A CAD model can have tens of
@@ -259,8 +268,8 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
   for (size_t i = 0; i < order.size(); ++i) order[i] = uint32_t(i);
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return lo(a) < lo(b); });
   struct Found {
-    uint32_t p, q;         // indices into planes, p's id the lower
-    Eigen::Vector3d p_OT;  // the grasp point, object frame, metres
+    uint32_t p, q;  // indices into planes, p's id the lower
+    PairOverlap overlap;
   };
   std::vector<Found> found;
   std::vector<uint32_t> active;  // the planes whose x interval reaches the sweep
@@ -277,8 +286,8 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
         continue;
       const bool a_first = planes[a].cluster->id < planes[b].cluster->id;
       const uint32_t p = a_first ? a : b, q = a_first ? b : a;
-      if (const auto p_OT = plane_pair_p_OT(mesh, planes[p], planes[q], g))
-        found.push_back({p, q, *p_OT});
+      if (const auto overlap = plane_pair_overlap(mesh, planes[p], planes[q], g))
+        found.push_back({p, q, *overlap});
     }
     active.push_back(b);
   }
@@ -288,10 +297,27 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
     const Cluster &p = *planes[f.p].cluster, &q = *planes[f.q].cluster;
     const Eigen::Vector3d u = axis(p.form, 0), v = axis(p.form, 1), n_p = planes[f.p].n;
     const GraspSource source{GraspSourceType::plane_pair, level_index, {p.id, q.id}, std::nullopt};
+    const Eigen::Vector3d& centre = f.overlap.p_OT;
     for (const Eigen::Vector3d& approach : {u, v})
       for (double sa : {1.0, -1.0})
         for (double sc : {1.0, -1.0})
-          out.push_back({source, grasp_pose(f.p_OT, sa * approach, sc * n_p)});
+          out.push_back({source, grasp_pose(centre, sa * approach, sc * n_p)});
+    // An overlap whose centre the fingers cannot reach from any of its edges, even
+    // backed off by a pad length (a cereal box's broad sides, a tray, a plate), is also
+    // held at its edges: the fingers in as far as they go, the palm `clearance` short
+    // of the edge. (Where the centre can be reached from one side, as a long rod's can,
+    // the centre's poses are enough.)
+    const double reach = g.finger_length + g.pad_length / 2;
+    const double depth = g.finger_length - g.pad_length / 2 - g.clearance;
+    if (!(f.overlap.half[0] > reach && f.overlap.half[1] > reach) || !(depth > g.pad_length / 2))
+      continue;
+    for (int axis = 0; axis < 2; ++axis) {
+      const Eigen::Vector3d approach = axis == 0 ? u : v;
+      for (double sa : {1.0, -1.0})
+        for (double sc : {1.0, -1.0})
+          out.push_back({source, grasp_pose(centre - (f.overlap.half[axis] - depth) * sa * approach,
+                                            sa * approach, sc * n_p)});
+    }
   }
 }
 

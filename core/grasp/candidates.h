@@ -11,7 +11,8 @@
 //                          cutting plane, approach and closing along its axes       16
 //   plane_pair             two facing planar clusters: mid-plane, centre of their
 //                          overlap, approach along the overlap's axes, closing along
-//                          the normal                                                 8
+//                          the normal; an overlap whose centre the fingers cannot
+//                          reach from any side also at each of its 4 edges       8 (+16)
 //   tapered                an "other" that is an elliptic cone or a hyperboloid of two
 //   (beyond the paper)     sheets, or a hyperboloid of one sheet without its waist, on
 //                          one side of its apex (a cup's, a tumbler's or a funnel's

@@ -345,6 +345,28 @@ TEST_P(Candidates, BoxGivesPlanePairsAcrossTheFacesThatFitTheStroke) {
   }
 }
 
+// A cereal box, 190 × 70 × 280 mm: only its broad sides (±y) fit the 85 mm stroke, and
+// from their centre the fingers (60 mm, the pads 38 mm long) cannot reach the middle of
+// a 190 or 280 mm side even backed off by a pad length (they reach 79 mm). So besides
+// the centre's poses there are poses at each edge of the overlap, the TCP
+// finger_length − pad_length/2 − clearance = 36 mm in from it, approach inwards.
+TEST_P(Candidates, ABroadBoxIsAlsoHeldAtTheEdgesOfItsBroadSides) {
+  const Eigen::Isometry3d X = X_OL();
+  const Mesh box_L = make_box({0.19, 0.07, 0.28});
+  const GripperParams g;
+  const CandidateSet set =
+      generate_candidates(transformed(box_L, X), one_level(box_faces(box_L, X)), g);
+  const double depth = g.finger_length - g.pad_length / 2 - g.clearance;
+  auto expected = expected_poses({X.translation()}, {col(X, 0), col(X, 2)}, {col(X, 1)});
+  for (const auto& [axis, half] : {std::pair{0, 0.095}, std::pair{2, 0.14}})
+    for (double sa : {1.0, -1.0}) {
+      const Eigen::Vector3d approach = sa * col(X, axis);
+      const Eigen::Vector3d p = X.translation() - (half - depth) * approach;
+      for (double sc : {1.0, -1.0}) expected.push_back(grasp_pose(p, approach, sc * col(X, 1)));
+    }
+  expect_poses_match(set, expected, GraspSourceType::plane_pair);
+}
+
 // An 8 × 8 × 200 mm rod, narrower than the 22 mm pad: each pair of long sides faces
 // over 8 mm, more than the quarter pad width (5.5 mm) a contact needs, so both pairs
 // are pinched; the 8 mm ends cannot carry a pad. A 5 mm rod gives none.

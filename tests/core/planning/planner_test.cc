@@ -264,6 +264,34 @@ TEST(Planner, ATaperedTumblerIsHeldAcrossItsSideAsACylinderNearlyIs) {
   EXPECT_NEAR(best.stability_index / straight.grasps[0].stability_index, 1, 0.03);
 }
 
+// A cereal box (190 × 70 × 280 mm) and a plate (200 mm across, 15 mm thick): the
+// faces that fit the stroke are too broad for the fingers to reach their centre from
+// any side, and both got no grasp (every pose at the centre collided). Each is now held
+// at the edges of its broad faces, the TCP 36 mm in (finger_length − pad_length/2 −
+// clearance) along the approach.
+TEST(Planner, ACerealBoxAndAPlateAreHeldAtTheEdgesOfTheirBroadFaces) {
+  const PlanOptions options;
+  const GripperParams& g = options.gripper;
+  const double depth = g.finger_length - g.pad_length / 2 - g.clearance;
+  const Mesh box = make_box({0.19, 0.07, 0.28});
+  const Mesh plate = make_cylinder(0.1, 0.015);
+  for (const auto& [mesh, thickness] : {std::pair{&box, 0.07}, std::pair{&plate, 0.015}}) {
+    const Segmentation s = segment(*mesh, SegmentationOptions{});
+    const PlanResult r = plan(make_planning_context(*mesh, s), options);
+    ASSERT_FALSE(r.grasps.empty());
+    for (const Grasp& grasp : r.grasps) {
+      EXPECT_NEAR(grasp.width_m, thickness, 1e-6);
+      // From the centre out to the TCP against the approach: an edge's distance less the
+      // depth the fingers reach (the box's 95 and 140 mm half-sides, the plate's radius).
+      const double out = -grasp.X_OG.translation().dot(grasp.X_OG.linear().col(2));
+      const bool at_an_edge = mesh == &box ? std::abs(out - (0.095 - depth)) < 1e-6 ||
+                                                 std::abs(out - (0.14 - depth)) < 1e-6
+                                           : std::abs(out - (0.1 - depth)) < 2e-3;
+      EXPECT_TRUE(at_an_edge) << out;
+    }
+  }
+}
+
 // A cup 54 mm across at the bottom and 80 mm at the top, at the origin and 583 m from
 // it with its coordinates rounded to float32 as an STL stores them (~30 µm of noise):
 // the noisy side fits a hyperboloid without its waist rather than a cone, and is held
