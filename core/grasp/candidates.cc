@@ -381,8 +381,26 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
     }
     plane_pair_candidates(all, mesh, level, int(li), gripper, deadline);
   }
-  // Repeats: keep the first (the finest level's) of each. Candidates sorted by their
-  // TCP's x are only compared within 1 mm of it.
+  // Repeats: keep the first (the finest level's) of each. A repeat has the same source
+  // type and pose, and its target is the same surface: some face of one's target
+  // clusters lies in the other's (one surface's clusters at two levels share faces; a
+  // tube's inner and outer walls, coaxial cylinders, share none). Candidates sorted by
+  // their TCP's x are only compared within 1 mm of it.
+  std::vector<std::vector<int32_t>> cluster_of_face;  // per level, made when first needed
+  const auto same_surface = [&](const GraspSource& a, const GraspSource& b) {
+    if (cluster_of_face.empty())
+      for (const SegmentationLevel& level : segmentation.levels) {
+        std::vector<int32_t>& of_face = cluster_of_face.emplace_back(mesh.faces.size(), -1);
+        for (const Cluster& c : level.clusters)
+          for (int32_t f : c.faces) of_face[f] = c.id;
+      }
+    const std::vector<int32_t>& b_of_face = cluster_of_face[b.level];
+    for (int32_t ca : a.clusters)
+      for (int32_t f : segmentation.levels[a.level].clusters[ca].faces)
+        if (std::find(b.clusters.begin(), b.clusters.end(), b_of_face[f]) != b.clusters.end())
+          return true;
+    return false;
+  };
   CandidateSet set;
   std::vector<size_t> order(all.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -394,7 +412,9 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
     for (size_t j = i + 1; j < order.size(); ++j) {
       const GraspCandidate &a = all[order[i]], &b = all[order[j]];
       if (b.X_OG.translation().x() - a.X_OG.translation().x() > 1e-3) break;
-      if (a.source.type != b.source.type || !same_grasp_pose(a.X_OG, b.X_OG)) continue;
+      if (a.source.type != b.source.type || !same_grasp_pose(a.X_OG, b.X_OG) ||
+          !same_surface(a.source, b.source))
+        continue;
       repeat[std::max(order[i], order[j])] = 1;  // the later one: coarser level
     }
   for (size_t i = 0; i < all.size(); ++i) {

@@ -205,6 +205,40 @@ QuadricCoefficients cone_coefficients(double a, double b, double h, double z_ape
   return coefficients_in_O(Q_L, X_OL);
 }
 
+// A paper towel tube: the walls' outer (22 mm) and inner (20 mm) sides are coaxial
+// cylinders, so their poses coincide. They are two surfaces, not one surface at two
+// levels: each keeps its 12 (the inner ones are rejected later, off target; before,
+// the outer ones were dropped as the inner ones' repeats and the tube got no grasp).
+TEST_P(Candidates, CoaxialCylindersAreTwoSurfacesNotRepeats) {
+  const Eigen::Isometry3d X = X_OL();
+  const double length = 0.25;
+  const Mesh outer = make_cylinder(0.022, length);
+  Mesh tube = outer;
+  const Mesh inner = make_cylinder(0.02, length);
+  const int32_t offset = int32_t(tube.vertices.size());
+  tube.vertices.insert(tube.vertices.end(), inner.vertices.begin(), inner.vertices.end());
+  for (const auto& F : inner.faces)
+    tube.faces.push_back({F[0] + offset, F[2] + offset, F[1] + offset});
+  const int32_t outer_faces = int32_t(outer.faces.size());
+  auto side = [&](int32_t f) { return std::abs(face_normal(tube, f).z()) < 0.5; };
+  const auto form = [](double r) {
+    return form_of(QuadricType::elliptic_cylinder, {1 / (r * r), 1 / (r * r), 0});
+  };
+  // The inner wall first, as the segmentation found them (ids are the clusters' indices).
+  const Cluster wall_in = cluster_of(
+      tube, X, [&](int32_t f) { return f >= outer_faces && side(f); }, form(0.02), 0);
+  const Cluster wall_out = cluster_of(
+      tube, X, [&](int32_t f) { return f < outer_faces && side(f); }, form(0.022), 1);
+  const CandidateSet set =
+      generate_candidates(transformed(tube, X), one_level({wall_in, wall_out}), GripperParams{});
+  ASSERT_EQ(set.candidates.size(), 24u);
+  EXPECT_EQ(set.duplicates, 24u) << "the mirror images only";
+  int on_outer = 0;
+  for (const GraspCandidate& c : set.candidates)
+    on_outer += c.source.clusters == std::vector<int32_t>{1};
+  EXPECT_EQ(on_outer, 12);
+}
+
 TEST_P(Candidates, HyperboloidWithItsWaistInsideGives8PosesAtTheWaistCentre) {
   const Eigen::Isometry3d X = X_OL();
   const double a = 0.02, c = 0.03, half_height = 0.05;
