@@ -73,13 +73,22 @@ void ellipsoid_candidates(std::vector<GraspCandidate>& out, const GraspSource& s
     }
 }
 
+// A cylinder shorter than the pad is wide (a bottle cap, a puck) is also approached
+// along its axis, closing across it: approached from the side, the pad overhangs both
+// its ends, into the table it stands on.
 void cylinder_candidates(std::vector<GraspCandidate>& out, const GraspSource& source,
-                         const Cluster& c) {
+                         const Cluster& c, const GripperParams& g) {
   const double l = c.form.extent_max[2] - c.form.extent_min[2];
   const Eigen::Vector3d middle = extent_center(c.form);
   for (double t : {0.0, 0.25, -0.25})
     add_perpendicular_pairs(out, source, middle + t * l * axis(c.form, 2), axis(c.form, 0),
                             axis(c.form, 1));
+  if (!(l < g.pad_width)) return;
+  for (int closing : {0, 1})
+    for (double sa : {1.0, -1.0})
+      for (double sc : {1.0, -1.0})
+        out.push_back(
+            {source, grasp_pose(middle, sa * axis(c.form, 2), sc * axis(c.form, closing))});
 }
 
 // Whether a hyperboloid cluster holds its waist: then it is a constriction.
@@ -355,7 +364,7 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
           break;
         case QuadricType::elliptic_cylinder:
           cylinder_candidates(
-              all, {GraspSourceType::elliptic_cylinder, int(li), {c.id}, std::nullopt}, c);
+              all, {GraspSourceType::elliptic_cylinder, int(li), {c.id}, std::nullopt}, c, gripper);
           break;
         case QuadricType::one_sheet_hyperboloid:
           if (waist_inside(c)) {

@@ -205,6 +205,26 @@ QuadricCoefficients cone_coefficients(double a, double b, double h, double z_ape
   return coefficients_in_O(Q_L, X_OL);
 }
 
+// A bottle cap, 30 × 24 mm across and 15 mm tall, shorter than the 22 mm pad is wide:
+// besides the side poses, approached along its axis at the middle, closing across it.
+TEST_P(Candidates, AShortCylinderIsAlsoApproachedAlongItsAxis) {
+  const Eigen::Isometry3d X = X_OL();
+  const double r1 = 0.015, r2 = 0.012, length = 0.015;
+  Mesh mesh_L = make_cylinder(r1, length);
+  for (auto& v : mesh_L.vertices) v.y() *= r2 / r1;
+  const Cluster side = cluster_of(
+      mesh_L, X, [&](int32_t f) { return std::abs(face_normal(mesh_L, f).z()) < 0.5; },
+      form_of(QuadricType::elliptic_cylinder, {1 / (r1 * r1), 1 / (r2 * r2), 0}), 0);
+  const CandidateSet set =
+      generate_candidates(transformed(mesh_L, X), one_level({side}), GripperParams{});
+  const Eigen::Vector3d axis = col(X, 2), middle = X.translation();
+  auto expected = expected_poses({middle, middle + length / 4 * axis, middle - length / 4 * axis},
+                                 {col(X, 0), col(X, 1)}, {col(X, 0), col(X, 1)});
+  for (const auto& p : expected_poses({middle}, {axis}, {col(X, 0), col(X, 1)}))
+    expected.push_back(p);
+  expect_poses_match(set, expected, GraspSourceType::elliptic_cylinder);
+}
+
 // A paper towel tube: the walls' outer (22 mm) and inner (20 mm) sides are coaxial
 // cylinders, so their poses coincide. They are two surfaces, not one surface at two
 // levels: each keeps its 12 (the inner ones are rejected later, off target; before,

@@ -292,6 +292,26 @@ TEST(Planner, ACerealBoxAndAPlateAreHeldAtTheEdgesOfTheirBroadFaces) {
   }
 }
 
+// A bottle cap (30 mm across, 15 mm tall) on a table: from the side the 22 mm pad
+// overhangs it into the table, and every pose was an obstacle. It is taken from above,
+// the pads across its diameter, their lower ends above the table.
+TEST(Planner, ABottleCapOnATableIsTakenFromAbove) {
+  const double height = 0.015;
+  Mesh cap = make_cylinder(0.015, height);
+  for (auto& v : cap.vertices) v.z() += height / 2;  // standing on z = 0
+  const Segmentation s = segment(cap, SegmentationOptions{});
+  PlanOptions options;
+  options.scene.obstacles.push_back(
+      ObstaclePlane{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()});
+  const PlanResult r = plan(make_planning_context(cap, s), options);
+  ASSERT_FALSE(r.grasps.empty());
+  for (const Grasp& g : r.grasps) {
+    EXPECT_NEAR(g.X_OG.linear().col(2).z(), -1, 1e-9) << "from above";
+    EXPECT_NEAR(g.width_m, 0.03, 1e-3);
+    EXPECT_GE(g.X_OG.translation().z() - options.gripper.pad_length / 2, 0) << "above the table";
+  }
+}
+
 // A cup 54 mm across at the bottom and 80 mm at the top, at the origin and 583 m from
 // it with its coordinates rounded to float32 as an STL stores them (~30 µm of noise):
 // the noisy side fits a hyperboloid without its waist rather than a cone, and is held
