@@ -320,12 +320,13 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
     const double depth = g.finger_length - g.pad_length / 2 - g.clearance;
     if (!(f.overlap.half[0] > reach && f.overlap.half[1] > reach) || !(depth > g.pad_length / 2))
       continue;
-    for (int axis = 0; axis < 2; ++axis) {
-      const Eigen::Vector3d approach = axis == 0 ? u : v;
+    for (int side = 0; side < 2; ++side) {
+      const Eigen::Vector3d approach = side == 0 ? u : v;
+      const double in_from_centre = f.overlap.half[side] - depth;
       for (double sa : {1.0, -1.0})
         for (double sc : {1.0, -1.0})
-          out.push_back({source, grasp_pose(centre - (f.overlap.half[axis] - depth) * sa * approach,
-                                            sa * approach, sc * n_p)});
+          out.push_back({source, grasp_pose(centre - in_from_centre * sa * approach, sa * approach,
+                                            sc * n_p)});
     }
   }
 }

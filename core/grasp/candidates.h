@@ -4,7 +4,8 @@
 //   ellipsoid              TCP at the bounded cluster's centre; approach ±rᵢ, closing
 //                          ± one of the other two                                   24
 //   elliptic_cylinder      on the axis at the middle and ±l/4; approach ±r₁ or ±r₂,
-//                          closing ± the other                                      24
+//                          closing ± the other; shorter than the pad is wide (a
+//                          cap), also at the middle along ±axis, closing ±r₁ or ±r₂ 24 (+8)
 //   one_sheet_hyperboloid  waist centre (when the waist lies inside the cluster; else tapered);
 //                          approach ±r₁ or ±r₂ of the waist, closing ± the other      8
 //   constriction           two adjacent quadrics: at each one's section by the common
@@ -12,15 +13,16 @@
 //   plane_pair             two facing planar clusters: mid-plane, centre of their
 //                          overlap, approach along the overlap's axes, closing along
 //                          the normal; an overlap whose centre the fingers cannot
-//                          reach from any side also at each of its 4 edges       8 (+16)
+//                          reach from any side also at each of its 4 edges        8 (+8)
 //   tapered                an "other" that is an elliptic cone or a hyperboloid of two
 //   (beyond the paper)     sheets, or a hyperboloid of one sheet without its waist, on
 //                          one side of its apex (a cup's, a tumbler's or a funnel's
 //                          side): on its axis at the middle and ±l/4, as a cylinder's 24
 // Every level contributes; clusters too small to hold a pad are skipped
 // (cluster_can_hold_a_pad: by area and extent, never by face count).
-// Candidates that repeat another (same source type and same_grasp_pose: from another
-// level, or the mirror image a half turn about the approach) are dropped and counted.
+// Candidates that repeat another (same source type, same_grasp_pose and a target that
+// shares faces with the other's: the same surface from another level, or the mirror
+// image a half turn about the approach) are dropped and counted.
 // Pure function.
 #pragma once
 
