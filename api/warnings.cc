@@ -108,21 +108,18 @@ std::string plan_no_grasp(const WarningInputs& in, const Eigen::Vector3d& size) 
     return "no grasp: " + std::to_string(s.candidates) + " candidates, none kept";
   if (size.minCoeff() > g.max_opening)
     return "no grasp: no candidate: " + wider_than_the_stroke(size, g);
+  // The largest cluster, and by type those that can carry a pad: when there are some,
+  // they gave no candidate because their shapes are none that candidates.h grasps (its
+  // table) and no two of them face each other.
   const Cluster* largest = nullptr;
-  size_t clusters = 0;
+  std::map<std::string_view, size_t> holding;
   if (in.segmentation)
     for (const auto& level : in.segmentation->levels)
       for (const auto& c : level.clusters) {
-        ++clusters;
         if (!largest || c.area_m2 > largest->area_m2) largest = &c;
+        if (cluster_can_hold_a_pad(c, g)) ++holding[to_string(c.form.type)];
       }
   if (!largest) return "no grasp: no candidate: the segmentation has no cluster";
-  // Clusters that can carry a pad and still gave no candidate: their shapes are none
-  // that candidates.h grasps (its table), and no two of them face each other.
-  std::map<std::string_view, size_t> holding;
-  for (const auto& level : in.segmentation->levels)
-    for (const auto& c : level.clusters)
-      if (cluster_can_hold_a_pad(c, g)) ++holding[to_string(c.form.type)];
   if (!holding.empty()) {
     std::string out = "no grasp: no candidate: the clusters large enough to carry a pad (";
     for (auto it = holding.begin(); it != holding.end(); ++it)

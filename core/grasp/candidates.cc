@@ -120,9 +120,9 @@ struct TaperedAxis {
 // f(mean). The axis is the line through the sections' centres, uᵢ = −βᵢ/(2λᵢ) for the
 // two others; along it the section at u_k = s is Σ λᵢ(uᵢ − uᵢ⁰)² = −F(s) with
 // F(s) = λ_k s² + β_k s + f(mean) − Σ βᵢ²/(4λᵢ): an ellipse where λᵢF(s) < 0.
+// generate_candidates() asks it of those two types only.
 std::optional<TaperedAxis> tapered_axis(const Mesh& mesh, const Cluster& c) {
-  const bool flaring = c.form.type == QuadricType::one_sheet_hyperboloid && !waist_inside(c);
-  if (!(c.form.type == QuadricType::other || flaring) || c.vertices.empty()) return std::nullopt;
+  if (c.vertices.empty()) return std::nullopt;
   const Eigen::Matrix3d A = quadratic_part(c.coefficients);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A);
   const Eigen::Vector3d lambda = es.eigenvalues();  // increasing
@@ -396,19 +396,13 @@ CandidateSet generate_candidates(const Mesh& mesh, const Segmentation& segmentat
   // clusters lies in the other's (one surface's clusters at two levels share faces; a
   // tube's inner and outer walls, coaxial cylinders, share none). Candidates sorted by
   // their TCP's x are only compared within 1 mm of it.
-  std::vector<std::vector<int32_t>> cluster_of_face;  // per level, made when first needed
   const auto same_surface = [&](const GraspSource& a, const GraspSource& b) {
-    if (cluster_of_face.empty())
-      for (const SegmentationLevel& level : segmentation.levels) {
-        std::vector<int32_t>& of_face = cluster_of_face.emplace_back(mesh.faces.size(), -1);
-        for (const Cluster& c : level.clusters)
-          for (int32_t f : c.faces) of_face[f] = c.id;
-      }
-    const std::vector<int32_t>& b_of_face = cluster_of_face[b.level];
     for (int32_t ca : a.clusters)
       for (int32_t f : segmentation.levels[a.level].clusters[ca].faces)
-        if (std::find(b.clusters.begin(), b.clusters.end(), b_of_face[f]) != b.clusters.end())
-          return true;
+        for (int32_t cb : b.clusters) {
+          const std::vector<int32_t>& faces = segmentation.levels[b.level].clusters[cb].faces;
+          if (std::binary_search(faces.begin(), faces.end(), f)) return true;  // sorted
+        }
     return false;
   };
   CandidateSet set;

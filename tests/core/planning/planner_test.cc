@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "core/planning/planner.h"
@@ -223,6 +224,13 @@ TEST(Planner, APartThinnerThanTwiceTheClosingDepthIsTooThin) {
   EXPECT_EQ(pinched.stats.too_thin, 0u);
 }
 
+// The largest cluster of a level: a cup's or a tumbler's side.
+const Cluster& largest_cluster(const SegmentationLevel& level) {
+  return *std::max_element(
+      level.clusters.begin(), level.clusters.end(),
+      [](const Cluster& a, const Cluster& b) { return a.area_m2 < b.area_m2; });
+}
+
 // A tumbler, 61.5 mm across at the bottom and 63 mm at the top, 100 mm tall: its side is
 // an exact cone, which the segmentation calls "other" (DESIGN §1.3), and before the
 // tapered candidates it got no grasp at all. Now it is held across its side, its pads'
@@ -234,10 +242,8 @@ TEST(Planner, ATaperedTumblerIsHeldAcrossItsSideAsACylinderNearlyIs) {
   const Mesh tumbler = make_revolution({radius, 0, height}, 40, 96);
   const Segmentation s = segment(tumbler, SegmentationOptions{});
   for (const auto& level : s.levels) {
-    const auto side =
-        std::max_element(level.clusters.begin(), level.clusters.end(),
-                         [](const Cluster& a, const Cluster& b) { return a.area_m2 < b.area_m2; });
-    ASSERT_EQ(side->form.type, QuadricType::other) << "the side is not a cone: not this test";
+    ASSERT_EQ(largest_cluster(level).form.type, QuadricType::other)
+        << "the side is not a cone: not this test";
   }
   const PlanningContext context = make_planning_context(tumbler, s);
   const PlanOptions options;
@@ -326,10 +332,8 @@ TEST(Planner, ACupFarFromTheOriginIsHeldAsAtTheOrigin) {
   double index[2];
   for (const Mesh* m : {&cup, static_cast<const Mesh*>(&moved)}) {
     const Segmentation s = segment(*m, SegmentationOptions{});
-    const auto side =
-        std::max_element(s.levels[0].clusters.begin(), s.levels[0].clusters.end(),
-                         [](const Cluster& a, const Cluster& b) { return a.area_m2 < b.area_m2; });
-    ASSERT_EQ(side->form.type, m == &cup ? QuadricType::other : QuadricType::one_sheet_hyperboloid)
+    ASSERT_EQ(largest_cluster(s.levels[0]).form.type,
+              m == &cup ? QuadricType::other : QuadricType::one_sheet_hyperboloid)
         << "not the fits this test is about";
     const PlanResult r = plan(make_planning_context(*m, s), options);
     ASSERT_FALSE(r.grasps.empty()) << (m == &cup ? "at the origin" : "far away");
