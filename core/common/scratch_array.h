@@ -1,9 +1,11 @@
 // A fixed-size array of trivially copyable elements for large, short-lived work buffers
 // (the segmentation's moments: 280 bytes a face, 28 MB for 100k faces), neither zeroed
-// nor constructed: every element must be written before it is read. Of 2 MiB or more,
-// its memory is asked for as transparent huge pages (madvise), so that filling it takes
-// a page fault per 2 MiB, not per 4 KiB (28 MB: ~3 ms instead of ~18 ms of faults on
-// this VM; the kernel may decline, which costs nothing but the faults). Move-only.
+// nor constructed: every element must be written before it is read. Of 256 KiB or more
+// (what the server's malloc maps afresh anyway, cli_serve.cc), its memory is asked for as
+// transparent huge pages (madvise; rounded up to 2 MiB), so that filling it takes a page
+// fault per 2 MiB, not per 4 KiB (28 MB: ~3 ms instead of ~18 ms of faults on this VM; a
+// 1 MB array: one fault instead of 256 at ~9 µs; the kernel may decline, which costs
+// nothing but the faults). Move-only.
 #pragma once
 
 #include <sys/mman.h>
@@ -24,10 +26,10 @@ class ScratchArray {
  public:
   ScratchArray() = default;
   explicit ScratchArray(size_t n) : size_(n) {
-    constexpr size_t kHuge = size_t(2) << 20;
+    constexpr size_t kHuge = size_t(2) << 20, kHugeFrom = size_t(256) << 10;
     const size_t bytes = n * sizeof(T);
     if (bytes == 0) return;
-    if (bytes >= kHuge) {
+    if (bytes >= kHugeFrom) {
       const size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;  // aligned_alloc's rule
       data_.reset(static_cast<T*>(std::aligned_alloc(kHuge, rounded)));
       if (data_) madvise(data_.get(), rounded, MADV_HUGEPAGE);

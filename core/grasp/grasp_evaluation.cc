@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/geometry/mesh_inside.h"
 #include "core/mechanics/stability.h"
@@ -120,9 +121,11 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   thread_local std::vector<Kept> kept;
   kept.clear();
   const FaceMoments& fm = *s.face_moments;
+  FaceMoments::Figures scratch;
   for (int32_t f : candidates) {
-    if (fm.normals[f].dot(x_P) >= 0) continue;  // faces away from the pad
-    const Eigen::Vector3d u = R_PO * (fm.centroids[f] - reach.p_SB);
+    const FaceMoments::Figures& face = fm.face(f, scratch);
+    if (face.normal().dot(x_P) >= 0) continue;  // faces away from the pad
+    const Eigen::Vector3d u = R_PO * (face.centroid() - reach.p_SB);
     if ((u.array() < reach.lo.array()).any() || (u.array() > reach.hi.array()).any()) continue;
     int32_t group = 0;
     if (s.cluster_of_face && !s.target_clusters.empty()) {
@@ -151,8 +154,8 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
     if (own.size() >= 3) {
       if (auto fit = fit_faces(fm, own)) {
         if (fit->rms_error_m > 0.1 * g.closing_depth) return {};
-        box.lo.tail<2>().array() -= fm.half_face_size_m;
-        box.hi.tail<2>().array() += fm.half_face_size_m;
+        box.lo.tail<2>().array() -= fm.refit().half_face_size_m;
+        box.hi.tail<2>().array() += fm.refit().half_face_size_m;
         QuadricPiece piece{fit->f_O, box, std::nullopt};
         if (s.ccp) {
           const Eigen::Vector3d n = (kept[i].group == s.ccp_cluster ? 1.0 : -1.0) * s.ccp->normal;
@@ -182,6 +185,8 @@ bool starts_inside(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP) {
 
 GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
                                const GripperParams& g, const PadSampling& sampling) {
+  if (s.model == ContactModelKind::quadric && !s.face_moments)
+    throw std::invalid_argument("evaluate_grasp: the quadric contact model needs face moments");
   GraspEvaluation out;
   out.X_OG = X_OG;
   const double start = g.max_opening / 2;

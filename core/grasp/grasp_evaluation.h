@@ -56,7 +56,8 @@ enum class RejectReason {
 std::string_view to_string(RejectReason reason);
 
 // What a pose is evaluated against: the mesh (always), the face moments the quadric
-// model refits from, the target and, for a constriction, its cutting plane.
+// model refits from (that model needs them: evaluate_grasp() throws
+// std::invalid_argument without), the target and, for a constriction, its cutting plane.
 struct GraspSurfaces {
   const Mesh* mesh = nullptr;
   const MeshRaySurface* mesh_surface = nullptr;

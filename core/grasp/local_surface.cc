@@ -8,21 +8,14 @@
 
 namespace quadgrasp {
 
-FaceMoments face_moments(const Mesh& mesh) {
-  FaceMoments out;
+RefitFrame refit_frame(const Mesh& mesh) {
+  RefitFrame out;
   out.frame = normalized_frame(mesh);
-  out.faces.reserve(mesh.faces.size());
-  out.centroids.reserve(mesh.faces.size());
-  out.normals.reserve(mesh.faces.size());
   std::vector<double> edges;
   edges.reserve(mesh.faces.size());
   for (const Face& f : mesh.faces) {
     const Eigen::Vector3d &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]],
                           &c = mesh.vertices[f[2]];
-    out.faces.push_back(triangle_moments(out.frame.to_normalized(a), out.frame.to_normalized(b),
-                                         out.frame.to_normalized(c)));
-    out.centroids.push_back((a + b + c) / 3);
-    out.normals.push_back((b - a).cross(c - a).normalized());
     edges.push_back(std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()}));
   }
   if (!edges.empty()) {
@@ -30,6 +23,43 @@ FaceMoments face_moments(const Mesh& mesh) {
     out.half_face_size_m = edges[edges.size() / 2] / 2;
   }
   return out;
+}
+
+FaceMoments::FaceMoments(const Mesh& mesh, const RefitFrame& refit)
+    : mesh_(&mesh),
+      refit_(&refit),
+      state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)),
+      faces_(mesh.faces.size()) {}
+
+FaceMoments::Figures FaceMoments::figures(size_t f) const {
+  const auto& corners = mesh_->faces[f];
+  const Eigen::Vector3d &a = mesh_->vertices[corners[0]], &b = mesh_->vertices[corners[1]],
+                        &c = mesh_->vertices[corners[2]];
+  const NormalizedFrame& frame = refit_->frame;
+  const Eigen::Vector3d centroid = (a + b + c) / 3, normal = (b - a).cross(c - a).normalized();
+  return {triangle_moments(frame.to_normalized(a), frame.to_normalized(b), frame.to_normalized(c)),
+          {centroid.x(), centroid.y(), centroid.z()},
+          {normal.x(), normal.y(), normal.z()}};
+}
+
+bool FaceMoments::fill(int32_t block) const {
+  uint8_t expected = kEmpty;
+  if (!state_[block].compare_exchange_strong(expected, kBusy, std::memory_order_acquire))
+    return expected == kReady;
+  const size_t begin = size_t(block) << kBlockBits;
+  const size_t end = std::min(mesh_->faces.size(), begin + (size_t(1) << kBlockBits));
+  for (size_t f = begin; f < end; ++f) faces_[f] = figures(f);
+  state_[block].store(kReady, std::memory_order_release);
+  return true;
+}
+
+size_t FaceMoments::kept() const {
+  size_t n = 0;
+  const size_t blocks = (mesh_->faces.size() >> kBlockBits) + 1;
+  for (size_t b = 0; b < blocks; ++b)
+    if (state_[b].load(std::memory_order_acquire) == kReady)
+      n += std::min(mesh_->faces.size(), (b + 1) << kBlockBits) - (b << kBlockBits);
+  return n;
 }
 
 void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
@@ -67,13 +97,15 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
 std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& faces) {
   if (faces.empty()) return std::nullopt;
   QuadricMoments m;
-  for (int32_t f : faces) m += moments.faces[f];
+  FaceMoments::Figures scratch;
+  for (int32_t f : faces) m += moments.face(f, scratch).moments;
   // A flat patch must be a plane: Taubin's answer for it is the squared plane, which
   // never changes sign and so is never entered. Same rule as the segmentation's.
   const PlaneFit plane = fit_plane(m);
   QuadricCoefficients f_N;
   const QuadricFit quadric = faces.size() < 12 ? QuadricFit{} : fit_quadric(m);
-  const double scale_sq = moments.frame.scale * moments.frame.scale;
+  const NormalizedFrame& frame = moments.refit().frame;
+  const double scale_sq = frame.scale * frame.scale;
   double mean_sq;
   if (faces.size() < 12 ||
       plane.mean_sq_distance <= std::max(4 * quadric.mean_sq_distance, 1e-12 / scale_sq)) {
@@ -85,15 +117,16 @@ std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<
     f_N = quadric.coefficients;
     mean_sq = quadric.mean_sq_distance;
   }
-  QuadricCoefficients f_O = to_object_frame(f_N, moments.frame);
+  QuadricCoefficients f_O = to_object_frame(f_N, frame);
   // The sign from a sample of the faces: the fit's gradient against their normals.
   double agreement = 0;
   const size_t stride = std::max<size_t>(1, faces.size() / 16);
-  for (size_t k = 0; k < faces.size(); k += stride)
-    agreement +=
-        gradient(f_O, moments.centroids[faces[k]]).normalized().dot(moments.normals[faces[k]]);
+  for (size_t k = 0; k < faces.size(); k += stride) {
+    const FaceMoments::Figures& face = moments.face(faces[k], scratch);
+    agreement += gradient(f_O, face.centroid()).normalized().dot(face.normal());
+  }
   if (agreement < 0) f_O = -f_O;
-  return LocalFit{f_O, std::sqrt(mean_sq) * moments.frame.scale};
+  return LocalFit{f_O, std::sqrt(mean_sq) * frame.scale};
 }
 
 }  // namespace quadgrasp

@@ -5,33 +5,84 @@
 // 0.5 mm, enough to turn the true two-patch contact (CC2) into one patch and cost 10 %
 // of e_n. So the pad first touches the cluster's quadric, and then the target's faces
 // within reach of the pad (its footprint, from 3 mm before the first touch to 3 mm past
-// the closing depth) are fitted again, one quadric per target cluster, with the
-// moments precomputed per face: the pad's rays are cast on those. Few faces (< 12)
-// give a plane fit. Where no quadric fits the faces under a pad (a cap's rim and the
-// flare below it, rms error over a tenth of the closing depth) the caller presses that
-// pad on the mesh instead. Pure functions; FaceMoments is immutable and shareable.
+// the closing depth) are fitted again, one quadric per target cluster, from the moments
+// of each face (computed once per plan): the pad's rays are cast on those. Few faces
+// (< 12) give a plane fit. Where no quadric fits the faces under a pad (a cap's rim and
+// the flare below it, rms error over a tenth of the closing depth) the caller presses
+// that pad on the mesh instead. Pure functions, besides what FaceMoments keeps.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "core/common/mesh.h"
+#include "core/common/scratch_array.h"
 #include "core/geometry/quadric_fit.h"
 #include "core/geometry/quadric_moments.h"
 #include "core/geometry/triangle_bvh.h"
 
 namespace quadgrasp {
 
-// What the refit needs per face, computed once per mesh.
-struct FaceMoments {
+// What the refit needs of the whole mesh, computed once per mesh: the frame its moments
+// are taken in and the faces' typical size. The per-face figures are not kept with the
+// mesh (they would cost a cached mesh 328 B a face): FaceMoments computes them as asked.
+struct RefitFrame {
   NormalizedFrame frame;
-  std::vector<QuadricMoments> faces;       // per mesh face, in `frame`
-  std::vector<Eigen::Vector3d> centroids;  // per face, in O, metres
-  std::vector<Eigen::Vector3d> normals;    // unit, outward (counter-clockwise), in O
-  double half_face_size_m = 0;             // half the median longest edge
+  double half_face_size_m = 0;  // half the median longest edge
 };
-FaceMoments face_moments(const Mesh& mesh);
+RefitFrame refit_frame(const Mesh& mesh);
+
+// What the refit needs per face: its moments in the RefitFrame, its centroid and unit
+// outward (counter-clockwise) normal in O, metres. Computed when first asked for, a
+// block of 32 consecutive faces at a time, and kept while the object lives: one object
+// per plan, which asks for the same faces many times over (a pad's ~300 per evaluation,
+// ~500 evaluations: ~85 % of the shipped bottle's faces, once each). The same bits as
+// computing every face at once. Thread-safe: any number of threads may ask at once; a
+// thread that finds the block being filled by another computes its face into `scratch`
+// rather than wait. The mesh and the frame must outlive it.
+class FaceMoments {
+ public:
+  struct Figures {
+    QuadricMoments moments;
+    std::array<double, 3> p_OC, n_O;  // centroid, normal
+    using Vector = Eigen::Map<const Eigen::Vector3d>;
+    Vector centroid() const { return Vector(p_OC.data()); }
+    Vector normal() const { return Vector(n_O.data()); }
+  };
+  FaceMoments(const Mesh& mesh, const RefitFrame& refit);
+  FaceMoments(const FaceMoments&) = delete;
+  FaceMoments& operator=(const FaceMoments&) = delete;
+
+  // Face f's figures: the kept ones, or `scratch` holding them.
+  const Figures& face(int32_t f, Figures& scratch) const {
+    const int32_t block = f >> kBlockBits;
+    if (state_[block].load(std::memory_order_acquire) == kReady || fill(block)) return faces_[f];
+    return scratch = figures(f);
+  }
+  const RefitFrame& refit() const { return *refit_; }
+  // How many faces are kept (for tests and benchmarks).
+  size_t kept() const;
+
+ private:
+  static constexpr uint8_t kEmpty = 0, kBusy = 1, kReady = 2;
+  static constexpr int kBlockBits = 5;
+  Figures figures(size_t f) const;
+  // Computes the block's faces and returns true, or false when another thread has it.
+  bool fill(int32_t block) const;
+
+  const Mesh* mesh_;
+  const RefitFrame* refit_;
+  std::unique_ptr<std::atomic<uint8_t>[]> state_;  // per block: kEmpty, kBusy, kReady
+  // Room for every face, written only where asked, a block before its state turns
+  // kReady. On huge pages: a page fault costs ~9 µs on this VM, and a plan would take
+  // 1,500 of 4 KiB for the 19k-face bottle (the server maps every array of its own).
+  mutable ScratchArray<Figures> faces_;
+};
 
 // Faces whose centroid lies in the axis-aligned box [lo, hi] (O, metres), in the BVH's
 // leaf order; the box is grown by 1e-9 m, so every face whose exact centroid

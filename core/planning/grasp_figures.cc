@@ -10,7 +10,7 @@
 namespace quadgrasp {
 
 GraspSurfaces surfaces_for(const PlanningContext& c, const GraspSource& source,
-                           ContactModelKind model) {
+                           ContactModelKind model, const FaceMoments* moments) {
   GraspSurfaces s;
   s.mesh = c.mesh;
   s.mesh_surface = &c.mesh_surface;
@@ -18,16 +18,17 @@ GraspSurfaces surfaces_for(const PlanningContext& c, const GraspSource& source,
   s.target_clusters = source.clusters;
   std::sort(s.target_clusters.begin(), s.target_clusters.end());
   s.model = model;
-  s.face_moments = &c.face_moments;
+  s.face_moments = moments;
   if (source.ccp) s.ccp = source.ccp, s.ccp_cluster = source.clusters[0];
   return s;
 }
 
-GraspSurfaces untargeted_surfaces(const PlanningContext& c, ContactModelKind model) {
+GraspSurfaces untargeted_surfaces(const PlanningContext& c, ContactModelKind model,
+                                  const FaceMoments* moments) {
   GraspSurfaces s;
   s.mesh = c.mesh;
   s.mesh_surface = &c.mesh_surface;
-  s.face_moments = &c.face_moments;
+  s.face_moments = moments;
   s.model = model;
   return s;
 }

@@ -34,11 +34,13 @@
 namespace quadgrasp {
 
 // The surfaces a source's grasp is judged on (its target clusters, a constriction's
-// cutting plane), with the given contact model.
+// cutting plane), with the given contact model; the quadric model needs `moments`
+// (FaceMoments of c's mesh and refit frame), the mesh model none.
 GraspSurfaces surfaces_for(const PlanningContext& c, const GraspSource& source,
-                           ContactModelKind model);
+                           ContactModelKind model, const FaceMoments* moments = nullptr);
 // No target: each pad is judged on whatever it touches first.
-GraspSurfaces untargeted_surfaces(const PlanningContext& c, ContactModelKind model);
+GraspSurfaces untargeted_surfaces(const PlanningContext& c, ContactModelKind model,
+                                  const FaceMoments* moments = nullptr);
 
 // A grasp with the evaluation's pose, width, contacts and index; no other figure.
 Grasp to_grasp(const GraspEvaluation& e, std::optional<GraspSource> source);

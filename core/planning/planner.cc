@@ -62,7 +62,7 @@ PlanningContext make_mesh_structures(const Mesh& mesh, StructureThreads threads)
     collision =
         std::async(std::launch::async, [&mesh] { return make_object_collision_model(mesh); });
   c.mesh_surface = make_mesh_ray_surface(mesh);
-  c.face_moments = face_moments(mesh);
+  c.refit = refit_frame(mesh);
   c.mass = mass_properties(mesh);
   c.collision = collision.valid() ? collision.get() : make_object_collision_model(mesh);
   c.memo = std::make_shared<PlanMemo>();
@@ -187,12 +187,13 @@ struct Seeds {
   std::vector<size_t> alive;
 };
 Seeds seed_candidates(const PlanningContext& c, const CandidateSet& set, const PlanOptions& options,
-                      const Checker& checker, ThreadPool* pool, PlanStats& stats) {
+                      const FaceMoments& moments, const Checker& checker, ThreadPool* pool,
+                      PlanStats& stats) {
   const size_t n = set.candidates.size();
   Seeds seeds{std::vector<GraspEvaluation>(n), std::vector<GraspSurfaces>(n), {}};
   parallel_for(pool, n, [&](size_t i) {
     if ((i & 15) == 0) options.deadline.check();
-    seeds.surfaces[i] = surfaces_for(c, set.candidates[i].source, options.contact_model);
+    seeds.surfaces[i] = surfaces_for(c, set.candidates[i].source, options.contact_model, &moments);
     seeds.evaluations[i] = checker.seed(set.candidates[i].X_OG, seeds.surfaces[i]);
   });
   for (size_t i = 0; i < n; ++i) {
@@ -386,7 +387,9 @@ PlanResult plan_with(const PlanningContext& c, const PlanOptions& options, Threa
 
   const auto scene = make_scene_collision_model(options.scene);
   const Checker checker{c, scene.get(), options.scene.object_pose(), g, cache};
-  const Seeds seeds = seed_candidates(c, set, options, checker, pool, result.stats);
+  // The faces' moments this plan's refits need, computed as they are asked for.
+  const FaceMoments moments(*c.mesh, c.refit);
+  const Seeds seeds = seed_candidates(c, set, options, moments, checker, pool, result.stats);
   const std::vector<size_t>& alive = seeds.alive;
 
   // Refine every survivor: no bound on what refinement gains is known that is tighter

@@ -2,9 +2,10 @@
 // (collision: the next stage) → scoring → ranking, spread over a worker pool.
 //
 // A PlanningContext holds what does not depend on the gripper: the mesh, its
-// segmentation, the BVHs (rays, FCL), the per-face moments of the quadric model, the
-// face → cluster map of every level and the mass properties. Build it once per mesh
-// (it is what the server caches) and share it: plan() and score() only read it.
+// segmentation, the BVHs (rays, FCL), the quadric model's refit frame (each plan computes
+// the moments of the faces it refits: FaceMoments), the face → cluster map of every
+// level and the mass properties. Build it once per mesh (it is what the server caches)
+// and share it: plan() and score() only read it.
 //
 // Cheap rejections run first. Every candidate's pads are closed at its seed pose
 // (no_contact, off_target, width); a survivor whose palm or finger roots hit the
@@ -85,7 +86,7 @@ struct PlanningContext {
   const Mesh* mesh = nullptr;
   const Segmentation* segmentation = nullptr;
   MeshRaySurface mesh_surface;
-  FaceMoments face_moments;                               // for the quadric model's refit
+  RefitFrame refit;  // for the quadric model's refit: each plan its own FaceMoments
   std::shared_ptr<const ObjectCollisionModel> collision;  // FCL's BVH of the object
   std::vector<std::vector<int32_t>> cluster_of_face;      // per level
   MassProperties mass;
@@ -102,7 +103,7 @@ struct PlanningContext {
 };
 // Keeps pointers to mesh and segmentation: they must outlive the context.
 PlanningContext make_planning_context(const Mesh& mesh, const Segmentation& segmentation);
-// The same in two steps, so that the structures of the mesh alone (its BVH, face moments,
+// The same in two steps, so that the structures of the mesh alone (its BVH, refit frame,
 // FCL model and mass: most of the cost) can be built while segment() runs: the first
 // leaves segmentation and cluster_of_face unset, the second sets them.
 // On two threads by default (FCL's tree on one, the rest on the caller's); on one when

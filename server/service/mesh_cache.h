@@ -1,13 +1,13 @@
 // The server's cache (DESIGN §2): per mesh id and segmentation levels, the mesh, its
-// segmentation and the planning context built from both (BVH, FCL model, face
-// moments), so a plan on a mesh sent before skips import, segmentation and builds.
+// segmentation and the planning context built from both (BVH, FCL model), so a plan on
+// a mesh sent before skips import, segmentation and builds.
 //
 // Bounded by bytes: least recently used entries are evicted until the estimate of
 // everything held (meshes once each, plus every entry with its plan memo) fits
 // capacity_bytes. An entry larger than the whole capacity is not kept.
 //
 // Two tiers. Evicting an entry first shelves it: its planning context (BVHs, FCL model,
-// face moments, memo: ~0.9 KB a face) is dropped, its mesh and segmentation (~0.1 KB a
+// memo: ~0.5 KB a face) is dropped, its mesh and segmentation (~0.1 KB a
 // face) stay, so the mesh id stays valid and the next request for it rebuilds only the
 // planning structures from the shelved segmentation (shelved(), then prepare_mesh() with
 // it: the same entry, tens of milliseconds instead of an import and a segmentation).

@@ -202,7 +202,6 @@ TEST(SharedMeshes, EveryReturnedPadOfTheTopFiveOnRealScansIsTheMeshModelsWithinF
     GraspSurfaces mesh_model;
     mesh_model.mesh = &scan->mesh;
     mesh_model.mesh_surface = &scan->context.mesh_surface;
-    mesh_model.face_moments = &scan->context.face_moments;
     mesh_model.model = ContactModelKind::mesh;
     for (const Grasp& g : r.grasps) {
       const GraspEvaluation e = evaluate_grasp(g.X_OG, mesh_model, gripper);

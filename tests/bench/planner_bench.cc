@@ -50,7 +50,8 @@ void BM_ContactOnly(benchmark::State& state) {
   GraspSurfaces s;
   s.mesh = &b.mesh;
   s.mesh_surface = &b.context.mesh_surface;
-  s.face_moments = &b.context.face_moments;
+  const FaceMoments moments(b.mesh, b.context.refit);
+  s.face_moments = &moments;
   s.model = state.range(0) == 0 ? ContactModelKind::quadric : ContactModelKind::mesh;
   for (auto _ : state) benchmark::DoNotOptimize(evaluate_grasp(kWaistGrasp, s, GripperParams{}));
   state.SetLabel(std::string(to_string(s.model)));

@@ -126,9 +126,10 @@ TEST(EvaluationCache, EvaluateGraspReadsNoGripperFieldButThePadsAndTheFriction) 
     GripperParams other = base;
     double* v = f.values(other);
     for (int i = 0; i < f.count(); ++i) v[i] = f.is_optional() ? 10.0 : v[i] * 1.25;
+    const FaceMoments moments(b.mesh, b.context.refit);
     for (size_t c = 0; c < set.candidates.size(); c += 5) {
       const GraspSurfaces s =
-          surfaces_for(b.context, set.candidates[c].source, ContactModelKind::quadric);
+          surfaces_for(b.context, set.candidates[c].source, ContactModelKind::quadric, &moments);
       const GraspEvaluation e0 = evaluate_grasp(set.candidates[c].X_OG, s, base);
       const GraspEvaluation e1 = evaluate_grasp(set.candidates[c].X_OG, s, other);
       EXPECT_EQ(e0.reject, e1.reject) << f.name;
@@ -162,12 +163,13 @@ TEST(EvaluationCache, TheCollisionCheckIsItsObstacleHalfThenItsObjectHalf) {
   const GripperParams g;
   const CandidateSet set = generate_candidates(b.mesh, b.segmentation, g);
   std::map<RejectReason, int> seen;
+  const FaceMoments moments(b.mesh, b.context.refit);
   for (double height : {0.0, 0.05}) {
     const PlanOptions o = on_table(height);
     const auto scene = make_scene_collision_model(o.scene);
     for (const auto& c : set.candidates) {
-      const GraspEvaluation e =
-          evaluate_grasp(c.X_OG, surfaces_for(b.context, c.source, ContactModelKind::quadric), g);
+      const GraspEvaluation e = evaluate_grasp(
+          c.X_OG, surfaces_for(b.context, c.source, ContactModelKind::quadric, &moments), g);
       if (e.reject != RejectReason::none) continue;
       const auto& object = *b.context.collision;
       const auto& bvh = b.context.mesh_surface.bvh;
@@ -193,7 +195,8 @@ TEST(EvaluationCache, RemembersWhatItComputed) {
   GraspSurfaces s;
   s.mesh = &b.mesh;
   s.mesh_surface = &b.context.mesh_surface;
-  s.face_moments = &b.context.face_moments;
+  const FaceMoments moments(b.mesh, b.context.refit);
+  s.face_moments = &moments;
   // A side grasp on the waist.
   const Eigen::Isometry3d X = grasp_pose({0, 0, 0.085}, {-1, 0, 0}, {0, 1, 0});
   const GraspEvaluation direct = evaluate_grasp(X, s, GripperParams{});

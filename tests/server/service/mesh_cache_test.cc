@@ -343,9 +343,11 @@ TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
   imported->info.mesh_id = "sphere";
   const auto p = prepare_mesh(imported, {0.001, 0.002}, Deadline());
   const size_t faces = imported->mesh.faces.size();
-  // Face moments (280 B), BVH triangles (80 B), FCL's model (~300 B) and levels per face.
-  EXPECT_GT(p->bytes, faces * (280 + 80) + object_collision_model_bytes(*p->context.collision));
-  EXPECT_LT(p->bytes, faces * 2000);
+  // BVH triangles (80 B), FCL's model (~300 B) and levels per face; not the face moments
+  // (328 B a face: each plan computes those it needs).
+  const size_t fcl = object_collision_model_bytes(*p->context.collision);
+  EXPECT_GT(p->bytes, faces * 80 + fcl);
+  EXPECT_LT(p->bytes, faces * (80 + 328) + fcl);
   EXPECT_EQ(p->segmentation->levels.size(), 2u);
   EXPECT_EQ(p->context.mesh, &p->imported->mesh);
   EXPECT_EQ(p->context.segmentation, p->segmentation.get());

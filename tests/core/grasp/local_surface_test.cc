@@ -1,0 +1,98 @@
+// FaceMoments (core/grasp/local_surface.h): the refit's per-face figures, computed as a
+// plan asks for them, must be the very numbers of each face's own triangle, however
+// many threads ask and in whatever order.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "core/grasp/local_surface.h"
+#include "core/shapes/mesh_generators.h"
+
+namespace quadgrasp {
+namespace {
+
+// Face f's figures as a whole-mesh pass computes them: its triangle's moments in the
+// refit frame, its centroid and unit normal.
+FaceMoments::Figures expected_figures(const Mesh& mesh, const RefitFrame& refit, int32_t f) {
+  const Eigen::Vector3d &a = mesh.vertices[mesh.faces[f][0]], &b = mesh.vertices[mesh.faces[f][1]],
+                        &c = mesh.vertices[mesh.faces[f][2]];
+  const Eigen::Vector3d centroid = (a + b + c) / 3, normal = (b - a).cross(c - a).normalized();
+  return {triangle_moments(refit.frame.to_normalized(a), refit.frame.to_normalized(b),
+                           refit.frame.to_normalized(c)),
+          {centroid.x(), centroid.y(), centroid.z()},
+          {normal.x(), normal.y(), normal.z()}};
+}
+
+bool same_bits(const FaceMoments::Figures& x, const FaceMoments::Figures& y) {
+  return std::memcmp(x.moments.m.data(), y.moments.m.data(), sizeof(x.moments.m)) == 0 &&
+         std::memcmp(x.p_OC.data(), y.p_OC.data(), sizeof(x.p_OC)) == 0 &&
+         std::memcmp(x.n_O.data(), y.n_O.data(), sizeof(x.n_O)) == 0;
+}
+
+TEST(FaceMoments, EachFacesFiguresAreThoseOfItsTriangleWhateverTheOrder) {
+  const Mesh mesh = make_pet_bottle(0.5);
+  const RefitFrame refit = refit_frame(mesh);
+  ASSERT_GT(refit.frame.scale, 0);
+  ASSERT_GT(refit.half_face_size_m, 0);
+  const FaceMoments moments(mesh, refit);
+  EXPECT_EQ(moments.kept(), 0u) << "nothing is computed before it is asked for";
+  const int32_t n = int32_t(mesh.faces.size());
+  ASSERT_GT(n, 200);
+  FaceMoments::Figures scratch;
+  // The last face first: a short last block.
+  EXPECT_TRUE(same_bits(moments.face(n - 1, scratch), expected_figures(mesh, refit, n - 1)));
+  const size_t last_block = size_t(n) - (size_t(n - 1) / 32) * 32;
+  EXPECT_EQ(moments.kept(), last_block) << "a block of 32 faces at a time";
+  std::vector<int32_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(7));
+  for (int32_t f : order)
+    ASSERT_TRUE(same_bits(moments.face(f, scratch), expected_figures(mesh, refit, f)))
+        << "face " << f;
+  EXPECT_EQ(moments.kept(), size_t(n));
+  // Asked again: the kept figures, still the same.
+  for (int32_t f = 0; f < n; f += 17)
+    EXPECT_TRUE(same_bits(moments.face(f, scratch), expected_figures(mesh, refit, f)));
+}
+
+TEST(FaceMoments, ThreadsAskingAtOnceGetTheSameFigures) {
+  // Four threads over the same faces in different orders (blocks being filled by one
+  // while another asks: the scratch path), under ThreadSanitizer in CI.
+  const Mesh mesh = make_pet_bottle(0.5);
+  const RefitFrame refit = refit_frame(mesh);
+  const int32_t n = int32_t(mesh.faces.size());
+  for (int round = 0; round < 3; ++round) {
+    const FaceMoments moments(mesh, refit);
+    std::vector<int> mismatches(4, 0);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+      threads.emplace_back([&, t] {
+        std::vector<int32_t> order(n);
+        std::iota(order.begin(), order.end(), 0);
+        if (t % 2) std::reverse(order.begin(), order.end());
+        if (t >= 2) std::shuffle(order.begin(), order.end(), std::mt19937(round * 4 + t));
+        FaceMoments::Figures scratch;
+        for (int32_t f : order)
+          mismatches[t] += !same_bits(moments.face(f, scratch), expected_figures(mesh, refit, f));
+      });
+    for (auto& thread : threads) thread.join();
+    for (int t = 0; t < 4; ++t) EXPECT_EQ(mismatches[t], 0) << "thread " << t << " round " << round;
+    EXPECT_EQ(moments.kept(), size_t(n));
+  }
+}
+
+TEST(FaceMoments, AnEmptyMeshHasNoFaces) {
+  const Mesh mesh;
+  const RefitFrame refit = refit_frame(mesh);
+  const FaceMoments moments(mesh, refit);
+  EXPECT_EQ(moments.kept(), 0u);
+  EXPECT_EQ(refit.half_face_size_m, 0);
+}
+
+}  // namespace
+}  // namespace quadgrasp
