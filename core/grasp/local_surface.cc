@@ -28,8 +28,7 @@ RefitFrame refit_frame(const Mesh& mesh) {
 FaceMoments::FaceMoments(const Mesh& mesh, const RefitFrame& refit)
     : mesh_(&mesh),
       refit_(&refit),
-      state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)),
-      faces_(mesh.faces.size()) {}
+      state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)) {}
 
 FaceMoments::Figures FaceMoments::figures(size_t f) const {
   const auto& corners = mesh_->faces[f];
@@ -46,6 +45,7 @@ bool FaceMoments::fill(int32_t block) const {
   uint8_t expected = kEmpty;
   if (!state_[block].compare_exchange_strong(expected, kBusy, std::memory_order_acquire))
     return expected == kReady;
+  std::call_once(made_, [this] { faces_ = ScratchArray<Figures>(mesh_->faces.size()); });
   const size_t begin = size_t(block) << kBlockBits;
   const size_t end = std::min(mesh_->faces.size(), begin + (size_t(1) << kBlockBits));
   for (size_t f = begin; f < end; ++f) faces_[f] = figures(f);

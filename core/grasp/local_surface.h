@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -78,9 +79,12 @@ class FaceMoments {
   const Mesh* mesh_;
   const RefitFrame* refit_;
   std::unique_ptr<std::atomic<uint8_t>[]> state_;  // per block: kEmpty, kBusy, kReady
-  // Room for every face, written only where asked, a block before its state turns
-  // kReady. On huge pages: a page fault costs ~9 µs on this VM, and a plan would take
-  // 1,500 of 4 KiB for the 19k-face bottle (the server maps every array of its own).
+  // Room for every face, made when the first block is filled (a plan whose contacts all
+  // come from the evaluation cache asks for none: ~0.1 ms of mapping saved), written
+  // only where asked, a block before its state turns kReady. On huge pages: a page fault
+  // costs ~9 µs on this VM, and a plan would take 1,500 of 4 KiB for the 19k-face bottle
+  // (the server maps every array of its own).
+  mutable std::once_flag made_;
   mutable ScratchArray<Figures> faces_;
 };
 

@@ -14,12 +14,23 @@ namespace quadgrasp {
 // The BV type by measured build + query cost (tests/bench/planner_bench.cc, 19k-face
 // bottle, the same collisions with any type): OBB builds the planning structures in
 // ~100 ms and checks a candidate in 13.6 µs; OBBRSS 146 ms and 14.3 µs; RSS 109 ms and
-// 320 µs; AABB 53 ms and 1 ms.
-using ObjectBvh = fcl::BVHModel<fcl::OBBd>;
+// 320 µs; AABB 53 ms and 1 ms. In float: half the bytes (182 against 316 B a face, most
+// of a cached mesh) and 7.1 µs a candidate, with every plan of tests/bench/compare_plans.py
+// the same byte for byte. The model is of the mesh moved to its box's centre, so that a
+// float resolves ~1e-7 of the object's size wherever it stands (a model in O would have
+// 61 µm between neighbouring floats 600 m out).
+using ObjectBvh = fcl::BVHModel<fcl::OBBf>;
 
 class ObjectCollisionModel {
  public:
-  std::shared_ptr<ObjectBvh> bvh;
+  std::shared_ptr<ObjectBvh> bvh;  // of the mesh moved by −center (C = O − center)
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  // A pose in O as the model's frame C sees it, in FCL's float.
+  fcl::Transform3f in_model(const Eigen::Isometry3d& X_OB) const {
+    Eigen::Isometry3d X_CB = X_OB;
+    X_CB.translation() -= center;
+    return X_CB.cast<float>();
+  }
 };
 
 class SceneCollisionModel {
@@ -39,16 +50,21 @@ size_t object_collision_model_bytes(const ObjectCollisionModel& model) {
   const size_t faces = size_t(std::max(m.num_tris, 0)),
                vertices = size_t(std::max(m.num_vertices, 0));
   const size_t nodes = faces > 0 ? 2 * faces - 1 : 0;
-  return sizeof(ObjectCollisionModel) + sizeof(ObjectBvh) + vertices * sizeof(fcl::Vector3d) +
+  return sizeof(ObjectCollisionModel) + sizeof(ObjectBvh) + vertices * sizeof(fcl::Vector3f) +
          faces * sizeof(fcl::Triangle) +
-         nodes * (sizeof(fcl::BVNode<fcl::OBBd>) + sizeof(unsigned));
+         nodes * (sizeof(fcl::BVNode<fcl::OBBf>) + sizeof(unsigned));
 }
 
 namespace {
 
-std::shared_ptr<ObjectBvh> mesh_bvh(const Mesh& mesh) {
-  auto model = std::make_shared<ObjectBvh>();
-  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+// FCL's model of the mesh moved by −center.
+template <class S>
+std::shared_ptr<fcl::BVHModel<fcl::OBB<S>>> mesh_bvh(
+    const Mesh& mesh, const Eigen::Vector3d& center = Eigen::Vector3d::Zero()) {
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBB<S>>>();
+  std::vector<fcl::Vector3<S>> vertices;
+  vertices.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) vertices.push_back((v - center).cast<S>());
   std::vector<fcl::Triangle> triangles;
   triangles.reserve(mesh.faces.size());
   for (const Face& f : mesh.faces) triangles.emplace_back(f[0], f[1], f[2]);
@@ -58,10 +74,11 @@ std::shared_ptr<ObjectBvh> mesh_bvh(const Mesh& mesh) {
   return model;
 }
 
-bool collide(const fcl::CollisionGeometryd* a, const fcl::Transform3d& X_a,
-             const fcl::CollisionGeometryd* b, const fcl::Transform3d& X_b) {
-  fcl::CollisionRequestd request;  // one contact is enough: we only ask whether
-  fcl::CollisionResultd result;
+template <class S>
+bool collide(const fcl::CollisionGeometry<S>* a, const fcl::Transform3<S>& X_a,
+             const fcl::CollisionGeometry<S>* b, const fcl::Transform3<S>& X_b) {
+  fcl::CollisionRequest<S> request;  // one contact is enough: we only ask whether
+  fcl::CollisionResult<S> result;
   fcl::collide(a, X_a, b, X_b, request, result);
   return result.isCollision();
 }
@@ -87,7 +104,12 @@ std::array<GripperBox, 3> gripper_boxes(const GripperParams& g, double opening, 
 
 std::shared_ptr<const ObjectCollisionModel> make_object_collision_model(const Mesh& mesh) {
   auto model = std::make_shared<ObjectCollisionModel>();
-  model->bvh = mesh_bvh(mesh);
+  if (!mesh.vertices.empty()) {
+    Eigen::Vector3d lo = mesh.vertices[0], hi = lo;
+    for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    model->center = (lo + hi) / 2;
+  }
+  model->bvh = mesh_bvh<float>(mesh, model->center);
   return model;
 }
 
@@ -104,7 +126,7 @@ std::shared_ptr<const SceneCollisionModel> make_scene_collision_model(const Scen
       e.geometry = std::make_shared<fcl::Boxd>(box->size.x(), box->size.y(), box->size.z());
       e.X_WE = box->X_WB;
     } else if (const auto* mesh = std::get_if<ObstacleMesh>(&o)) {
-      e.geometry = mesh_bvh(*mesh->mesh_W);
+      e.geometry = mesh_bvh<double>(*mesh->mesh_W);
     }
     model->obstacles.push_back(std::move(e));
   }
@@ -130,13 +152,17 @@ GraspBoxes grasp_boxes(double width, const GripperParams& g) {
 fcl::Boxd box_geometry(const GripperBox& b) {
   return fcl::Boxd(b.size.x(), b.size.y(), b.size.z());
 }
+fcl::Boxf box_geometry_f(const GripperBox& b) {
+  return fcl::Boxf(float(b.size.x()), float(b.size.y()), float(b.size.z()));
+}
 
 CollisionPart object_part(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
                           const Eigen::Isometry3d& X_OG, const GraspBoxes& boxes) {
-  const fcl::Transform3d identity = fcl::Transform3d::Identity();
+  const fcl::Transform3f identity = fcl::Transform3f::Identity();
   for (int i = 0; i < 3; ++i) {
-    const fcl::Boxd box = box_geometry(boxes.at_grasp[i]);
-    if (collide(&box, X_OG * boxes.at_grasp[i].X_GB, object.bvh.get(), identity))
+    const fcl::Boxf box = box_geometry_f(boxes.at_grasp[i]);
+    const fcl::Transform3f X = object.in_model(X_OG * boxes.at_grasp[i].X_GB);
+    if (collide<float>(&box, X, object.bvh.get(), identity))
       return i < 2 ? CollisionPart::finger_at_grasp : CollisionPart::palm_at_grasp;
   }
   for (const GripperBox& b : boxes.at_grasp) {
@@ -144,8 +170,9 @@ CollisionPart object_part(const ObjectCollisionModel& object, const TriangleBvh&
     if (inside_mesh(object_bvh, center, X_OG.linear().col(2))) return CollisionPart::contained;
   }
   for (const GripperBox& b : boxes.approach) {
-    const fcl::Boxd box = box_geometry(b);
-    if (collide(&box, X_OG * b.X_GB, object.bvh.get(), identity)) return CollisionPart::approach;
+    const fcl::Boxf box = box_geometry_f(b);
+    const fcl::Transform3f X = object.in_model(X_OG * b.X_GB);
+    if (collide<float>(&box, X, object.bvh.get(), identity)) return CollisionPart::approach;
   }
   return CollisionPart::none;
 }
@@ -159,7 +186,7 @@ bool obstacle_part(const SceneCollisionModel* scene, const Eigen::Isometry3d& X_
       const fcl::Boxd box = box_geometry(b);
       const fcl::Transform3d X_WB = X_WG * b.X_GB;
       for (const auto& e : scene->obstacles)
-        if (collide(&box, X_WB, e.geometry.get(), e.X_WE)) return true;
+        if (collide<double>(&box, X_WB, e.geometry.get(), e.X_WE)) return true;
     }
   return false;
 }

@@ -42,7 +42,7 @@ class SceneCollisionModel;
 std::shared_ptr<const ObjectCollisionModel> make_object_collision_model(const Mesh& mesh);
 // The heap bytes the model holds: FCL's copies of the vertices and triangles, the 2F − 1
 // tree nodes and primitive indices BVHModel::endModel() allocates for F faces, and the
-// objects themselves (~300 B a face for OBB nodes).
+// objects themselves (~180 B a face for OBB nodes in float).
 size_t object_collision_model_bytes(const ObjectCollisionModel& model);
 // Null when the scene has no obstacle.
 std::shared_ptr<const SceneCollisionModel> make_scene_collision_model(const Scene& scene);

@@ -73,7 +73,9 @@ TEST(CollisionFilter, TheModelsByteCountIsWhatTheHeapHolds) {
   EXPECT_NEAR(double(counted), double(held), 0.02 * double(held))
       << counted / mesh.faces.size() << " B a face counted, " << held / mesh.faces.size()
       << " held";
-  EXPECT_GT(counted, 250 * mesh.faces.size());  // OBB nodes: 2 a face, 136 B each
+  // OBB nodes in float: 2 a face, 72 B each (136 in double).
+  EXPECT_GT(counted, 140 * mesh.faces.size());
+  EXPECT_LT(counted, 250 * mesh.faces.size());
 }
 
 TEST(CollisionFilter, FingerThroughANeighbouringSurface) {
@@ -103,6 +105,26 @@ TEST(CollisionFilter, PalmWhollyInsideTheObjectIsACollision) {
   // From the slab's edge the palm stays outside.
   EXPECT_EQ(part(*p, grasp_pose({0, 0, 0.095}, {0, 0, -1}, {1, 0, 0}), 0.06, g),
             CollisionPart::none);
+}
+
+TEST(CollisionFilter, AnObjectFarFromTheOriginIsCheckedToTheMicrometre) {
+  // FCL's model is in float, in a frame at the mesh's centre: a block 1 µm in front of
+  // the palm is clear of it and 1 µm into it is not, at the origin as 600 m from it
+  // (where a float has 61 µm between neighbours: a model in O itself would blur both).
+  const GripperParams g;
+  const double z_root = g.pad_length / 2 - g.finger_length;  // the palm's front face, G
+  for (const Eigen::Vector3d far : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(583.1, -271.7, 96.3)})
+    for (double gap : {1e-6, -1e-6}) {
+      // A 20 mm block between the fingers (open at 60 mm), its face `gap` before the palm.
+      Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();
+      X_OB.translation() = far + Eigen::Vector3d(0, 0, z_root + gap + 0.01);
+      const auto p = prepare(transformed(make_box({0.02, 0.02, 0.02}), X_OB));
+      Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();
+      X_OG.translation() = far;
+      EXPECT_EQ(part(*p, X_OG, 0.06, g),
+                gap > 0 ? CollisionPart::none : CollisionPart::palm_at_grasp)
+          << "gap " << gap << " m, " << far.norm() << " m from the origin";
+    }
 }
 
 TEST(CollisionFilter, TableInTheApproachPath) {

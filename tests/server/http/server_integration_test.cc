@@ -509,7 +509,9 @@ TEST(ServerCache, EightConcurrentRequestsForOneNewMeshRunOneSegmentation) {
 // the same grasps, with no import or segmentation; shelved ones go once the shelf is
 // over its quarter of the bound, and such an id is a 404.
 TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound) {
-  ServerProcess server({"--cache-bytes", "16MiB"});  // one pet bottle (~10 MB), not two
+  // One whole pet bottle (~7.5 MB, ~7.8 once planned), not two; its shelf (a quarter)
+  // holds three shelved ones (~1.2 MB each).
+  ServerProcess server({"--cache-bytes", "14MiB"});
   auto c = server.client();
   const std::string first = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"))["mesh_id"];
   const api::Json plan_before = json_of(post_json(*c, "/v1/plan", {{"mesh_id", first}}));
@@ -526,11 +528,11 @@ TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound)
   const api::Json shelved = json_of(status);
   ASSERT_EQ(shelved["segmentations"].size(), 1u);
   EXPECT_TRUE(shelved["segmentations"][0]["shelved"].get<bool>());
-  EXPECT_LT(shelved["bytes"].get<double>(), 4e6);  // mesh + segmentation, not ~10 MB
+  EXPECT_LT(shelved["bytes"].get<double>(), 2e6);  // mesh + segmentation, not ~7.5 MB
   EXPECT_FALSE(json_of(c->Get(("/v1/meshes/" + second_id).c_str()))["segmentations"][0]["shelved"]
                    .get<bool>());
   std::string metrics = c->Get("/metrics")->body;
-  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 16.0 * 1024 * 1024);
+  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 14.0 * 1024 * 1024);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_evictions"), 1);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_shelved"), 1);
 
@@ -555,13 +557,13 @@ TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound)
   metrics = c->Get("/metrics")->body;
   EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_shelved"), 3) << k << " bottles";
   EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_shelf_drops"), 1);
-  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 16.0 * 1024 * 1024);
+  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 14.0 * 1024 * 1024);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_entries"), 1);
 }
 
 // --cache-shelf-percent 0: an evicted mesh is not shelved, its id is a 404 at once.
 TEST(ServerCache, WithoutAShelfAnEvictedMeshIsGoneAtOnce) {
-  ServerProcess server({"--cache-bytes", "16MiB", "--cache-shelf-percent", "0"});
+  ServerProcess server({"--cache-bytes", "14MiB", "--cache-shelf-percent", "0"});
   auto c = server.client();
   const std::string first = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"))["mesh_id"];
   const std::string moved = to_binary_stl(
