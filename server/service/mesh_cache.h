@@ -7,7 +7,7 @@
 // capacity_bytes. An entry larger than the whole capacity is not kept.
 //
 // Two tiers. Evicting an entry first shelves it: its planning context (BVHs, FCL model,
-// memo: ~0.5 KB a face) is dropped, its mesh and segmentation (~0.1 KB a
+// memo: ~0.35-0.4 KB a face) is dropped, its mesh and segmentation (~0.1 KB a
 // face) stay, so the mesh id stays valid and the next request for it rebuilds only the
 // planning structures from the shelved segmentation (shelved(), then prepare_mesh() with
 // it: the same entry, tens of milliseconds instead of an import and a segmentation).
