@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "core/geometry/mesh_inside.h"
+#include "core/segmentation/face_clustering.h"
 
 namespace quadgrasp {
 
@@ -104,11 +105,7 @@ std::array<GripperBox, 3> gripper_boxes(const GripperParams& g, double opening, 
 
 std::shared_ptr<const ObjectCollisionModel> make_object_collision_model(const Mesh& mesh) {
   auto model = std::make_shared<ObjectCollisionModel>();
-  if (!mesh.vertices.empty()) {
-    Eigen::Vector3d lo = mesh.vertices[0], hi = lo;
-    for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-    model->center = (lo + hi) / 2;
-  }
+  model->center = normalized_frame(mesh).center;  // its box's centre
   model->bvh = mesh_bvh<float>(mesh, model->center);
   return model;
 }
@@ -149,18 +146,16 @@ GraspBoxes grasp_boxes(double width, const GripperParams& g) {
   return {gripper_boxes(g, width, kSoftLayer, 0), gripper_boxes(g, open, 0, g.pregrasp_distance)};
 }
 
-fcl::Boxd box_geometry(const GripperBox& b) {
-  return fcl::Boxd(b.size.x(), b.size.y(), b.size.z());
-}
-fcl::Boxf box_geometry_f(const GripperBox& b) {
-  return fcl::Boxf(float(b.size.x()), float(b.size.y()), float(b.size.z()));
+template <class S>
+fcl::Box<S> box_geometry(const GripperBox& b) {
+  return fcl::Box<S>(S(b.size.x()), S(b.size.y()), S(b.size.z()));
 }
 
 CollisionPart object_part(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
                           const Eigen::Isometry3d& X_OG, const GraspBoxes& boxes) {
   const fcl::Transform3f identity = fcl::Transform3f::Identity();
   for (int i = 0; i < 3; ++i) {
-    const fcl::Boxf box = box_geometry_f(boxes.at_grasp[i]);
+    const fcl::Boxf box = box_geometry<float>(boxes.at_grasp[i]);
     const fcl::Transform3f X = object.in_model(X_OG * boxes.at_grasp[i].X_GB);
     if (collide<float>(&box, X, object.bvh.get(), identity))
       return i < 2 ? CollisionPart::finger_at_grasp : CollisionPart::palm_at_grasp;
@@ -170,7 +165,7 @@ CollisionPart object_part(const ObjectCollisionModel& object, const TriangleBvh&
     if (inside_mesh(object_bvh, center, X_OG.linear().col(2))) return CollisionPart::contained;
   }
   for (const GripperBox& b : boxes.approach) {
-    const fcl::Boxf box = box_geometry_f(b);
+    const fcl::Boxf box = box_geometry<float>(b);
     const fcl::Transform3f X = object.in_model(X_OG * b.X_GB);
     if (collide<float>(&box, X, object.bvh.get(), identity)) return CollisionPart::approach;
   }
@@ -183,7 +178,7 @@ bool obstacle_part(const SceneCollisionModel* scene, const Eigen::Isometry3d& X_
   const Eigen::Isometry3d X_WG = X_WO * X_OG;
   for (const auto* set : {&boxes.at_grasp, &boxes.approach})
     for (const GripperBox& b : *set) {
-      const fcl::Boxd box = box_geometry(b);
+      const fcl::Boxd box = box_geometry<double>(b);
       const fcl::Transform3d X_WB = X_WG * b.X_GB;
       for (const auto& e : scene->obstacles)
         if (collide<double>(&box, X_WB, e.geometry.get(), e.X_WE)) return true;
