@@ -16,7 +16,7 @@ constexpr double kMargin = 1e-9;
 // A triangle that can be hit, with the box of its corners in P (y, z only) and its
 // part of Möller–Trumbore that depends only on the rays' common direction.
 struct Candidate {
-  int32_t k;  // index into TriangleBvh::triangles
+  TriangleBvh::Triangle tri;  // decoded once, for every ray it is tested against
   double y_lo, y_hi, z_lo, z_hi;
   FrontFaceSetup setup;
 };
@@ -52,7 +52,7 @@ void gather(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP, const Eigen::Ve
       continue;
     }
     for (int32_t k = node.first; k < node.first + node.count; ++k) {
-      const TriangleBvh::Triangle& tri = bvh.triangles[k];
+      const TriangleBvh::Triangle tri = bvh.triangle(k);
       const FrontFaceSetup setup = front_face_setup(tri, d_O);
       if (!(setup.det > 0)) continue;  // back or edge-on: never hit
       const Eigen::Vector3d a = R_PO * (tri.v0 - p_OP);
@@ -61,7 +61,7 @@ void gather(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP, const Eigen::Ve
       if ((t_hi.array() < lo_P.array() - kMargin).any() ||
           (t_lo.array() > hi_P.array() + kMargin).any())
         continue;
-      out.push_back({k, t_lo.y(), t_hi.y(), t_lo.z(), t_hi.z(), setup});
+      out.push_back({tri, t_lo.y(), t_hi.y(), t_lo.z(), t_hi.z(), setup});
     }
   }
 }
@@ -95,7 +95,7 @@ void front_hits_on_grid(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
   gather(bvh, R_OP, p_OP, Eigen::Vector3d(0, std::min(y0, y1), z[0]),
          Eigen::Vector3d(t_max, std::max(y0, y1), z[nz - 1]), candidates);
   for (const Candidate& c : candidates) {
-    const TriangleBvh::Triangle& tri = bvh.triangles[c.k];
+    const TriangleBvh::Triangle& tri = c.tri;
     // The rays whose start lies under the triangle's box (dy may be negative).
     const double a = (c.y_lo - kMargin - y0) / dy, b = (c.y_hi + kMargin - y0) / dy;
     const double lo = std::max(-1.0, std::min(a, b)), hi = std::min(double(ny), std::max(a, b));

@@ -33,7 +33,7 @@ bool inside_mesh(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::
       continue;
     }
     for (int32_t k = node.first; k < node.first + node.count; ++k) {
-      const TriangleBvh::Triangle& tri = bvh.triangles[k];
+      const TriangleBvh::Triangle tri = bvh.triangle(k);
       const Eigen::Vector3d pvec = d.cross(tri.e2);
       const double det = tri.e1.dot(pvec);
       if (std::abs(det) < 1e-300) continue;

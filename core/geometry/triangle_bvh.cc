@@ -152,13 +152,22 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
   bvh.nodes.reserve(n / 2 + 16);  // ~n/3.5 leaves at kLeafSize 4, as many inner nodes
   bvh.nodes.emplace_back();
   builder.build(0, 0, static_cast<int32_t>(n), 0);
-  bvh.triangles.resize(n);
+  // The corners renumbered in order of first use along the leaves: a leaf's vertices
+  // sit together in memory as its faces do.
+  bvh.faces.resize(n);
+  std::vector<int32_t> renumbered(mesh.vertices.size(), -1);
   for (size_t k = 0; k < n; ++k) {
     const int32_t f = builder.order[k];
-    const Face& face = mesh.faces[f];
-    const Eigen::Vector3d& v0 = mesh.vertices[face[0]];
-    bvh.triangles[k] = {v0, mesh.vertices[face[1]] - v0, mesh.vertices[face[2]] - v0, f};
+    TriangleBvh::Corners& c = bvh.faces[k];
+    c.face = f;
+    for (int i = 0; i < 3; ++i) {
+      int32_t& v = renumbered[mesh.faces[f][i]];
+      if (v < 0)
+        v = int32_t(bvh.vertices.size()), bvh.vertices.push_back(mesh.vertices[mesh.faces[f][i]]);
+      c.v[i] = v;
+    }
   }
+  bvh.vertices.shrink_to_fit();
   return bvh;
 }
 
@@ -185,10 +194,11 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
     const TriangleBvh::Node& node = bvh.nodes[entry.node];
     if (node.count > 0) {
       for (int32_t k = node.first; k < node.first + node.count; ++k) {
-        const double t = front_face_entry(bvh.triangles[k], p_OS, d_O);
+        const TriangleBvh::Triangle tri = bvh.triangle(k);
+        const double t = front_face_entry(tri, p_OS, d_O);
         if (t >= 0 && t < best) {
           best = t;
-          hit = {t, bvh.triangles[k].face};
+          hit = {t, tri.face};
         }
       }
       continue;

@@ -38,8 +38,23 @@ struct TriangleBvh {
     Eigen::Vector3d v0, e1, e2;  // p_OV0, V1 − V0, V2 − V0 in O, metres
     int32_t face = 0;            // index into Mesh::faces
   };
-  std::vector<Node> nodes;          // nodes[0] is the root; empty for an empty mesh
-  std::vector<Triangle> triangles;  // in leaf order
+  // A face as it is kept: its corners in `vertices` (the mesh's order of them) and its
+  // index into Mesh::faces; 16 bytes, where a Triangle is 80.
+  struct Corners {
+    int32_t v[3];
+    int32_t face;
+  };
+  std::vector<Node> nodes;                // nodes[0] is the root; empty for an empty mesh
+  std::vector<Corners> faces;             // in leaf order
+  std::vector<Eigen::Vector3d> vertices;  // the faces' corners, in order of first use by them
+
+  // Leaf-order face k as a Triangle: the edges are the same differences, so the same
+  // bits, as a Triangle kept whole would hold.
+  [[gnu::always_inline]] Triangle triangle(int32_t k) const {
+    const Corners& c = faces[k];
+    const Eigen::Vector3d& v0 = vertices[c.v[0]];
+    return {v0, vertices[c.v[1]] - v0, vertices[c.v[2]] - v0, c.face};
+  }
 };
 
 TriangleBvh build_triangle_bvh(const Mesh& mesh);

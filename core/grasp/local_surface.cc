@@ -79,7 +79,7 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
     if (!overlaps) continue;
     if (node.count > 0) {
       for (int32_t k = node.first; k < node.first + node.count; ++k) {
-        const TriangleBvh::Triangle& t = bvh.triangles[k];
+        const TriangleBvh::Triangle t = bvh.triangle(k);
         const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;
         if ((c.array() >= lo_m.array()).all() && (c.array() <= hi_m.array()).all())
           out.push_back(t.face);

@@ -25,7 +25,8 @@ size_t estimate_bytes(const Segmentation& s) {
 
 size_t estimate_bytes(const PlanningContext& c) {
   size_t bytes = sizeof(PlanningContext) + capacity_bytes(c.mesh_surface.bvh.nodes) +
-                 capacity_bytes(c.mesh_surface.bvh.triangles) + capacity_bytes(c.cluster_of_face);
+                 capacity_bytes(c.mesh_surface.bvh.faces) +
+                 capacity_bytes(c.mesh_surface.bvh.vertices) + capacity_bytes(c.cluster_of_face);
   for (const auto& level : c.cluster_of_face) bytes += capacity_bytes(level);
   if (c.collision) bytes += object_collision_model_bytes(*c.collision);
   return bytes;

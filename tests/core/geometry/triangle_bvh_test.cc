@@ -36,7 +36,7 @@ RayHit brute_force(const Mesh& mesh, const Eigen::Vector3d& p, const Eigen::Vect
 TEST(TriangleBvh, FirstFrontHitMatchesBruteForce) {
   const Mesh mesh = make_pet_bottle(0.5);
   const TriangleBvh bvh = build_triangle_bvh(mesh);
-  ASSERT_EQ(bvh.triangles.size(), mesh.faces.size());
+  ASSERT_EQ(bvh.faces.size(), mesh.faces.size());
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   int hits = 0;

@@ -507,11 +507,11 @@ TEST(ServerCache, EightConcurrentRequestsForOneNewMeshRunOneSegmentation) {
 // Evicted: the LRU keeps the cache under --cache-bytes. An evicted entry is shelved
 // first (its segmentation kept, its planning structures dropped): its id still plans,
 // the same grasps, with no import or segmentation; shelved ones go once the shelf is
-// over its quarter of the bound, and such an id is a 404.
+// over its share of the bound, and such an id is a 404.
 TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound) {
-  // One whole pet bottle (~7.5 MB, ~7.8 once planned), not two; its shelf (a quarter)
+  // One whole pet bottle (~6.5 MB, ~7 once planned), not two; its shelf (35 %, 4.4 MB)
   // holds three shelved ones (~1.2 MB each).
-  ServerProcess server({"--cache-bytes", "14MiB"});
+  ServerProcess server({"--cache-bytes", "12MiB", "--cache-shelf-percent", "35"});
   auto c = server.client();
   const std::string first = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"))["mesh_id"];
   const api::Json plan_before = json_of(post_json(*c, "/v1/plan", {{"mesh_id", first}}));
@@ -532,7 +532,7 @@ TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound)
   EXPECT_FALSE(json_of(c->Get(("/v1/meshes/" + second_id).c_str()))["segmentations"][0]["shelved"]
                    .get<bool>());
   std::string metrics = c->Get("/metrics")->body;
-  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 14.0 * 1024 * 1024);
+  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 12.0 * 1024 * 1024);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_evictions"), 1);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_shelved"), 1);
 
@@ -557,13 +557,14 @@ TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound)
   metrics = c->Get("/metrics")->body;
   EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_shelved"), 3) << k << " bottles";
   EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_shelf_drops"), 1);
-  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 14.0 * 1024 * 1024);
+  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 12.0 * 1024 * 1024);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_entries"), 1);
 }
 
 // --cache-shelf-percent 0: an evicted mesh is not shelved, its id is a 404 at once.
 TEST(ServerCache, WithoutAShelfAnEvictedMeshIsGoneAtOnce) {
-  ServerProcess server({"--cache-bytes", "14MiB", "--cache-shelf-percent", "0"});
+  // One whole pet bottle (~6.5 MB), not two.
+  ServerProcess server({"--cache-bytes", "10MiB", "--cache-shelf-percent", "0"});
   auto c = server.client();
   const std::string first = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"))["mesh_id"];
   const std::string moved = to_binary_stl(
