@@ -10,23 +10,28 @@
 // a pose and width (FCL's tree: the costliest part of a plan whose contacts are
 // remembered). So a plan through the cache is byte-identical to one without it.
 //
-// The keys are exact bytes. Contacts: the pads (max and min opening, pad width and
-// length, closing depth: the gripper fields evaluate_grasp() reads; a table per pads),
-// the pose's 12 numbers, the contact model, the sampling, the target (level, clusters,
-// cutting plane). The friction only scales the index, μ·(e_n,1 + e_n,2): a remembered
-// evaluation gets its index again from the request's friction, by the same function,
-// so a hand with other fingers, palm, clearance or friction but the same pads shares
-// them (evaluation_cache_test.cc checks that evaluate_grasp() reads no other field).
+// The tables' keys are exact bytes, the entries' keys a 128-bit digest of their exact
+// bytes (keyed by a random number drawn at start, so no input can be made to collide:
+// two poses share an entry with a chance of about n²/2¹²⁹ for n entries), and a
+// contact's value keeps the evaluation's numbers and no more (~250 B of the 400 of a
+// GraspEvaluation: the pose's rotation is the asked one's). Contacts: the pads (max and
+// min opening, pad width and length, closing depth: the gripper fields
+// evaluate_grasp() reads; a table per pads), the pose's 12 numbers, the contact model,
+// the sampling, the target (level, clusters, cutting plane). The friction only scales the index,
+// μ·(e_n,1 + e_n,2): a remembered evaluation gets its index again from the request's friction, by
+// the same function, so a hand with other fingers, palm, clearance or friction but the same pads
+// shares them (evaluation_cache_test.cc checks that evaluate_grasp() reads no other field).
 // Collisions: every gripper field (a table per gripper), the pose, the width.
 // Bounded: per kind, the tables of the 8 most recently used pads or grippers (a fleet
 // with several hands asks with each in turn), each growing to at most 1 MiB, all of
 // them to at most 4 MiB: the least recently used tables go first (a plan on the
-// shipped 19k-face bottle fills ~0.4 MiB of contacts, ~0.1 MiB of collisions). bytes()
+// shipped 10k-face bottle fills ~0.2 MiB of contacts and collisions). bytes()
 // is charged to the server's mesh cache with the plan memo.
 // Thread-safe: a value is computed outside the lock, so two workers may compute one
 // pose at once (the same answer).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <list>
 #include <mutex>
@@ -55,7 +60,29 @@ class EvaluationCache {
                         const std::function<bool()>& object_collides);
   size_t bytes() const;
 
+  // An entry's key: the digest of its exact bytes.
+  struct Key {
+    uint64_t a = 0, b = 0;
+    bool operator==(const Key&) const = default;
+  };
+  // What a contact evaluation is kept as: every number of it but the pose's rotation
+  // (evaluate_grasp() keeps the asked one's).
+  struct StoredContact {
+    double first_touch_m, force_integral_m3, e_n, area, cop_y_m, cop_z_m;
+    double p_OC[3], n_O[3];
+    int32_t regions;
+    uint8_t touched, condition, stress_model;
+  };
+  struct StoredEvaluation {
+    double p_OG[3], width_m, stability_index;
+    StoredContact contacts[2];
+    uint8_t reject;
+  };
+
  private:
+  struct KeyHash {
+    size_t operator()(const Key& k) const noexcept { return size_t(k.a); }
+  };
   // Values by an outer key (the gripper's part that matters) and an inner one (the
   // pose's), the kTables most recently used outer keys kept, each table at most
   // kTableBytes, all of them at most kKindBytes (the least recently used dropped, never
@@ -63,23 +90,23 @@ class EvaluationCache {
   template <class V>
   class Tables {
    public:
-    const V* find(const std::string& outer, const std::string& inner) const;
+    const V* find(const std::string& outer, const Key& inner) const;
     // Stores the value unless its table is full, then drops the least recently used
     // tables while the kind holds more than kKindBytes.
-    void insert(std::string outer, std::string inner, const V& value);
+    void insert(std::string outer, const Key& inner, const V& value);
     size_t bytes() const { return bytes_; }
 
    private:
     struct Table {
       std::string key;
-      std::unordered_map<std::string, V> entries;
+      std::unordered_map<Key, V, KeyHash> entries;
       size_t bytes = 0;
     };
     std::list<Table> tables_;  // the most recently used first
     size_t bytes_ = 0;
   };
   mutable std::mutex mutex_;
-  Tables<GraspEvaluation> contacts_;
+  Tables<StoredEvaluation> contacts_;
   Tables<bool> collisions_;
 };
 

@@ -189,6 +189,29 @@ TEST(EvaluationCache, TheCollisionCheckIsItsObstacleHalfThenItsObjectHalf) {
   EXPECT_GT(seen[RejectReason::obstacle], 0);
 }
 
+// Every field of two evaluations, bit for bit (EXPECT_EQ on doubles is exact).
+void expect_same(const GraspEvaluation& a, const GraspEvaluation& b) {
+  EXPECT_EQ(a.reject, b.reject);
+  EXPECT_EQ(a.X_OG.matrix(), b.X_OG.matrix());
+  EXPECT_EQ(a.width_m, b.width_m);
+  EXPECT_EQ(a.stability_index, b.stability_index);
+  for (int k = 0; k < 2; ++k) {
+    const PadContact &x = a.contacts[k], &y = b.contacts[k];
+    EXPECT_EQ(x.touched, y.touched) << "pad " << k;
+    EXPECT_EQ(x.first_touch_m, y.first_touch_m) << "pad " << k;
+    EXPECT_EQ(x.force_integral_m3, y.force_integral_m3) << "pad " << k;
+    EXPECT_EQ(x.e_n, y.e_n) << "pad " << k;
+    EXPECT_EQ(x.area, y.area) << "pad " << k;
+    EXPECT_EQ(x.regions, y.regions) << "pad " << k;
+    EXPECT_EQ(x.condition, y.condition) << "pad " << k;
+    EXPECT_EQ(x.stress_model, y.stress_model) << "pad " << k;
+    EXPECT_EQ(x.p_OC, y.p_OC) << "pad " << k;
+    EXPECT_EQ(x.cop_y_m, y.cop_y_m) << "pad " << k;
+    EXPECT_EQ(x.cop_z_m, y.cop_z_m) << "pad " << k;
+    EXPECT_EQ(x.n_O, y.n_O) << "pad " << k;
+  }
+}
+
 TEST(EvaluationCache, RemembersWhatItComputed) {
   const SegmentedMesh& b = segmented_bottle();
   EvaluationCache cache;
@@ -205,14 +228,36 @@ TEST(EvaluationCache, RemembersWhatItComputed) {
   const size_t after_one = cache.bytes();
   const GraspEvaluation remembered = cache.evaluate(X, s, -1, GripperParams{});
   EXPECT_EQ(cache.bytes(), after_one) << "a second evaluation of the pose was stored again";
-  for (const GraspEvaluation* e : {&computed, &remembered}) {
-    EXPECT_EQ(e->reject, direct.reject);
-    EXPECT_EQ(e->stability_index, direct.stability_index);
-    EXPECT_EQ(e->X_OG.matrix(), direct.X_OG.matrix());
-  }
+  expect_same(computed, direct);
+  expect_same(remembered, direct);
   // Another sampling or model is another evaluation.
   cache.evaluate(X, s, -1, GripperParams{}, PadSampling{6, 64});
   EXPECT_GT(cache.bytes(), after_one);
+  // A rejection is remembered whole too: a pose 1 m off the bottle touches nothing.
+  const Eigen::Isometry3d away = grasp_pose({1, 0, 0.085}, {-1, 0, 0}, {0, 1, 0});
+  const GraspEvaluation missed = evaluate_grasp(away, s, GripperParams{});
+  ASSERT_EQ(missed.reject, RejectReason::no_contact);
+  cache.evaluate(away, s, -1, GripperParams{});
+  expect_same(cache.evaluate(away, s, -1, GripperParams{}), missed);
+  // Another friction: the same contacts, the index of that friction.
+  GripperParams rougher;
+  rougher.friction = 0.8;
+  expect_same(cache.evaluate(X, s, -1, rougher), evaluate_grasp(X, s, rougher));
+}
+
+// The cache keeps each remembered contact evaluation in far less than a GraspEvaluation,
+// and a collision in a few words.
+TEST(EvaluationCache, EntriesAreCompact) {
+  EXPECT_LE(sizeof(EvaluationCache::StoredEvaluation), 256u);
+  EXPECT_LT(sizeof(EvaluationCache::StoredEvaluation), sizeof(GraspEvaluation) * 2 / 3);
+  const SegmentedMesh& b = segmented_bottle();
+  PlanningContext context = make_planning_context(b.mesh, b.segmentation);
+  const PlanResult r = plan(context, on_table(0.0), nullptr);
+  ASSERT_FALSE(r.grasps.empty());
+  // A plan on the 19k-face bottle with a table remembers ~550 contacts (~290 B each) and
+  // ~300 collisions (~50 B): ~170 KB, where whole evaluations under their bytes as keys
+  // took ~0.5 MB.
+  EXPECT_LT(context.evaluations->bytes(), 256u * 1024) << r.stats.refined << " refined";
 }
 
 }  // namespace
