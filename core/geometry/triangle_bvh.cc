@@ -149,7 +149,9 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
     builder.centroids[f] = (box.lo + box.hi) / 2;  // of the box: cheaper, as good for binning
     builder.order[f] = static_cast<int32_t>(f);
   }
-  bvh.nodes.reserve(n / 2 + 16);  // ~n/3.5 leaves at kLeafSize 4, as many inner nodes
+  // ~n/3.5 leaves at kLeafSize 4 and as many inner nodes, 0.57n in all (0.55n for the
+  // shipped bottle): room for 2n/3, then no more than the tree holds.
+  bvh.nodes.reserve(2 * n / 3 + 16);
   bvh.nodes.emplace_back();
   builder.build(0, 0, static_cast<int32_t>(n), 0);
   // The corners renumbered in order of first use along the leaves: a leaf's vertices
@@ -167,6 +169,7 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
       c.v[i] = v;
     }
   }
+  bvh.nodes.shrink_to_fit();
   bvh.vertices.shrink_to_fit();
   return bvh;
 }

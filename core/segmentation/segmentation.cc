@@ -162,6 +162,11 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
   SegmentationLevel level;
   level.max_error_m = max_error_m;
   level.clusters.resize(root_of_cluster.size());
+  // The lists at their sizes (the cache keeps them: no room to spare).
+  std::vector<int32_t> faces_of(level.clusters.size(), 0);
+  for (int32_t f = 0; f < tree.face_count; ++f) ++faces_of[cluster_of_face[f]];
+  for (size_t id = 0; id < level.clusters.size(); ++id)
+    level.clusters[id].faces.reserve(faces_of[id]);
   for (int32_t f = 0; f < tree.face_count; ++f)
     level.clusters[cluster_of_face[f]].faces.push_back(f);
   std::vector<int32_t> vertex_mark(mesh.vertices.size(), -1);
@@ -172,6 +177,7 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
       for (int32_t v : mesh.faces[f])
         if (vertex_mark[v] != int32_t(id)) vertex_mark[v] = int32_t(id), c.vertices.push_back(v);
     std::sort(c.vertices.begin(), c.vertices.end());
+    c.vertices.shrink_to_fit();
     describe_cluster(mesh, tree, level_cut->moments.at(root_of_cluster[id]), options, c);
   }
   level.boundaries = cluster_boundaries(tree, cluster_of_face);

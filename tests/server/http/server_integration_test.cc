@@ -509,9 +509,9 @@ TEST(ServerCache, EightConcurrentRequestsForOneNewMeshRunOneSegmentation) {
 // the same grasps, with no import or segmentation; shelved ones go once the shelf is
 // over its share of the bound, and such an id is a 404.
 TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound) {
-  // One whole pet bottle (~6.5 MB, ~7 once planned), not two; its shelf (35 %, 4.4 MB)
-  // holds three shelved ones (~1.2 MB each).
-  ServerProcess server({"--cache-bytes", "12MiB", "--cache-shelf-percent", "35"});
+  // One whole pet bottle (~5.8 MB, ~6 once planned), not two; its shelf (35 %, 3.7 MB)
+  // holds three shelved ones (~1 MB each).
+  ServerProcess server({"--cache-bytes", "10MiB", "--cache-shelf-percent", "35"});
   auto c = server.client();
   const std::string first = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"))["mesh_id"];
   const api::Json plan_before = json_of(post_json(*c, "/v1/plan", {{"mesh_id", first}}));
@@ -528,11 +528,11 @@ TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound)
   const api::Json shelved = json_of(status);
   ASSERT_EQ(shelved["segmentations"].size(), 1u);
   EXPECT_TRUE(shelved["segmentations"][0]["shelved"].get<bool>());
-  EXPECT_LT(shelved["bytes"].get<double>(), 2e6);  // mesh + segmentation, not ~7.5 MB
+  EXPECT_LT(shelved["bytes"].get<double>(), 2e6);  // mesh + segmentation, not ~6 MB
   EXPECT_FALSE(json_of(c->Get(("/v1/meshes/" + second_id).c_str()))["segmentations"][0]["shelved"]
                    .get<bool>());
   std::string metrics = c->Get("/metrics")->body;
-  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 12.0 * 1024 * 1024);
+  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 10.0 * 1024 * 1024);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_evictions"), 1);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_shelved"), 1);
 
@@ -557,14 +557,14 @@ TEST(ServerCache, LeastRecentlyUsedMeshesAreShelvedThenEvictedUnderTheByteBound)
   metrics = c->Get("/metrics")->body;
   EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_shelved"), 3) << k << " bottles";
   EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_shelf_drops"), 1);
-  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 12.0 * 1024 * 1024);
+  EXPECT_LE(testing::metric(metrics, "quadgrasp_cache_bytes"), 10.0 * 1024 * 1024);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_entries"), 1);
 }
 
 // --cache-shelf-percent 0: an evicted mesh is not shelved, its id is a 404 at once.
 TEST(ServerCache, WithoutAShelfAnEvictedMeshIsGoneAtOnce) {
-  // One whole pet bottle (~6.5 MB), not two.
-  ServerProcess server({"--cache-bytes", "10MiB", "--cache-shelf-percent", "0"});
+  // One whole pet bottle (~5.8 MB), not two.
+  ServerProcess server({"--cache-bytes", "8MiB", "--cache-shelf-percent", "0"});
   auto c = server.client();
   const std::string first = json_of(c->Post("/v1/segment", bottle_stl(), "model/stl"))["mesh_id"];
   const std::string moved = to_binary_stl(
