@@ -113,7 +113,8 @@ TEST(CollisionFilter, AnObjectFarFromTheOriginIsCheckedToTheMicrometre) {
   // (where a float has 61 µm between neighbours: a model in O itself would blur both).
   const GripperParams g;
   const double z_root = g.pad_length / 2 - g.finger_length;  // the palm's front face, G
-  for (const Eigen::Vector3d far : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(583.1, -271.7, 96.3)})
+  for (const Eigen::Vector3d& far :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(583.1, -271.7, 96.3)})
     for (double gap : {1e-6, -1e-6}) {
       // A 20 mm block between the fingers (open at 60 mm), its face `gap` before the palm.
       Eigen::Isometry3d X_OB = Eigen::Isometry3d::Identity();
