@@ -7,7 +7,7 @@
 // capacity_bytes. An entry larger than the whole capacity is not kept.
 //
 // Two tiers. Evicting an entry first shelves it: its planning context (BVHs, FCL model,
-// memo: ~0.35-0.4 KB a face) is dropped, its mesh and segmentation (~0.1 KB a
+// memo: ~0.28 KB a face) is dropped, its mesh and segmentation (~50 B a
 // face) stay, so the mesh id stays valid and the next request for it rebuilds only the
 // planning structures from the shelved segmentation (shelved(), then prepare_mesh() with
 // it: the same entry, tens of milliseconds instead of an import and a segmentation).
@@ -22,7 +22,7 @@
 // first (the entry itself last), until the cache fits again. A mesh is held while at
 // least one of its entries is, shelved or not. Estimates count the allocated arrays
 // (vectors by capacity) and, for the FCL model, the arrays FCL allocated
-// (object_collision_model_bytes); about 0.9 KB per face in all for four levels (60 B
+// (object_collision_model_bytes); about 0.33 KB per face in all for four levels (50 B
 // shelved).
 //
 // get_or_make() computes a missing entry once however many threads ask for it at the
