@@ -38,10 +38,11 @@ void put_pose(std::string& key, const Eigen::Isometry3d& X_OG) {
   for (int i = 0; i < 12; ++i) put(key, X(i));
 }
 
-// Two polynomial hashes of the bytes in 32-bit pieces, modulo the prime 2⁶¹ − 1, at
-// points drawn at random when the process starts: for two different byte strings of L
-// pieces each lane agrees with a chance of at most (L + 1)/2⁶¹ whatever the bytes are,
-// both with the square of it (~2⁻¹¹² for a pose's ~45 pieces).
+// Two polynomial hashes of the bytes in 32-bit pieces (the length first), modulo the
+// prime 2⁶¹ − 1, at points drawn at random when the process starts: two different byte
+// strings of up to L pieces agree in one hash with a chance of at most (L + 1)/(2⁶¹ − 2)
+// (the roots of their difference), in both with its square: under 2⁻¹¹¹ for a contact's
+// key (~45 pieces), whatever the bytes, as long as they do not depend on the points.
 constexpr uint64_t kPrime = (uint64_t(1) << 61) - 1;
 
 uint64_t times_mod(uint64_t a, uint64_t b) {  // a·b mod kPrime, for a, b < kPrime

@@ -10,17 +10,18 @@
 // a pose and width (FCL's tree: the costliest part of a plan whose contacts are
 // remembered). So a plan through the cache is byte-identical to one without it.
 //
-// The tables' keys are exact bytes, the entries' keys a 128-bit digest of their exact
-// bytes (keyed by a random number drawn at start, so no input can be made to collide:
-// two poses share an entry with a chance of about n²/2¹²⁹ for n entries), and a
-// contact's value keeps the evaluation's numbers and no more (~250 B of the 400 of a
-// GraspEvaluation: the pose's rotation is the asked one's). Contacts: the pads (max and
-// min opening, pad width and length, closing depth: the gripper fields
+// The tables' keys are exact bytes; an entry's key is a 128-bit digest of its exact
+// bytes, keyed by numbers drawn at random when the process starts (evaluation_cache.cc):
+// of n entries, two share a digest with a chance under n²·2⁻¹¹², whatever the meshes and
+// grippers asked about. A contact's value keeps the evaluation's numbers and no more
+// (248 B of a GraspEvaluation's 400: the pose's rotation is the one asked for). Contacts:
+// the pads (max and min opening, pad width and length, closing depth: the gripper fields
 // evaluate_grasp() reads; a table per pads), the pose's 12 numbers, the contact model,
-// the sampling, the target (level, clusters, cutting plane). The friction only scales the index,
-// μ·(e_n,1 + e_n,2): a remembered evaluation gets its index again from the request's friction, by
-// the same function, so a hand with other fingers, palm, clearance or friction but the same pads
-// shares them (evaluation_cache_test.cc checks that evaluate_grasp() reads no other field).
+// the sampling, the target (level, clusters, cutting plane). The friction only scales
+// the index, μ·(e_n,1 + e_n,2): a remembered evaluation gets its index again from the
+// request's friction, by the same function, so a hand with other fingers, palm,
+// clearance or friction but the same pads shares them (evaluation_cache_test.cc checks
+// that evaluate_grasp() reads no other field).
 // Collisions: every gripper field (a table per gripper), the pose, the width.
 // Bounded: per kind, the tables of the 8 most recently used pads or grippers (a fleet
 // with several hands asks with each in turn), each growing to at most 1 MiB, all of
