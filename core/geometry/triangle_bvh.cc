@@ -158,6 +158,7 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
   // sit together in memory as its faces do.
   bvh.faces.resize(n);
   std::vector<int32_t> renumbered(mesh.vertices.size(), -1);
+  bvh.vertices.reserve(mesh.vertices.size());  // all of them, unless some is in no face
   for (size_t k = 0; k < n; ++k) {
     const int32_t f = builder.order[k];
     TriangleBvh::Corners& c = bvh.faces[k];

@@ -38,8 +38,9 @@ struct TriangleBvh {
     Eigen::Vector3d v0, e1, e2;  // p_OV0, V1 − V0, V2 − V0 in O, metres
     int32_t face = 0;            // index into Mesh::faces
   };
-  // A face as it is kept: its corners in `vertices` (the mesh's order of them) and its
-  // index into Mesh::faces; 16 bytes, where a Triangle is 80.
+  // A face as it is kept: its corners' indices into `vertices`, in the order Mesh::faces
+  // gives them (so the same orientation), and its index into Mesh::faces; 16 bytes,
+  // where a Triangle is 80.
   struct Corners {
     int32_t v[3];
     int32_t face;

@@ -1,6 +1,7 @@
 #include "core/planning/evaluation_cache.h"
 
 #include <array>
+#include <chrono>
 #include <cstring>
 #include <iterator>
 #include <random>
@@ -53,9 +54,17 @@ uint64_t times_mod(uint64_t a, uint64_t b) {  // a·b mod kPrime, for a, b < kPr
 
 EvaluationCache::Key digest(std::string_view bytes) {
   static const std::array<uint64_t, 2> points = [] {
-    std::random_device device;
     std::array<uint64_t, 2> p;
-    for (uint64_t& x : p) x = 1 + ((uint64_t(device()) << 32 | device()) % (kPrime - 1));
+    try {
+      std::random_device device;
+      for (uint64_t& x : p) x = uint64_t(device()) << 32 | device();
+    } catch (const std::exception&) {  // no entropy source: the clock's, still per process
+      std::seed_seq seed{uint64_t(std::chrono::steady_clock::now().time_since_epoch().count()),
+                         uint64_t(std::chrono::system_clock::now().time_since_epoch().count())};
+      std::mt19937_64 generator(seed);
+      for (uint64_t& x : p) x = generator();
+    }
+    for (uint64_t& x : p) x = 1 + x % (kPrime - 1);
     return p;
   }();
   uint64_t a = bytes.size(), b = bytes.size();  // the length first: no string is a prefix
