@@ -42,8 +42,18 @@ BIN, SOURCE = sys.argv[1], sys.argv[2]
 MESHES = os.path.join(SOURCE, "clients", "meshes")
 
 
+LOGS = None  # the directory of the replicas' and nginx's logs, once there is one
+
+
 def fail(message):
     print("FAIL: " + message)
+    # What the processes said, so that a failure seen once can be understood.
+    for name in sorted(os.listdir(LOGS)) if LOGS and os.path.isdir(LOGS) else []:
+        if name.endswith(".log"):
+            with open(os.path.join(LOGS, name), errors="replace") as f:
+                tail = f.readlines()[-15:]
+            print(f"--- {name} (last {len(tail)} lines)\n" + "".join(tail), end="")
+    sys.stdout.flush()
     sys.exit(1)
 
 
@@ -241,7 +251,9 @@ def plans_by_id(nginx, mesh_id, count, connections, results, kill=None):
 
 
 def main():
+    global LOGS
     tmp = tempfile.mkdtemp(prefix="quadgrasp-replicas-")
+    LOGS = tmp
     world = World(tmp)
     try:
         world.start_redis()
