@@ -47,7 +47,7 @@ struct TriangleBvh {
   };
   std::vector<Node> nodes;                // nodes[0] is the root; empty for an empty mesh
   std::vector<Corners> faces;             // in leaf order
-  std::vector<Eigen::Vector3d> vertices;  // the faces' corners, in order of first use by them
+  std::vector<Eigen::Vector3d> vertices;  // the corners' p_OV (O, m), in order of first use
 
   // Leaf-order face k as a Triangle: the edges are the same differences, so the same
   // bits, as a Triangle kept whole would hold.

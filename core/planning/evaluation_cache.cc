@@ -111,7 +111,11 @@ std::string gripper_key(const GripperParams& g) {
   return key;
 }
 
-// An evaluation as it is kept, and back: the same numbers.
+// An evaluation as it is kept, and back: the same numbers. A field added to either
+// struct must be kept here too, or a remembered evaluation would lose it: their sizes
+// say when one was.
+static_assert(sizeof(PadContact) == 120 && sizeof(GraspEvaluation) == 400,
+              "PadContact or GraspEvaluation changed: keep the new fields in StoredEvaluation");
 EvaluationCache::StoredEvaluation packed(const GraspEvaluation& e) {
   EvaluationCache::StoredEvaluation out{};
   for (int i = 0; i < 3; ++i) out.p_OG[i] = e.X_OG.translation()[i];

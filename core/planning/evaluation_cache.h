@@ -70,12 +70,13 @@ class EvaluationCache {
   // (evaluate_grasp() keeps the asked one's).
   struct StoredContact {
     double first_touch_m, force_integral_m3, e_n, area, cop_y_m, cop_z_m;
-    double p_OC[3], n_O[3];
+    double p_OC[3], n_O[3];  // as PadContact's: O, metres and unit
     int32_t regions;
     uint8_t touched, condition, stress_model;
   };
   struct StoredEvaluation {
-    double p_OG[3], width_m, stability_index;
+    double p_OG[3];  // the re-centred pose's origin, O, metres
+    double width_m, stability_index;
     StoredContact contacts[2];
     uint8_t reject;
   };
