@@ -10,6 +10,7 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <string>
 
 namespace quadgrasp::server {
 
@@ -93,6 +94,7 @@ class GuardedStream final : public httplib::Stream {
     // Reading again ends a write phase: the answer that follows a "100 Continue" is a
     // write of its own, with its own deadline from its first byte.
     writing_ = false;
+    if (!flush()) return -1;  // e.g. a "100 Continue" the client waits for
     if (in_headers_ && header_bytes_ >= limits_.max_header_bytes) return -1;
     if (!in_headers_ && body_bytes_ >= limits_.max_body_input_bytes) {
       control_.input_limited_ = true;
@@ -130,18 +132,26 @@ class GuardedStream final : public httplib::Stream {
     return ssize_t(n);
   }
 
+  // An answer is held until it is complete (flush()) and then sent in one go: httplib
+  // writes the status line and headers, then the body, and a process killed between
+  // the two left a proxy (nginx) holding a header it had already passed on, so that it
+  // could not retry the request on another replica and its client got a truncated 200.
+  // An answer longer than kHeldBytes is sent as it is written.
   ssize_t write(const char* ptr, size_t size) override {
-    if (!writing_) {
-      writing_ = true;
-      write_deadline_ = Clock::now() + limits_.receive_timeout;
+    if (held_.size() + size <= kHeldBytes) {
+      held_.append(ptr, size);
+      return ssize_t(size);
     }
-    const auto left = std::chrono::duration_cast<milliseconds>(write_deadline_ - Clock::now());
-    if (left.count() <= 0 || !wait_for(fd_, POLLOUT, std::min(left, limits_.io_timeout))) return -1;
-    for (;;) {
-      const ssize_t n = ::send(fd_, ptr, size, MSG_NOSIGNAL);
-      if (n < 0 && errno == EINTR) continue;
-      return n;
-    }
+    if (!flush()) return -1;
+    return send_all(ptr, size) ? ssize_t(size) : -1;
+  }
+
+  // Sends what write() holds; false when the client stopped taking it.
+  bool flush() {
+    if (held_.empty()) return true;
+    const bool sent = send_all(held_.data(), held_.size());
+    held_.clear();
+    return sent;
   }
 
   void get_remote_ip_and_port(std::string& ip, int& port) const override {
@@ -157,6 +167,27 @@ class GuardedStream final : public httplib::Stream {
   socket_t socket() const override { return fd_; }
 
  private:
+  static constexpr size_t kHeldBytes = 256 * 1024;
+
+  // All of [ptr, ptr + size) within the answer's write deadline, or false.
+  bool send_all(const char* ptr, size_t size) {
+    if (!writing_) {
+      writing_ = true;
+      write_deadline_ = Clock::now() + limits_.receive_timeout;
+    }
+    while (size > 0) {
+      const auto left = std::chrono::duration_cast<milliseconds>(write_deadline_ - Clock::now());
+      if (left.count() <= 0 || !wait_for(fd_, POLLOUT, std::min(left, limits_.io_timeout)))
+        return false;
+      const ssize_t n = ::send(fd_, ptr, size, MSG_NOSIGNAL);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) return false;
+      ptr += n;
+      size -= size_t(n);
+    }
+    return true;
+  }
+
   ssize_t recv_some(char* ptr, size_t size) {
     for (;;) {
       const ssize_t n = ::recv(fd_, ptr, size, 0);
@@ -170,6 +201,7 @@ class GuardedStream final : public httplib::Stream {
   ConnectionControl& control_;
   std::array<char, 16 * 1024> buffer_{};
   size_t off_ = 0, len_ = 0;
+  std::string held_;  // the answer so far (write())
   Clock::time_point deadline_{}, write_deadline_{};
   bool in_headers_ = true, writing_ = false;
   size_t header_bytes_ = 0, body_bytes_ = 0;
@@ -248,9 +280,10 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
     bool client_closes = false;
     const bool ok = process_request(stream, last, client_closes,
                                     [&](httplib::Request&) { stream.end_headers(); });
+    const bool sent = stream.flush();
     if (on_request_end) on_request_end(control);
-    if (!ok || client_closes || last || control.closing()) {
-      linger = ok && control.closing();
+    if (!ok || !sent || client_closes || last || control.closing()) {
+      linger = ok && sent && control.closing();
       break;
     }
   }

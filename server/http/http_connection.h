@@ -15,6 +15,9 @@
 //  - Idle keep-alive connections end after keep_alive, at once when connections are
 //    waiting for a free HTTP thread (so idle clients cannot starve new ones; a new
 //    connection that sent nothing for a second yields too), and at once on drain().
+//  - An answer goes out in one send() once it is complete (up to 256 KiB), not as a
+//    header and then a body: a replica killed between the two left nginx a header it had
+//    passed on, so it could not retry the request elsewhere (a truncated 200).
 //  - TCP_NODELAY on every accepted socket (DESIGN §2: 287 vs 28,000 requests/s), a
 //    listen backlog of 1024 instead of httplib's compiled-in 5, and no SO_REUSEPORT
 //    (httplib's default: a second server could bind the same port).
