@@ -373,8 +373,8 @@ bool HttpServer::precheck_post(RequestContext& context, const Request& req, Resp
     return refuse({415,
                    "Content-Type '" + req.get_header_value("Content-Type") +
                        "' is not accepted: send application/json, or the mesh file as model/stl, "
-                       "model/obj, "
-                       "model/gltf-binary or application/octet-stream with ?format=",
+                       "model/obj, model/gltf-binary, application/ply or "
+                       "application/octet-stream with ?format=",
                    {},
                    {}});
   if (context.route->json_only && !type->json)

@@ -12,8 +12,9 @@
 // Before a POST body is read (from the headers alone, also before "100 Continue"):
 // 401 without the API key on /v1 routes; 415 for a Content-Encoding (gzip, br, ...:
 // refused rather than inflated, so a small body cannot become a large one) or a
-// content type other than application/json, model/stl, model/obj, model/gltf-binary
-// and application/octet-stream (with ?format=); 411 without Content-Length or chunked
+// content type other than application/json, model/stl, model/obj, model/gltf-binary,
+// the other names of STL and PLY (body_type()) and application/octet-stream (with
+// ?format=); 411 without Content-Length or chunked
 // encoding; 413 when Content-Length exceeds --max-body-bytes. A chunked body is
 // counted as it arrives and refused with 413 as soon as it passes the limit. A refused
 // body is never read: the connection closes after the answer. Bodies held at once are

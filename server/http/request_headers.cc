@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <utility>
 
 #include "core/common/parse_number.h"
 
@@ -72,10 +73,25 @@ std::optional<BodyType> body_type(const std::string& content_type) {
   const std::string t =
       lower_trimmed(std::string_view(content_type).substr(0, content_type.find(';')));
   if (t == "application/json") return BodyType{true, std::nullopt};
-  if (t == "model/stl") return BodyType{false, MeshFormat::stl};
-  if (t == "model/obj") return BodyType{false, MeshFormat::obj};
-  if (t == "model/gltf-binary") return BodyType{false, MeshFormat::glb};
   if (t == "application/octet-stream") return BodyType{false, std::nullopt};
+  // The registered types first, then what tools send for them: STL's older registration
+  // (application/sla), Windows' name for .stl files (which its browsers send with an
+  // upload), the de-facto STL subtypes, and PLY's unregistered names (it has no type).
+  static constexpr std::pair<std::string_view, MeshFormat> kMeshTypes[] = {
+      {"model/stl", MeshFormat::stl},
+      {"model/obj", MeshFormat::obj},
+      {"model/gltf-binary", MeshFormat::glb},
+      {"application/sla", MeshFormat::stl},
+      {"application/vnd.ms-pki.stl", MeshFormat::stl},
+      {"model/x.stl-binary", MeshFormat::stl},
+      {"model/x.stl-ascii", MeshFormat::stl},
+      {"application/ply", MeshFormat::ply},
+      {"application/x-ply", MeshFormat::ply},
+      {"model/ply", MeshFormat::ply},
+      {"model/x-ply", MeshFormat::ply},
+  };
+  for (const auto& [name, format] : kMeshTypes)
+    if (t == name) return BodyType{false, format};
   return std::nullopt;
 }
 

@@ -33,6 +33,8 @@ struct BodyType {
   std::optional<MeshFormat> format;  // what a mesh content type says; none for octet-stream
 };
 // What a Content-Type announces (parameters after ';' ignored); nullopt: not accepted.
+// Besides the registered mesh types, the names tools use for STL and PLY files
+// (application/sla, application/vnd.ms-pki.stl, application/ply, model/x-ply, ...).
 std::optional<BodyType> body_type(const std::string& content_type);
 
 }  // namespace quadgrasp::server

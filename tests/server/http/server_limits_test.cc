@@ -335,6 +335,37 @@ TEST_F(ServerLimits, WrongContentTypesMethodsAndRoutes) {
   expect_alive();
 }
 
+// The names tools give STL and PLY files besides the registered ones (a browser on
+// Windows uploads an .stl as application/vnd.ms-pki.stl; PLY has no registered type)
+// are taken as those formats: the same mesh as its registered type or ?format= gives.
+TEST_F(ServerLimits, StlAndPlyAreTakenUnderTheirOtherNames) {
+  const testing::TinyMesh box = testing::tiny_box();
+  const auto mesh_id = [&](const std::string& path, const std::string& body,
+                           const std::string& type) -> std::string {
+    const auto r = client_->Post(path.c_str(), body, type.c_str());
+    EXPECT_TRUE(r && r->status == 200) << type << ": " << (r ? r->body : "no answer");
+    return r && r->status == 200 ? json_of(r)["mesh_id"].get<std::string>() : "";
+  };
+  const std::string stl_id = mesh_id("/v1/segment", testing::binary_stl(box), "model/stl");
+  ASSERT_FALSE(stl_id.empty());
+  for (const char* type : {"application/sla", "application/vnd.ms-pki.stl", "model/x.stl-binary",
+                           "Application/SLA; charset=binary"})
+    EXPECT_EQ(mesh_id("/v1/segment", testing::binary_stl(box), type), stl_id) << type;
+  EXPECT_EQ(mesh_id("/v1/segment", testing::ascii_stl(box), "model/x.stl-ascii"), stl_id);
+  const std::string ply_id =
+      mesh_id("/v1/segment?format=ply", testing::ascii_ply(box), "application/octet-stream");
+  ASSERT_FALSE(ply_id.empty());
+  for (const char* type : {"application/ply", "application/x-ply", "model/ply", "model/x-ply"})
+    EXPECT_EQ(mesh_id("/v1/segment", testing::ascii_ply(box), type), ply_id) << type;
+  EXPECT_EQ(mesh_id("/v1/segment", testing::binary_ply(box), "application/ply"), ply_id);
+  // A format that says otherwise, and a type that names nothing we read.
+  expect_problem(client_->Post("/v1/plan?format=stl", testing::ascii_ply(box), "application/ply"),
+                 400, "contradicts", "format against an alias");
+  expect_problem(client_->Post("/v1/plan", testing::binary_stl(box), "model/x-3ds"), 415,
+                 "application/ply", "an unknown mesh type");
+  expect_alive();
+}
+
 TEST_F(ServerLimits, OversizedHeadersAreRefused) {
   RawConnection raw(server_->port());
   std::string request = "GET /healthz HTTP/1.1\r\nHost: x\r\n";
