@@ -13,6 +13,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -385,10 +386,10 @@ WeldedVertices weld_used_vertices(const std::vector<Eigen::Vector3d>& vertices_i
   };
   const auto refuse_non_finite = [&](size_t v) {
     const Eigen::Vector3d& p = vertices_in_unit[v];
+    char values[96];
+    std::snprintf(values, sizeof values, "(%.9g, %.9g, %.9g)", p.x(), p.y(), p.z());
     throw InputError(InputErrorKind::malformed,
-                     "vertex " + std::to_string(v) + " has a non-finite coordinate (" +
-                         std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
-                         std::to_string(p.z()) + ")");
+                     "vertex " + std::to_string(v) + " has a non-finite coordinate " + values);
   };
   PositionWelder welder(std::min(n_in, 3 * faces.size()));
   std::vector<int32_t> welded(n_in, -1);

@@ -267,7 +267,10 @@ void read_triangles_with_assimp(std::string_view bytes, MeshFormat format, size_
       const unsigned* order = in.mirrored ? kSwap : kKeep;
       for (int k = 0; k < 3; ++k) {
         const aiVector3D& v = mesh.mVertices[face.mIndices[order[k]]];
-        const Eigen::Vector3d p_O = in.X_ON * Eigen::Vector3d(v.x, v.y, v.z);
+        const Eigen::Vector3d p_N(v.x, v.y, v.z);
+        // A non-finite coordinate passes as the file has it, for the refusal to name:
+        // through the transform it would make all three NaN.
+        const Eigen::Vector3d p_O = p_N.allFinite() ? Eigen::Vector3d(in.X_ON * p_N) : p_N;
         std::memcpy(&batch[9 * in_batch + 3 * k], p_O.data(), 3 * sizeof(double));
       }
       if (++in_batch == kBatch) {

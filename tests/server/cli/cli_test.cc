@@ -242,6 +242,19 @@ TEST(CommandLine, BadInputExitsTwoWithOneLine) {
   EXPECT_EQ(run("plan " + ok + " --contact-model magic").status, 2);
 }
 
+// A non-finite vertex is named with the file's own coordinates, not with what the
+// node transform (identity here) makes of them (NaN in all three).
+TEST(CommandLine, ANonFiniteVertexIsNamedWithItsOwnCoordinates) {
+  for (const auto& [bytes, values] : std::vector<std::pair<std::string, std::string>>{
+           {"v 0 0 0\nv 1 0 0\nv 0.25 nan -2\nf 1 2 3\n", "(0.25, nan, -2)"},
+           {"v 0 0 0\nv 1 0 0\nv 0 1 inf\nf 1 2 3\n", "(0, 1, inf)"}}) {
+    const CliRun r = run("segment " + testing::write_temp_file("nonfinite.obj", bytes));
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("vertex 2 has a non-finite coordinate " + values), std::string::npos)
+        << r.err;
+  }
+}
+
 // issue 13: `quadgrasp view MESH` serves on loopback with the mesh loaded and prints the
 // viewer's URL (one line on stdout); the page and the mesh by id answer there; SIGTERM
 // ends it cleanly. A bad mesh is bad input: exit 2, one line, no server left behind.
