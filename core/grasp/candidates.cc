@@ -5,8 +5,12 @@
 #include <numbers>
 #include <optional>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
+
+#include "core/geometry/outline_rectangle.h"
 
 namespace quadgrasp {
 
@@ -198,10 +202,42 @@ void constriction_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
     add_perpendicular_pairs(out, source, s->center, s->axis_major, s->axis_minor);
 }
 
+// A plane's in-plane axes for its poses: its form's, unless those are arbitrary (its
+// vertices spread as much every way in the plane, within 10 %: a square face, whose form
+// axes are often its diagonals) and the rectangle around the vertices along them has
+// over 1 % more area than the smallest one: then that rectangle's sides, the form's
+// turned by at most 45° about its normal. Elsewhere the form's axes stay: on irregular
+// outlines neither choice holds better (assimp's spider: +6 % on one plane pair, −7 %
+// robust on another).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> plane_axes(const Mesh& mesh, const Cluster& c) {
+  const Eigen::Vector3d u = axis(c.form, 0), v = axis(c.form, 1);
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(c.vertices.size());
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (int32_t vi : c.vertices) {
+    const Eigen::Vector3d d = mesh.vertices[vi] - c.form.center;
+    points.emplace_back(d.dot(u), d.dot(v));
+    sum += points.back();
+  }
+  if (points.size() < 3) return {u, v};
+  const Eigen::Vector2d mean = sum / double(points.size());
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (const Eigen::Vector2d& q : points) scatter += (q - mean) * (q - mean).transpose();
+  const Eigen::Vector2d spread =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter,
+                                                     Eigen::EigenvaluesOnly)
+          .eigenvalues();  // ascending
+  if (!(spread[0] > 0.9 * spread[1])) return {u, v};
+  const std::optional<OutlineRectangle> r = outline_rectangle(points);
+  if (!r || !(r->area < 0.99 * r->axis_area)) return {u, v};
+  const double cos_a = std::cos(r->angle), sin_a = std::sin(r->angle);
+  return {cos_a * u + sin_a * v, cos_a * v - sin_a * u};
+}
+
 // A plane that can carry a pad, with what the pair search reads.
 struct PlaneEntry {
   const Cluster* cluster;
-  Eigen::Vector3d n;  // outward normal, in O
+  Eigen::Vector3d u, v, n;  // in-plane axes (plane_axes()) and outward normal, in O
   // √2 times the largest distance of a vertex from the centre (metres), grown by more
   // than the rounding of the search's distances (relative to the centre's distance from O).
   double reach;
@@ -225,7 +261,7 @@ std::optional<PairOverlap> plane_pair_overlap(const Mesh& mesh, const PlaneEntry
   const double gap = (p.form.center - q.form.center).dot(n_p);
   if (!(gap > 0) || gap > g.max_opening) return std::nullopt;
   // Overlap of the two clusters projected on p's plane axes.
-  const Eigen::Vector3d u = axis(p.form, 0), v = axis(p.form, 1);
+  const Eigen::Vector3d &u = pe.u, &v = pe.v;
   double lo[2] = {-1e300, -1e300}, hi[2] = {1e300, 1e300};
   for (const Cluster* c : {&p, &q}) {
     double clo[2] = {1e300, 1e300}, chi[2] = {-1e300, -1e300};
@@ -264,7 +300,8 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
     for (int32_t vi : c.vertices)
       r2 = std::max(r2, (mesh.vertices[vi] - c.form.center).squaredNorm());
     const double slack = 1e-9 * (c.form.center.norm() + std::sqrt(r2) + g.max_opening) + 1e-12;
-    planes.push_back({&c, axis(c.form, 2), std::sqrt(2 * r2) + slack});
+    const auto [u, v] = plane_axes(mesh, c);
+    planes.push_back({&c, u, v, axis(c.form, 2), std::sqrt(2 * r2) + slack});
   }
   const double half_gap = g.max_opening / 2;
   const auto lo = [&](uint32_t i) {
@@ -304,7 +341,7 @@ void plane_pair_candidates(std::vector<GraspCandidate>& out, const Mesh& mesh,
             [](const Found& x, const Found& y) { return std::tie(x.p, x.q) < std::tie(y.p, y.q); });
   for (const Found& f : found) {
     const Cluster &p = *planes[f.p].cluster, &q = *planes[f.q].cluster;
-    const Eigen::Vector3d u = axis(p.form, 0), v = axis(p.form, 1), n_p = planes[f.p].n;
+    const Eigen::Vector3d &u = planes[f.p].u, &v = planes[f.p].v, &n_p = planes[f.p].n;
     const GraspSource source{GraspSourceType::plane_pair, level_index, {p.id, q.id}, std::nullopt};
     const Eigen::Vector3d& centre = f.overlap.p_OT;
     for (const Eigen::Vector3d& approach : {u, v})

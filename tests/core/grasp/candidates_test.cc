@@ -437,6 +437,25 @@ TEST_P(Candidates, ASquareRodNarrowerThanThePadIsPinchedAcrossBothPairs) {
       0u);
 }
 
+// A square face's form axes are any two in its plane (its vertices spread alike every
+// way), and a fit often gives the diagonals: the poses still approach along its sides,
+// as for the same cube with axes along them. A 50 mm cube with its faces' form axes
+// turned by 45°: three pairs, each approached along the other two axes.
+TEST_P(Candidates, ASquareFaceIsApproachedAlongItsSidesNotItsDiagonals) {
+  const Eigen::Isometry3d X = X_OL();
+  const Mesh cube_L = make_box({0.05, 0.05, 0.05});
+  std::vector<Cluster> faces = box_faces(cube_L, X);
+  for (Cluster& c : faces) {
+    const Eigen::Vector3d u = c.form.R_CO.row(0), v = c.form.R_CO.row(1);
+    c.form.R_CO.row(0) = (u + v).normalized().transpose();
+    c.form.R_CO.row(1) = (v - u).normalized().transpose();
+  }
+  const CandidateSet set = generate_candidates(transformed(cube_L, X), one_level(faces), {});
+  const std::vector<Eigen::Vector3d> axes = {col(X, 0), col(X, 1), col(X, 2)};
+  expect_poses_match(set, expected_poses({X.translation()}, axes, axes),
+                     GraspSourceType::plane_pair);
+}
+
 // Many boxes in a row, some 20 mm apart (closer than the stroke), some half a metre:
 // each gives its own two pairs and no pair spans two boxes (their facing sides' normals
 // point at each other: the gap between boxes is not an object). The plane pairs are

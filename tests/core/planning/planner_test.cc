@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "core/planning/planner.h"
 #include "core/shapes/mesh_generators.h"
@@ -294,6 +295,34 @@ TEST(Planner, ACerealBoxAndAPlateAreHeldAtTheEdgesOfTheirBroadFaces) {
                                                  std::abs(out - (0.14 - depth)) < 1e-6
                                            : std::abs(out - (0.1 - depth)) < 2e-3;
       EXPECT_TRUE(at_an_edge) << out;
+    }
+  }
+}
+
+// The 12-triangle 50 mm cube (and a flat 160 mm square box, held at its edges), turned
+// 30° about z, segmented for real: every grasp approaches along a side of the faces it
+// holds, never at 45° to them (a square face's form axes are any two in its plane),
+// and a flat box's edge grasps sit at the middle of an edge (within refinement's slide
+// of half a pad's width), not near a corner.
+TEST(Planner, SquareFacesAreApproachedAlongTheirSides) {
+  const Eigen::Isometry3d X(
+      Eigen::AngleAxisd(30 * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()));
+  for (const Eigen::Vector3d& size :
+       {Eigen::Vector3d(0.05, 0.05, 0.05), Eigen::Vector3d(0.16, 0.16, 0.06)}) {
+    const Mesh box = transformed(make_box(size, 1e-6), X);
+    ASSERT_EQ(box.faces.size(), 12u);
+    const Segmentation s = segment(box, SegmentationOptions{});
+    const PlanResult r = plan(make_planning_context(box, s), PlanOptions{});
+    ASSERT_FALSE(r.grasps.empty()) << size.transpose();
+    for (const Grasp& g : r.grasps) {
+      const Eigen::Vector3d approach_L = X.linear().transpose() * g.X_OG.linear().col(2);
+      EXPECT_NEAR(approach_L.cwiseAbs().maxCoeff(), 1.0, 1e-9)
+          << size.transpose() << ": approach " << approach_L.transpose() << " in the box's frame";
+      // Off the box's centre line only by refinement's slide along the pads' width.
+      const Eigen::Vector3d p_L = X.inverse() * g.X_OG.translation();
+      const Eigen::Vector3d sideways = p_L - p_L.dot(approach_L) * approach_L;
+      EXPECT_LE(sideways.norm(), PlanOptions{}.gripper.pad_width / 2 + 1e-9)
+          << size.transpose() << ": TCP " << p_L.transpose();
     }
   }
 }
