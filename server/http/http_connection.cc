@@ -91,10 +91,11 @@ class GuardedStream final : public httplib::Stream {
   bool is_writable() const override { return wait_for(fd_, POLLOUT, limits_.io_timeout); }
 
   ssize_t read(char* ptr, size_t size) override {
-    // Reading again ends a write phase: the answer that follows a "100 Continue" is a
-    // write of its own, with its own deadline from its first byte.
+    // What is held goes first (a "100 Continue" the client waits for). Reading again
+    // ends a write phase: the answer that follows a "100 Continue" is a write of its
+    // own, with its own deadline from its first byte.
+    if (!flush()) return -1;
     writing_ = false;
-    if (!flush()) return -1;  // e.g. a "100 Continue" the client waits for
     if (in_headers_ && header_bytes_ >= limits_.max_header_bytes) return -1;
     if (!in_headers_ && body_bytes_ >= limits_.max_body_input_bytes) {
       control_.input_limited_ = true;
