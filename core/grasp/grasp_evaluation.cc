@@ -183,10 +183,32 @@ bool starts_inside(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP) {
 
 }  // namespace
 
+bool is_canonical_grasp_pose(const Eigen::Isometry3d& X_OG) {
+  const Eigen::Vector3d z = X_OG.linear().col(2);
+  for (int i = 0; i < 3; ++i)
+    if (z[i] != 0) return z[i] > 0;
+  return true;  // no direction (not a rotation): left as it is
+}
+
+Eigen::Isometry3d half_turned(const Eigen::Isometry3d& X_OG) {
+  Eigen::Isometry3d X = X_OG;
+  X.linear().col(1) = -X_OG.linear().col(1);
+  X.linear().col(2) = -X_OG.linear().col(2);
+  return X;
+}
+
+GraspEvaluation half_turned(GraspEvaluation e) {
+  e.X_OG = half_turned(e.X_OG);
+  for (PadContact& pad : e.contacts) pad.cop_y_m = -pad.cop_y_m, pad.cop_z_m = -pad.cop_z_m;
+  return e;
+}
+
 GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
                                const GripperParams& g, const PadSampling& sampling) {
   if (s.model == ContactModelKind::quadric && !s.face_moments)
     throw std::invalid_argument("evaluate_grasp: the quadric contact model needs face moments");
+  if (!is_canonical_grasp_pose(X_OG))
+    return half_turned(evaluate_grasp(half_turned(X_OG), s, g, sampling));
   GraspEvaluation out;
   out.X_OG = X_OG;
   const double start = g.max_opening / 2;

@@ -86,6 +86,18 @@ inline bool too_thin(const GraspEvaluation& e) {
   return e.reject == RejectReason::width && e.width_m > 0;
 }
 
+// A pose and its half turn about the closing axis x_G (y_G and z_G negated: the gripper
+// approaching from the other side) put each pad on the same rectangle of the same
+// plane, so they press the same patches: evaluate_grasp() evaluates the one of the two
+// whose approach z_G has a positive first nonzero coordinate (x, then y, then z; the
+// canonical one) and gives the other that answer turned (its pose's rotation, the
+// centres of pressure in pad coordinates negated). The two then get the same figures
+// to the bit, and the evaluation cache one entry, instead of figures that differ in the
+// last digits by the order the pad's cells are summed in.
+bool is_canonical_grasp_pose(const Eigen::Isometry3d& X_OG);
+Eigen::Isometry3d half_turned(const Eigen::Isometry3d& X_OG);
+GraspEvaluation half_turned(GraspEvaluation e);
+
 GraspEvaluation evaluate_grasp(const Eigen::Isometry3d& X_OG, const GraspSurfaces& surfaces,
                                const GripperParams& gripper, const PadSampling& sampling = {});
 

@@ -190,6 +190,9 @@ void EvaluationCache::Tables<V>::insert(std::string outer, const Key& inner, con
 GraspEvaluation EvaluationCache::evaluate(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
                                           int level, const GripperParams& gripper,
                                           const PadSampling& sampling) {
+  // One entry for a pose and its half turn: evaluate_grasp() answers the canonical one.
+  if (!is_canonical_grasp_pose(X_OG))
+    return half_turned(evaluate(half_turned(X_OG), s, level, gripper, sampling));
   std::string outer = pads_key(gripper);
   const Key inner = digest(pose_key(X_OG, s, level, sampling));
   {

@@ -106,6 +106,14 @@ std::array<Eigen::Isometry3d, kPerturbedPoses> perturbed_poses(const Eigen::Isom
   return X;
 }
 
+std::vector<size_t> canonical_first(size_t n,
+                                    const std::function<Eigen::Isometry3d(size_t)>& pose) {
+  std::vector<size_t> order, turned;
+  for (size_t i = 0; i < n; ++i) (is_canonical_grasp_pose(pose(i)) ? order : turned).push_back(i);
+  order.insert(order.end(), turned.begin(), turned.end());
+  return order;
+}
+
 void add_robust_figures(const PlanningContext& c, const std::vector<Grasp*>& grasps,
                         const GripperParams& gripper, const FigureOptions& figures,
                         const Eigen::Isometry3d& X_WO, ThreadPool* pool, EvaluationCache* cache) {
@@ -116,7 +124,10 @@ void add_robust_figures(const PlanningContext& c, const std::vector<Grasp*>& gra
   };
   std::vector<Perturbed> out(grasps.size() * kPerturbedPoses);
   const GraspSurfaces s = untargeted_surfaces(c, ContactModelKind::mesh);
-  parallel_for(pool, out.size(), [&](size_t k) {
+  const std::vector<size_t> order =
+      canonical_first(out.size(), [&](size_t k) { return grasps[k / kPerturbedPoses]->X_OG; });
+  parallel_for(pool, out.size(), [&](size_t q) {
+    const size_t k = order[q];
     const Grasp& g = *grasps[k / kPerturbedPoses];
     const Eigen::Isometry3d X =
         perturbed_poses(g.X_OG, *figures.pose_tolerance)[k % kPerturbedPoses];

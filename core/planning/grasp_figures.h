@@ -25,6 +25,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -72,6 +73,13 @@ void add_robust_figures(const PlanningContext& c, const std::vector<Grasp*>& gra
 GraspEvaluation evaluate_contact(const PlanningContext& c, EvaluationCache* cache,
                                  const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
                                  const GripperParams& gripper, const PadSampling& sampling = {});
+
+// The order to take n evaluations in on a pool, pose(i) being the i-th one's pose: the
+// canonical poses (is_canonical_grasp_pose()) first, then the others, each part in
+// index order. A pose's half turn shares its twin's evaluation through the cache, and
+// twins are often neighbours (approach ±r₁): taken in index order, two workers would
+// compute the pair at once. Every result is stored by its index, so no answer changes.
+std::vector<size_t> canonical_first(size_t n, const std::function<Eigen::Isometry3d(size_t)>& pose);
 
 // What a grasp's pads hold at its final pose: a constriction whose pads press only one
 // of its two clusters is relabelled to that cluster (planner.h); any other source is

@@ -191,8 +191,11 @@ Seeds seed_candidates(const PlanningContext& c, const CandidateSet& set, const P
                       PlanStats& stats) {
   const size_t n = set.candidates.size();
   Seeds seeds{std::vector<GraspEvaluation>(n), std::vector<GraspSurfaces>(n), {}};
-  parallel_for(pool, n, [&](size_t i) {
-    if ((i & 15) == 0) options.deadline.check();
+  const std::vector<size_t> order =
+      canonical_first(n, [&](size_t i) { return set.candidates[i].X_OG; });
+  parallel_for(pool, n, [&](size_t q) {
+    if ((q & 15) == 0) options.deadline.check();
+    const size_t i = order[q];
     seeds.surfaces[i] = surfaces_for(c, set.candidates[i].source, options.contact_model, &moments);
     seeds.evaluations[i] = checker.seed(set.candidates[i].X_OG, seeds.surfaces[i]);
   });
@@ -241,9 +244,11 @@ std::vector<RankEntry> final_entries(const PlanningContext& c, const CandidateSe
                                      const std::vector<size_t>& distinct, ThreadPool* pool,
                                      PlanStats& stats) {
   std::vector<GraspEvaluation> on_mesh(distinct.size());
-  parallel_for(pool, distinct.size(), [&](size_t d) {
-    if ((d & 15) == 0) options.deadline.check();
-    const size_t j = distinct[d];
+  const std::vector<size_t> order =
+      canonical_first(distinct.size(), [&](size_t d) { return refined[distinct[d]].X_OG; });
+  parallel_for(pool, distinct.size(), [&](size_t q) {
+    if ((q & 15) == 0) options.deadline.check();
+    const size_t d = order[q], j = distinct[d];
     on_mesh[d] =
         options.contact_model == ContactModelKind::mesh
             ? refined[j]
@@ -396,8 +401,11 @@ PlanResult plan_with(const PlanningContext& c, const PlanOptions& options, Threa
   // than the pads' own (μ·sqrt(w² + l²), about twice the best index on a bottle), so
   // the only ranking that does not depend on max_grasps is the one of them all.
   std::vector<GraspEvaluation> refined(alive.size());
-  parallel_for(pool, alive.size(), [&](size_t j) {
-    if ((j & 15) == 0) options.deadline.check();
+  const std::vector<size_t> order =
+      canonical_first(alive.size(), [&](size_t j) { return seeds.evaluations[alive[j]].X_OG; });
+  parallel_for(pool, alive.size(), [&](size_t q) {
+    if ((q & 15) == 0) options.deadline.check();
+    const size_t j = order[q];
     refined[j] = checker.refine(seeds.evaluations[alive[j]], seeds.surfaces[alive[j]]);
   });
   result.stats.refined = alive.size();

@@ -245,6 +245,45 @@ TEST(EvaluationCache, RemembersWhatItComputed) {
   expect_same(cache.evaluate(X, s, -1, rougher), evaluate_grasp(X, s, rougher));
 }
 
+// A pose and its half turn about the closing axis (the gripper approaching from the
+// other side) put the pads on the same rectangles: evaluate_grasp() gives them one
+// evaluation, turned, and the cache keeps one entry for both. Checked against pressing
+// each pose's pads directly (press_pad, which knows nothing of the half turn).
+TEST(EvaluationCache, APoseAndItsHalfTurnShareOneEvaluation) {
+  const SegmentedMesh& b = segmented_bottle();
+  GraspSurfaces s;
+  s.mesh = &b.mesh;
+  s.mesh_surface = &b.context.mesh_surface;
+  s.model = ContactModelKind::mesh;
+  const GripperParams g;
+  // On the waist from −x (not canonical: the approach's first coordinate is negative),
+  // turned 10° about the closing axis so that neither pad's grid lines up with the mesh.
+  const Eigen::Isometry3d X = grasp_pose({0, 0, 0.085}, {-1, 0, 0}, {0, 1, 0}) *
+                              Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitX());
+  ASSERT_FALSE(is_canonical_grasp_pose(X));
+  const Eigen::Isometry3d H = half_turned(X);
+  ASSERT_TRUE(is_canonical_grasp_pose(H));
+  const GraspEvaluation x = evaluate_grasp(X, s, g), h = evaluate_grasp(H, s, g);
+  ASSERT_EQ(h.reject, RejectReason::none);
+  expect_same(x, half_turned(h));
+  EXPECT_EQ(x.X_OG.linear(), X.linear()) << "the pose asked for keeps its rotation";
+  for (int i = 0; i < 2; ++i) {
+    const int k = i == 0 ? 1 : -1;
+    const PadContact own = press_pad(b.context.mesh_surface, open_pad_frame(X, k, g.max_opening),
+                                     g.pad_width, g.pad_length, g.closing_depth);
+    EXPECT_NEAR(own.e_n, x.contacts[i].e_n, 1e-9 * own.e_n) << "pad " << k;
+    EXPECT_NEAR(own.area, x.contacts[i].area, 1e-9 * own.area) << "pad " << k;
+    EXPECT_NEAR(own.cop_y_m, x.contacts[i].cop_y_m, 1e-9) << "pad " << k;
+    EXPECT_NEAR(own.cop_z_m, x.contacts[i].cop_z_m, 1e-9) << "pad " << k;
+    EXPECT_LT((own.p_OC - x.contacts[i].p_OC).norm(), 1e-9) << "pad " << k;
+  }
+  EvaluationCache cache;
+  expect_same(cache.evaluate(H, s, -1, g), h);
+  const size_t one = cache.bytes();
+  expect_same(cache.evaluate(X, s, -1, g), x);
+  EXPECT_EQ(cache.bytes(), one) << "the half turn was stored again";
+}
+
 // The cache keeps each remembered contact evaluation in far less than a GraspEvaluation,
 // and a collision in a few words.
 TEST(EvaluationCache, EntriesAreCompact) {
