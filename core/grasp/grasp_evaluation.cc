@@ -185,9 +185,11 @@ bool starts_inside(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP) {
 
 bool is_canonical_grasp_pose(const Eigen::Isometry3d& X_OG) {
   const Eigen::Vector3d z = X_OG.linear().col(2);
-  for (int i = 0; i < 3; ++i)
-    if (z[i] != 0) return z[i] > 0;
-  return true;  // no direction (not a rotation): left as it is
+  for (int i = 0; i < 3; ++i) {
+    if (z[i] > 0) return true;
+    if (z[i] < 0) return false;
+  }
+  return true;  // no direction (zeros or NaN): left as it is, and so is its half turn
 }
 
 Eigen::Isometry3d half_turned(const Eigen::Isometry3d& X_OG) {

@@ -6,10 +6,11 @@
 // same surfaces; only the obstacle checks and the figures that depend on the world
 // (grip force) differ. evaluate() answers evaluate_grasp() for a pose it has seen with
 // the same pads, surfaces and sampling from memory, bit for bit what computing it again
-// gives (a pose and its half turn about x_G are one entry, as evaluate_grasp() gives them
-// one evaluation); object_collision() likewise remembers whether the gripper meets the object at
-// a pose and width (FCL's tree: the costliest part of a plan whose contacts are
-// remembered). So a plan through the cache is byte-identical to one without it.
+// gives (a pose and its half turn about x_G are one entry, as evaluate_grasp() gives
+// them one evaluation); object_collision() likewise remembers whether the gripper meets
+// the object at a pose and width (FCL's tree: the costliest part of a plan whose
+// contacts are remembered). So a plan through the cache is byte-identical to one
+// without it.
 //
 // The tables' keys are exact bytes; an entry's key is a 128-bit digest of its exact
 // bytes, keyed by numbers drawn at random when the process starts (evaluation_cache.cc):

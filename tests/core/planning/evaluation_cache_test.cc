@@ -277,6 +277,19 @@ TEST(EvaluationCache, APoseAndItsHalfTurnShareOneEvaluation) {
     EXPECT_NEAR(own.cop_z_m, x.contacts[i].cop_z_m, 1e-9) << "pad " << k;
     EXPECT_LT((own.p_OC - x.contacts[i].p_OC).norm(), 1e-9) << "pad " << k;
   }
+  // Exactly one of a pose and its half turn is canonical, whichever way it approaches
+  // (axis-aligned ones included); one that approaches along no direction is its own.
+  for (const Eigen::Vector3d& approach :
+       {Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(0, -1, 0), Eigen::Vector3d(0.6, -0.8, 0),
+        Eigen::Vector3d(-1e-300, 0, 1)}) {
+    Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
+    P.linear().col(2) = approach;
+    EXPECT_NE(is_canonical_grasp_pose(P), is_canonical_grasp_pose(half_turned(P)))
+        << approach.transpose();
+  }
+  Eigen::Isometry3d nowhere = Eigen::Isometry3d::Identity();
+  nowhere.linear().col(2).setConstant(std::nan(""));
+  EXPECT_TRUE(is_canonical_grasp_pose(nowhere) && is_canonical_grasp_pose(half_turned(nowhere)));
   EvaluationCache cache;
   expect_same(cache.evaluate(H, s, -1, g), h);
   const size_t one = cache.bytes();
