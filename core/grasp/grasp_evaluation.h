@@ -92,8 +92,11 @@ inline bool too_thin(const GraspEvaluation& e) {
 // whose approach z_G has a positive first nonzero coordinate (x, then y, then z; the
 // canonical one) and gives the other that answer turned (its pose's rotation, the
 // centres of pressure in pad coordinates negated). The two then get the same figures
-// to the bit, and the evaluation cache one entry, instead of figures that differ in the
-// last digits by the order the pad's cells are summed in.
+// to the bit, and the evaluation cache one entry. Each evaluated alone, they differed in
+// the last digits (the order a pad's cells are summed in) and, where the sampling breaks
+// a tie between equally near points (a pad square to a flat face near its edge, whose
+// first touch is a line), by what that sampling resolves: one pad of assimp's regr01 in
+// mm covered 60 or 38 mm² at the robust figures' coarse sampling, 54 mm² at the full one.
 bool is_canonical_grasp_pose(const Eigen::Isometry3d& X_OG);
 Eigen::Isometry3d half_turned(const Eigen::Isometry3d& X_OG);
 GraspEvaluation half_turned(GraspEvaluation e);
