@@ -199,6 +199,7 @@ Figures resolve_figures(const FigureRequest& request, const Mesh& mesh, const Ma
     ResolvedObject r;
     r.load.gravity_W = request.gravity_W;
     r.volume_m3 = mass.volume_m3;
+    r.parts = mass.parts;
     if (o.density_kg_m3) {
       if (!mass.closed || !(mass.volume_m3 > 0))
         unprocessable(

@@ -81,6 +81,7 @@ struct ResolvedObject {
   std::optional<double> density_kg_m3 = std::nullopt;  // given: mass = density × volume_m3
   double volume_m3 = 0;
   bool center_of_mass_given = false;  // else the mesh's volume centroid
+  size_t parts = 1;                   // the mesh's pieces (MassProperties::parts)
 };
 struct Figures {
   std::optional<ResolvedObject> object;

@@ -268,6 +268,13 @@ std::vector<std::string> answer_warnings(const WarningInputs& in) {
     out.insert(out.end(), grip.begin(), grip.end());
   }
 
+  if (const auto* object = in.figures ? &in.figures->object : nullptr;
+      object && *object && !(*object)->center_of_mass_given && (*object)->parts > 1)
+    out.push_back("the mesh is " + std::to_string((*object)->parts) +
+                  " separate parts: the centre of mass is the volume centroid of them all, as "
+                  "of one rigid object; give object.center_of_mass if the part grasped is "
+                  "lifted alone");
+
   const double largest = size.maxCoeff();
   const std::string_view unit = in.unit.empty() ? std::string_view(info.unit) : in.unit;
   if (largest > kLargeObject_m)

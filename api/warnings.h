@@ -15,6 +15,9 @@
 //   "none of the grasps ..." with max_grip_force, when no grasp with a required grip
 //                            force holds, with the least one needed (a score: "this
 //                            pose does not hold ...")
+//   "the mesh is N separate parts ..." a load whose centre of mass is the mesh's
+//                            volume centroid, on a mesh of more than one piece (two
+//                            objects in one file are weighed as one rigid body)
 //   "the object is ... "     its bounding box's largest side over 2 m or under 5 mm,
 //                            with the unit it was read in and the one that would fit
 //   "the object lies ..."    some of it behind a plane obstacle (world frame, object
@@ -28,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "api/figures_json.h"
 #include "core/common/mesh.h"
 #include "core/grasp/gripper.h"
 #include "core/planning/planner.h"
@@ -52,6 +56,7 @@ struct WarningInputs {
   const Segmentation* segmentation = nullptr;  // plan: the largest cluster, when no candidate
   const PlanResult* plan = nullptr;            // plan: no grasp and why
   const ScoreResult* score = nullptr;          // score: a rejected pose
+  const Figures* figures = nullptr;            // plan and score: the load as resolved
 };
 
 std::vector<std::string> answer_warnings(const WarningInputs& in);

@@ -117,6 +117,31 @@ bool is_closed(const Mesh& mesh) {
 
 }  // namespace
 
+namespace {
+
+// The pieces of the mesh: faces joined through shared vertices (union-find over the
+// vertices, each face joining its three).
+size_t count_parts(const Mesh& mesh) {
+  std::vector<int32_t> parent(mesh.vertices.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int32_t>(i);
+  const auto root = [&](int32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  std::vector<char> used(mesh.vertices.size(), 0);
+  for (const Face& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) {
+      used[f[k]] = 1;
+      const int32_t a = root(f[k]), b = root(f[(k + 1) % 3]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  size_t parts = 0;
+  for (size_t v = 0; v < parent.size(); ++v) parts += used[v] && root(int32_t(v)) == int32_t(v);
+  return parts;
+}
+
+}  // namespace
+
 MassProperties mass_properties(const Mesh& mesh) {
   MassProperties out;
   if (mesh.vertices.empty()) return out;
@@ -149,6 +174,7 @@ MassProperties mass_properties(const Mesh& mesh) {
   out.p_OOcm = p_OR + p_ROcm;
   out.volume_m3 = std::abs(volume);
   out.closed = is_closed(mesh);
+  out.parts = count_parts(mesh);
   for (const auto& v : mesh.vertices)
     out.max_radius_m = std::max(out.max_radius_m, ((v - p_OR) - p_ROcm).norm());
   return out;

@@ -45,12 +45,15 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
 // volume_m3 is the enclosed volume (|signed volume|, so an inside-out mesh has the same);
 // closed: every edge is shared by exactly two faces that traverse it in opposite
 // directions (a watertight, consistently oriented surface): only then are volume_m3 and
-// a volume centroid meaningful.
+// a volume centroid meaningful. parts: the mesh's pieces, faces joined through shared
+// vertices (two cans in one file are 2; a bottle and a cap shell that only touch it,
+// also 2): the centroid is that of them all, as of one rigid object.
 struct MassProperties {
   Eigen::Vector3d p_OOcm = Eigen::Vector3d::Zero();  // the centre of mass Ocm in O, metres
   double max_radius_m = 0;
   double volume_m3 = 0;
   bool closed = false;
+  size_t parts = 0;
 };
 MassProperties mass_properties(const Mesh& mesh);
 

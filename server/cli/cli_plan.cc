@@ -65,7 +65,8 @@ int run_plan(const PlanArgs& args) {
                                               .scene = &options.scene,
                                               .gripper = &options.gripper,
                                               .segmentation = p.prepared->segmentation.get(),
-                                              .plan = &result});
+                                              .plan = &result,
+                                              .figures = &figures});
   api::Json answer = api::plan_answer(imported.info.mesh_id, false, options.gripper, result,
                                       options.scene.X_WO, timing, warnings, figures, ranking);
   if (args.pressure)

@@ -56,7 +56,8 @@ int run_score(const ScoreArgs& args) {
                                               .mesh = &imported.mesh,
                                               .scene = &scene,
                                               .gripper = &gripper,
-                                              .score = &result});
+                                              .score = &result,
+                                              .figures = &figures});
   api::Json answer = api::score_answer(imported.info.mesh_id, false, gripper, result, scene.X_WO,
                                        timing, warnings, figures);
   if (args.pressure)

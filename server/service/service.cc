@@ -308,7 +308,8 @@ api::Json Service::plan(const api::PlanRequest& request, const RequestClock& clo
                                               .scene = &options.scene,
                                               .gripper = &options.gripper,
                                               .segmentation = r.entry->segmentation.get(),
-                                              .plan = &result});
+                                              .plan = &result,
+                                              .figures = &figures});
   api::Json answer =
       api::plan_answer(imported.info.mesh_id, r.cached, options.gripper, result, options.scene.X_WO,
                        timing, warnings, figures, request.ranking);
@@ -345,7 +346,8 @@ api::Json Service::score(const api::ScoreRequest& request, const RequestClock& c
                                               .mesh = &imported.mesh,
                                               .scene = &scene_W,
                                               .gripper = &request.gripper,
-                                              .score = &result});
+                                              .score = &result,
+                                              .figures = &figures});
   api::Json answer = api::score_answer(imported.info.mesh_id, r.cached, request.gripper, result,
                                        scene_W.X_WO, timing, warnings, figures);
   if (request.pressure)

@@ -239,6 +239,27 @@ TEST(Warnings, ReorientedFacesAreCounted) {
             std::vector<std::string>{"1 face was reoriented to face outward"});
 }
 
+// A load weighed at the volume centroid of a mesh of several pieces (two objects in one
+// file) says so; one given its centre of mass, or a mesh of one piece, does not.
+TEST(Warnings, ALoadOnAMeshOfSeveralPartsSaysItsCentreOfMassIsTheirs) {
+  const MeshInfo info = info_of(make_box({0.06, 0.04, 0.1}, 0.3));
+  Figures figures;
+  figures.object = ResolvedObject{};
+  figures.object->parts = 2;
+  EXPECT_EQ(answer_warnings({.info = &info, .figures = &figures}),
+            std::vector<std::string>{
+                "the mesh is 2 separate parts: the centre of mass is the volume centroid of them "
+                "all, as of one rigid object; give object.center_of_mass if the part grasped is "
+                "lifted alone"});
+  figures.object->center_of_mass_given = true;
+  EXPECT_TRUE(answer_warnings({.info = &info, .figures = &figures}).empty());
+  figures.object->center_of_mass_given = false;
+  figures.object->parts = 1;
+  EXPECT_TRUE(answer_warnings({.info = &info, .figures = &figures}).empty());
+  figures.object.reset();  // no load: no centre of mass to speak of
+  EXPECT_TRUE(answer_warnings({.info = &info, .figures = &figures}).empty());
+}
+
 // The real pipeline: a 2.3 m bottle (the shipped one scaled) has no grasp for an 85 mm
 // gripper, and its answer names both the cause and the unit.
 TEST(Warnings, ARealEmptyPlanOnATwoPointThreeMetreBottleNamesItsCause) {

@@ -113,6 +113,28 @@ TEST(Stability, MassPropertiesVolumeOfABoxAndOfACylindersPrismAreExact) {
   EXPECT_LT(mp.p_OOcm.norm(), 1e-12);
 }
 
+// Pieces: faces joined through shared vertices. Two cans side by side in one mesh are
+// two, weighed together: the centroid lies midway between them, in neither.
+TEST(Stability, MassPropertiesCountTheMeshsSeparateParts) {
+  const Mesh can = make_cylinder(0.033, 0.12);
+  EXPECT_EQ(mass_properties(can).parts, 1u);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(0.2, 0, 0);
+  const Mesh other = transformed(can, X);
+  Mesh both = can;
+  const int32_t offset = static_cast<int32_t>(both.vertices.size());
+  both.vertices.insert(both.vertices.end(), other.vertices.begin(), other.vertices.end());
+  for (Face f : other.faces) both.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  const MassProperties two = mass_properties(both);
+  EXPECT_EQ(two.parts, 2u);
+  EXPECT_TRUE(two.closed);
+  EXPECT_LT((two.p_OOcm - Eigen::Vector3d(0.1, 0, 0)).norm(), 1e-9);
+  // A face whose corners are not all used elsewhere still joins its three vertices; an
+  // unused vertex is no part.
+  both.vertices.push_back(Eigen::Vector3d(1, 1, 1));
+  EXPECT_EQ(mass_properties(both).parts, 2u);
+}
+
 // Curved surfaces: an inscribed tessellation is short by O(h²), so the error at four
 // times the resolution (edges half as long) is about a quarter of it.
 TEST(Stability, MassPropertiesVolumeOfCurvedShapesWithinTheTessellationsError) {
