@@ -115,10 +115,6 @@ bool is_closed(const Mesh& mesh) {
   return directed == reversed;
 }
 
-}  // namespace
-
-namespace {
-
 // The pieces of the mesh: faces joined through shared vertices (union-find over the
 // vertices, each face joining its three).
 size_t count_parts(const Mesh& mesh) {
