@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 namespace quadgrasp {
@@ -13,18 +14,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // metres has, far below any triangle, so a triangle a ray can hit is never dropped.
 constexpr double kMargin = 1e-9;
 
-// A triangle that can be hit, with the box of its corners in P (y, z only) and its
-// part of Möller–Trumbore that depends only on the rays' common direction.
-struct Candidate {
-  TriangleBvh::Triangle tri;  // decoded once, for every ray it is tested against
-  double y_lo, y_hi, z_lo, z_hi;
-  FrontFaceSetup setup;
-};
-
 // The front faces (for rays along x_P) whose corners' box in P overlaps the slab
-// lo ≤ (x, y, z)_P ≤ hi, through a walk of the BVH with the slab's box in O.
-void gather(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP, const Eigen::Vector3d& p_OP,
-            const Eigen::Vector3d& lo_P, const Eigen::Vector3d& hi_P, std::vector<Candidate>& out) {
+// lo ≤ (x, y, z)_P ≤ hi, through a walk of the BVH with the slab's box in O, in the
+// walk's order (depth first, the same for any slab: a narrower one only skips more).
+void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
+                       const Eigen::Vector3d& p_OP, const Eigen::Vector3d& lo_P,
+                       const Eigen::Vector3d& hi_P,
+                       std::vector<GridRayCandidates::Candidate>& out) {
   Eigen::Vector3d lo_O = Eigen::Vector3d::Constant(kInf), hi_O = -lo_O;
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3d u((corner & 1) ? hi_P.x() : lo_P.x(), (corner & 2) ? hi_P.y() : lo_P.y(),
@@ -61,9 +57,72 @@ void gather(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP, const Eigen::Ve
       if ((t_hi.array() < lo_P.array() - kMargin).any() ||
           (t_lo.array() > hi_P.array() + kMargin).any())
         continue;
-      out.push_back({tri, t_lo.y(), t_hi.y(), t_lo.z(), t_hi.z(), setup});
+      out.push_back({tri, setup, t_lo, t_hi});
     }
   }
+}
+
+// ⌈x⌉ and ⌊x⌋ for x in [−1, n] (what std::ceil and std::floor give, as an int), without
+// the library call that x86-64's baseline instruction set makes of them.
+inline int ceil_small(double x) {
+  const int c = static_cast<int>(x);  // towards zero
+  return c < x ? c + 1 : c;
+}
+inline int floor_small(double x) {
+  const int c = static_cast<int>(x);
+  return c > x ? c - 1 : c;
+}
+
+// The grid's rays against the candidates of its slab lo ≤ (x, y, z)_P ≤ hi among
+// `candidates` (found for that slab or a wider one: the test is the one
+// gather_candidates() makes, so they are the same triangles in the same order), each
+// against the rays whose start lies under its box (dy may be negative).
+void cast_candidates(const std::vector<GridRayCandidates::Candidate>& candidates,
+                     const Eigen::Matrix3d& R_OP, const Eigen::Vector3d& p_OP,
+                     const Eigen::Vector3d& lo_P, const Eigen::Vector3d& hi_P, double y0, double dy,
+                     int ny, const double* z, int nz, double t_max, double* t) {
+  const Eigen::Vector3d d_O = R_OP.col(0);
+  // The rays' starts, each exactly as a single cast computes it.
+  thread_local std::vector<Eigen::Vector3d> starts;
+  starts.resize(static_cast<size_t>(ny) * nz);
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < ny; ++i)
+      starts[j * ny + i] = p_OP + (y0 + i * dy) * R_OP.col(1) + z[j] * R_OP.col(2);
+  const Eigen::Vector3d lo_m = lo_P.array() - kMargin, hi_m = hi_P.array() + kMargin;
+  for (const GridRayCandidates::Candidate& c : candidates) {
+    if ((c.hi_P.array() < lo_m.array()).any() || (c.lo_P.array() > hi_m.array()).any()) continue;
+    const double a = (c.lo_P.y() - kMargin - y0) / dy, b = (c.hi_P.y() + kMargin - y0) / dy;
+    const double lo = std::max(-1.0, std::min(a, b)), hi = std::min(double(ny), std::max(a, b));
+    const int i0 = std::max(0, ceil_small(lo));
+    const int i1 = std::min(ny - 1, floor_small(hi));
+    const int j0 = static_cast<int>(std::lower_bound(z, z + nz, c.lo_P.z() - kMargin) - z);
+    const int j1 = static_cast<int>(std::upper_bound(z, z + nz, c.hi_P.z() + kMargin) - z) - 1;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const double hit = front_face_entry(c.tri, c.setup, starts[j * ny + i], d_O);
+        double& best = t[j * ny + i];
+        if (hit >= 0 && hit < t_max && hit < best) best = hit;
+      }
+  }
+}
+
+// Every ray walking the BVH alone (a slab without end gathers the whole mesh).
+void cast_one_by_one(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
+                     const Eigen::Vector3d& p_OP, double y0, double dy, int ny, const double* z,
+                     int nz, double t_max, double* t) {
+  for (int j = 0; j < nz; ++j)
+    for (int i = 0; i < ny; ++i)
+      t[j * ny + i] = first_front_hit(bvh, p_OP + (y0 + i * dy) * R_OP.col(1) + z[j] * R_OP.col(2),
+                                      R_OP.col(0), t_max)
+                          .t;
+}
+
+// A grid's slab: the plane's face to t_max, over the rays' starts.
+void grid_slab(double y0, double dy, int ny, const double* z, int nz, double t_max,
+               Eigen::Vector3d& lo_P, Eigen::Vector3d& hi_P) {
+  const double y1 = y0 + (ny - 1) * dy;
+  lo_P = Eigen::Vector3d(0, std::min(y0, y1), z[0]);
+  hi_P = Eigen::Vector3d(t_max, std::max(y0, y1), z[nz - 1]);
 }
 
 }  // namespace
@@ -71,45 +130,44 @@ void gather(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP, const Eigen::Ve
 void front_hits_on_grid(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
                         const Eigen::Vector3d& p_OP, double y0, double dy, int ny, const double* z,
                         int nz, double t_max, double* t) {
-  const Eigen::Vector3d d_O = R_OP.col(0);
-  std::fill(t, t + static_cast<size_t>(ny) * nz, kInf);
+  std::fill(t, t + static_cast<size_t>(std::max(0, ny)) * std::max(0, nz), kInf);
   if (bvh.nodes.empty() || ny <= 0 || nz <= 0) return;
-  if (!(t_max < kInf)) {  // an unbounded slab gathers the whole mesh: one walk per ray
-    for (int j = 0; j < nz; ++j)
-      for (int i = 0; i < ny; ++i)
-        t[j * ny + i] =
-            first_front_hit(bvh, p_OP + (y0 + i * dy) * R_OP.col(1) + z[j] * R_OP.col(2), d_O,
-                            t_max)
-                .t;
-    return;
-  }
-  const double y1 = y0 + (ny - 1) * dy;
-  // The rays' starts, each exactly as a single cast computes it.
-  thread_local std::vector<Eigen::Vector3d> starts;
-  starts.resize(static_cast<size_t>(ny) * nz);
-  for (int j = 0; j < nz; ++j)
-    for (int i = 0; i < ny; ++i)
-      starts[j * ny + i] = p_OP + (y0 + i * dy) * R_OP.col(1) + z[j] * R_OP.col(2);
-  thread_local std::vector<Candidate> candidates;
+  if (!(t_max < kInf)) return cast_one_by_one(bvh, R_OP, p_OP, y0, dy, ny, z, nz, t_max, t);
+  Eigen::Vector3d lo_P, hi_P;
+  grid_slab(y0, dy, ny, z, nz, t_max, lo_P, hi_P);
+  thread_local std::vector<GridRayCandidates::Candidate> candidates;
   candidates.clear();
-  gather(bvh, R_OP, p_OP, Eigen::Vector3d(0, std::min(y0, y1), z[0]),
-         Eigen::Vector3d(t_max, std::max(y0, y1), z[nz - 1]), candidates);
-  for (const Candidate& c : candidates) {
-    const TriangleBvh::Triangle& tri = c.tri;
-    // The rays whose start lies under the triangle's box (dy may be negative).
-    const double a = (c.y_lo - kMargin - y0) / dy, b = (c.y_hi + kMargin - y0) / dy;
-    const double lo = std::max(-1.0, std::min(a, b)), hi = std::min(double(ny), std::max(a, b));
-    const int i0 = std::max(0, static_cast<int>(std::ceil(lo)));
-    const int i1 = std::min(ny - 1, static_cast<int>(std::floor(hi)));
-    const int j0 = static_cast<int>(std::lower_bound(z, z + nz, c.z_lo - kMargin) - z);
-    const int j1 = static_cast<int>(std::upper_bound(z, z + nz, c.z_hi + kMargin) - z) - 1;
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) {
-        const double hit = front_face_entry(tri, c.setup, starts[j * ny + i], d_O);
-        double& best = t[j * ny + i];
-        if (hit >= 0 && hit < t_max && hit < best) best = hit;
-      }
-  }
+  gather_candidates(bvh, R_OP, p_OP, lo_P, hi_P, candidates);
+  cast_candidates(candidates, R_OP, p_OP, lo_P, hi_P, y0, dy, ny, z, nz, t_max, t);
+}
+
+void GridRayCandidates::gather(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
+                               const Eigen::Vector3d& p_OP, const Eigen::Vector3d& lo_P,
+                               const Eigen::Vector3d& hi_P) {
+  bvh_ = &bvh;
+  R_OP_ = R_OP, p_OP_ = p_OP, lo_P_ = lo_P, hi_P_ = hi_P;
+  candidates_.clear();
+  if (!bvh.nodes.empty()) gather_candidates(bvh, R_OP, p_OP, lo_P, hi_P, candidates_);
+  gathered_ = true;
+}
+
+void GridRayCandidates::cast(double y0, double dy, int ny, const double* z, int nz, double t_max,
+                             double* t) const {
+  if (!gathered_) throw std::logic_error("GridRayCandidates::cast before gather");
+  std::fill(t, t + static_cast<size_t>(std::max(0, ny)) * std::max(0, nz), kInf);
+  if (bvh_->nodes.empty() || ny <= 0 || nz <= 0) return;
+  if (!(t_max < kInf)) return cast_one_by_one(*bvh_, R_OP_, p_OP_, y0, dy, ny, z, nz, t_max, t);
+  Eigen::Vector3d lo_P, hi_P;
+  grid_slab(y0, dy, ny, z, nz, t_max, lo_P, hi_P);
+  // Within the gathered slab, its candidates hold every triangle a walk for this one
+  // would find (its box in O is within theirs), and any other they hold meets no ray of
+  // this grid before t_max; past it, a walk of its own.
+  if ((lo_P.array() >= lo_P_.array()).all() && (hi_P.array() <= hi_P_.array()).all())
+    return cast_candidates(candidates_, R_OP_, p_OP_, lo_P, hi_P, y0, dy, ny, z, nz, t_max, t);
+  thread_local std::vector<Candidate> own;
+  own.clear();
+  gather_candidates(*bvh_, R_OP_, p_OP_, lo_P, hi_P, own);
+  cast_candidates(own, R_OP_, p_OP_, lo_P, hi_P, y0, dy, ny, z, nz, t_max, t);
 }
 
 }  // namespace quadgrasp

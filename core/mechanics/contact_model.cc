@@ -362,11 +362,16 @@ struct QuadricCaster {
 };
 
 // On a mesh, rows of rays are cast together (grid_rays.h: one BVH walk for all when
-// t_max bounds them, the same answers as one walk per ray).
+// t_max bounds them, the same answers as one walk per ray), and the grids of one press
+// from one walk: the first (the coarse lattice, to t_min + δ at most) gathers the front
+// faces under the whole pad to δ further, which covers the fine grids after it (they
+// reach t_min + 2δ, over part of the pad).
 struct MeshCaster {
   const MeshRaySurface& surface_O;
   Eigen::Matrix3d R_OP;
   Eigen::Vector3d p_OP;
+  double w, l, depth;
+  GridRayCandidates& grids;  // cleared for each press
   double operator()(double y, double z, double t_max) const {
     return ray_entry(surface_O, p_OP + y * R_OP.col(1) + z * R_OP.col(2), R_OP.col(0), t_max);
   }
@@ -374,7 +379,19 @@ struct MeshCaster {
     for (int i = 0; i < n; ++i) t[i] = (*this)(y0 + i * dy, z, t_max);
   }
   void rows(double y0, double dy, int ny, const double* z, int nz, double t_max, double* t) const {
-    front_hits_on_grid(surface_O.bvh, R_OP, p_OP, y0, dy, ny, z, nz, t_max, t);
+    if (!grids.gathered() && ny > 0 && nz > 0 && t_max < kInf) {
+      constexpr double kSide = 1e-6;  // past the pad's edges, against rounding
+      const double y1 = y0 + (ny - 1) * dy;
+      const Eigen::Vector3d lo(0, std::min({y0, y1, -w / 2}) - kSide,
+                               std::min(z[0], -l / 2) - kSide);
+      const Eigen::Vector3d hi(t_max + depth, std::max({y0, y1, w / 2}) + kSide,
+                               std::max(z[nz - 1], l / 2) + kSide);
+      grids.gather(surface_O.bvh, R_OP, p_OP, lo, hi);
+    }
+    if (grids.gathered())
+      grids.cast(y0, dy, ny, z, nz, t_max, t);
+    else
+      front_hits_on_grid(surface_O.bvh, R_OP, p_OP, y0, dy, ny, z, nz, t_max, t);
   }
 };
 
@@ -430,7 +447,10 @@ PadContact press_pad(const MeshRaySurface& surface_O, const Eigen::Isometry3d& X
                      PressureGrid* field) {
   check_arguments(width_m, length_m, closing_depth_m, sampling);
   if (field) *field = {};
-  const MeshCaster cast{surface_O, X_OP.linear(), X_OP.translation()};
+  thread_local GridRayCandidates grids;  // a press is not re-entered on one thread
+  grids.clear();
+  const MeshCaster cast{surface_O,       X_OP.linear(), X_OP.translation(), width_m, length_m,
+                        closing_depth_m, grids};
   return press(cast, X_OP, width_m, length_m, closing_depth_m, sampling, field);
 }
 

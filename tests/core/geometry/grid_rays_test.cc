@@ -1,6 +1,7 @@
 // Rays cast together from a grid (grid_rays.h) against the same rays cast one by one:
 // identical distances, on a bottle, for grids tilted every way, with and
-// without a reach, and with grids that miss the mesh or start inside it.
+// without a reach, with grids that miss the mesh or start inside it, and with several
+// grids cast from one walk.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -89,6 +90,63 @@ TEST(GridRays, UnboundedReachAndStartsInsideAgreeToo) {
   }
   EXPECT_EQ(tally.mismatches, 0) << tally.rays << " rays";
   EXPECT_GT(tally.hits, tally.rays / 4);
+}
+
+// A pad's grids from one walk (GridRayCandidates): a gather over the pad to some depth,
+// then grids over the whole pad, over parts of it, shorter, and one reaching past the
+// gathered depth (which walks on its own): every ray the single cast's, bit for bit.
+TEST(GridRays, GridsCastFromOneGatherAreTheSingleCasts) {
+  const Mesh mesh = make_pet_bottle(0.5);
+  const TriangleBvh bvh = build_triangle_bvh(mesh);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> height(0.01, 0.2), unit(0, 1);
+  Tally tally;
+  int covered = 0, past = 0;
+  GridRayCandidates grids;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Isometry3d X_OP = looking_at({0, 0, height(rng)}, 0.06, rng);
+    // Every fourth gather stops short of most of the bottle's near side (~0.02-0.04 m).
+    const double w = 0.024, l = 0.038,
+                 reach = trial % 4 == 0 ? 0.02 + 0.01 * unit(rng) : 0.05 + 0.03 * unit(rng);
+    grids.gather(bvh, X_OP.linear(), X_OP.translation(), Eigen::Vector3d(0, -w / 2, -l / 2),
+                 Eigen::Vector3d(reach, w / 2, l / 2));
+    for (int grid = 0; grid < 4; ++grid) {
+      // A box within the pad (or the whole of it), to the gathered reach or less; the
+      // last grid of every fourth trial reaches past it.
+      const double y_lo = grid == 0 ? -w / 2 : -w / 2 + 0.5 * w * unit(rng);
+      const double y_hi = grid == 0 ? w / 2 : y_lo + (w / 2 - y_lo) * unit(rng);
+      const double z_lo = grid == 0 ? -l / 2 : -l / 2 + 0.5 * l * unit(rng);
+      const double z_hi = grid == 0 ? l / 2 : z_lo + (l / 2 - z_lo) * unit(rng);
+      const bool beyond = grid == 3 && trial % 4 == 0;
+      const double t_max = beyond ? 0.1 : reach * (0.5 + 0.5 * unit(rng));
+      const int ny = 5 + (trial + grid) % 9, nz = 4 + (trial + 2 * grid) % 11;
+      const double dy = ny > 1 ? (y_hi - y_lo) / (ny - 1) : 0.001;
+      std::vector<double> z(static_cast<size_t>(nz));
+      for (int j = 0; j < nz; ++j) z[j] = z_lo + (z_hi - z_lo) * j / std::max(1, nz - 1);
+      std::vector<double> t(static_cast<size_t>(ny) * nz);
+      grids.cast(y_lo, dy, ny, z.data(), nz, t_max, t.data());
+      (beyond ? past : covered) += 1;
+      const Eigen::Matrix3d R = X_OP.linear();
+      const Eigen::Vector3d p = X_OP.translation();
+      for (int j = 0; j < nz; ++j)
+        for (int i = 0; i < ny; ++i) {
+          const double alone =
+              first_front_hit(bvh, p + (y_lo + i * dy) * R.col(1) + z[j] * R.col(2), R.col(0),
+                              t_max)
+                  .t;
+          const double together = t[j * ny + i];
+          ++tally.rays;
+          if (alone < t_max) ++tally.hits;
+          if (!(alone == together || (std::isinf(alone) && std::isinf(together))))
+            ++tally.mismatches;
+        }
+    }
+  }
+  EXPECT_EQ(tally.mismatches, 0) << tally.rays << " rays";
+  EXPECT_GT(tally.hits, tally.rays / 4);
+  EXPECT_LT(tally.hits, tally.rays);
+  EXPECT_GT(past, 0);
+  EXPECT_GT(covered, past);
 }
 
 TEST(GridRays, AGridBesideTheMeshHitsNothing) {
