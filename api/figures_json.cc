@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <string>
 
 #include "api/bad_request.h"
 #include "core/common/errors.h"
@@ -182,6 +183,25 @@ Json figure_query_value(const std::string& key, const std::string& value) {
   return list;
 }
 
+namespace {
+
+// Where a mesh that is not closed is open, for its error: how many edges make it so and
+// one of them, in the object frame (metres, after --unit), with the usual cause.
+std::string where_open(const MassProperties& mass) {
+  if (mass.closed || mass.open_edges == 0) return "";
+  const Eigen::Vector3d &a = mass.an_open_edge[0], &b = mass.an_open_edge[1];
+  char text[400];
+  std::snprintf(text, sizeof text,
+                ": %zu edge%s, one from (%.6g, %.6g, %.6g) to (%.6g, %.6g, %.6g) m in the object "
+                "frame; corners are one vertex only where their coordinates are exactly equal, "
+                "so a seam whose two sides were computed apart stays open",
+                mass.open_edges, mass.open_edges == 1 ? " is" : "s are", a.x(), a.y(), a.z(), b.x(),
+                b.y(), b.z());
+  return text;
+}
+
+}  // namespace
+
 FigureOptions Figures::options() const {
   FigureOptions o;
   if (object) o.load = object->load;
@@ -204,8 +224,9 @@ Figures resolve_figures(const FigureRequest& request, const Mesh& mesh, const Ma
       if (!mass.closed || !(mass.volume_m3 > 0))
         unprocessable(
             "object.density: the mesh is not closed (some edge is not shared by exactly two faces "
-            "running it in opposite directions), so it has no volume to multiply the density by: "
-            "give object.mass (kg) instead");
+            "running it in opposite directions" +
+            where_open(mass) +
+            "), so it has no volume to multiply the density by: give object.mass (kg) instead");
       r.density_kg_m3 = o.density_kg_m3;
       r.load.mass_kg = *o.density_kg_m3 * mass.volume_m3;
     } else {
@@ -218,9 +239,10 @@ Figures resolve_figures(const FigureRequest& request, const Mesh& mesh, const Ma
       if (!mass.closed)
         unprocessable(
             "object.center_of_mass: required for this mesh: it is not closed (some edge is not "
-            "shared by exactly two faces running it in opposite directions), so its volume "
-            "centroid is not the centre of mass; give center_of_mass [x, y, z] in metres, "
-            "object frame");
+            "shared by exactly two faces running it in opposite directions" +
+            where_open(mass) +
+            "), so its volume centroid is not the centre of mass; give center_of_mass [x, y, z] "
+            "in metres, object frame");
       r.load.p_OOcm = mass.p_OOcm;
     }
     f.object = r;

@@ -95,9 +95,17 @@ namespace {
 // Every directed edge used once, and its reverse once: each undirected edge has exactly
 // two faces, traversing it in opposite directions. So the sorted directed edges, with
 // no repeat, are exactly the sorted reversed ones (each edge a 64-bit key: two sorts of
-// integers instead of a binary search per edge).
-bool is_closed(const Mesh& mesh) {
-  if (mesh.faces.empty()) return false;
+// integers instead of a binary search per edge). When they are not: the directed edges
+// used more than once and those whose reverse no face uses, counted, and the first of
+// them (in key order: the same one on every run).
+struct EdgeCheck {
+  bool closed = false;
+  size_t open = 0;
+  int32_t from = -1, to = -1;  // an open edge's vertices
+};
+EdgeCheck check_edges(const Mesh& mesh) {
+  EdgeCheck out;
+  if (mesh.faces.empty()) return out;
   std::vector<uint64_t> directed, reversed;
   directed.reserve(3 * mesh.faces.size());
   reversed.reserve(3 * mesh.faces.size());
@@ -110,9 +118,22 @@ bool is_closed(const Mesh& mesh) {
       reversed.push_back(key(f[(i + 1) % 3], f[i]));
     }
   std::sort(directed.begin(), directed.end());
-  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
   std::sort(reversed.begin(), reversed.end());
-  return directed == reversed;
+  out.closed = std::adjacent_find(directed.begin(), directed.end()) == directed.end() &&
+               directed == reversed;
+  if (out.closed) return out;
+  uint64_t first = ~uint64_t(0);
+  for (size_t i = 0, j = 0; i < directed.size(); ++i) {
+    const bool repeat = i > 0 && directed[i] == directed[i - 1];
+    while (j < reversed.size() && reversed[j] < directed[i]) ++j;
+    const bool unmatched = j == reversed.size() || reversed[j] != directed[i];
+    if (repeat || unmatched) {
+      ++out.open;
+      first = std::min(first, directed[i]);
+    }
+  }
+  if (first != ~uint64_t(0)) out.from = int32_t(first >> 32), out.to = int32_t(first & 0xffffffff);
+  return out;
 }
 
 // The pieces of the mesh: faces joined through shared vertices (union-find over the
@@ -169,7 +190,10 @@ MassProperties mass_properties(const Mesh& mesh) {
     p_ROcm = area_moment / area;
   out.p_OOcm = p_OR + p_ROcm;
   out.volume_m3 = std::abs(volume);
-  out.closed = is_closed(mesh);
+  const EdgeCheck edges = check_edges(mesh);
+  out.closed = edges.closed;
+  out.open_edges = edges.open;
+  if (edges.from >= 0) out.an_open_edge = {mesh.vertices[edges.from], mesh.vertices[edges.to]};
   out.parts = count_parts(mesh);
   for (const auto& v : mesh.vertices)
     out.max_radius_m = std::max(out.max_radius_m, ((v - p_OR) - p_ROcm).norm());

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 #include "core/common/mesh.h"
@@ -48,12 +49,17 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
 // a volume centroid meaningful. parts: the mesh's pieces, faces joined through shared
 // vertices (two cans in one file are 2; a bottle and a cap shell that only touch it,
 // also 2): the centroid is that of them all, as of one rigid object.
+// open_edges: when it is not closed, how many edges make it so (used by one face only,
+// or twice in one direction), and one of them, an_open_edge (its corners in O, metres),
+// for the error that says where.
 struct MassProperties {
   Eigen::Vector3d p_OOcm = Eigen::Vector3d::Zero();  // the centre of mass Ocm in O, metres
   double max_radius_m = 0;
   double volume_m3 = 0;
   bool closed = false;
   size_t parts = 0;
+  size_t open_edges = 0;
+  std::array<Eigen::Vector3d, 2> an_open_edge{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 };
 MassProperties mass_properties(const Mesh& mesh);
 

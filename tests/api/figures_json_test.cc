@@ -264,11 +264,15 @@ TEST(FigureResolution, AMeshThatIsNotClosedNeedsMassAndCenterOfMass) {
   EXPECT_EQ(kind, InputErrorKind::malformed) << "an unprocessable mesh: HTTP 422";
   EXPECT_EQ(what.substr(0, 38), "object.density: the mesh is not closed");
   EXPECT_NE(what.find("give object.mass (kg) instead"), std::string::npos) << what;
+  // Where: the rim of the missing x = -0.01 side, its 4 edges, one of them by its corners.
+  EXPECT_NE(what.find(": 4 edges are, one from (-0.01, "), std::string::npos) << what;
+  EXPECT_NE(what.find(") m in the object frame"), std::string::npos) << what;
 
   request.object = ObjectRequest{.mass_kg = 0.3};
   std::tie(what, kind) = error_of([&] { resolve_figures(request, open_box(), mass, scene); });
   EXPECT_EQ(kind, InputErrorKind::malformed);
   EXPECT_EQ(what.substr(0, 54), "object.center_of_mass: required for this mesh: it is n");
+  EXPECT_NE(what.find(": 4 edges are, one from (-0.01, "), std::string::npos) << what;
 
   request.object = ObjectRequest{.mass_kg = 0.3, .p_OOcm = Eigen::Vector3d(0, 0, 0.05)};
   const Figures f = resolve_figures(request, open_box(), mass, scene);

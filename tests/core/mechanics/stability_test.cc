@@ -190,19 +190,41 @@ TEST(Stability, MassPropertiesOfAnInsideOutMeshAreTheSame) {
   EXPECT_TRUE(in.closed);  // reversed everywhere is still consistent
 }
 
+// Where it is open: the edges that make it so (used by one face, or twice in one
+// direction), counted as the faces use them, and one of them by its corners.
 TEST(Stability, AMeshWithAHoleOrAFlippedFaceIsNotClosed) {
   const Mesh sphere = make_sphere(0.04);
-  ASSERT_TRUE(mass_properties(sphere).closed);
+  const MassProperties whole = mass_properties(sphere);
+  ASSERT_TRUE(whole.closed);
+  EXPECT_EQ(whole.open_edges, 0u);
+  const auto corner_of = [&](const Face& f, const Eigen::Vector3d& p) {
+    return p == sphere.vertices[f[0]] || p == sphere.vertices[f[1]] || p == sphere.vertices[f[2]];
+  };
+  // A hole of one face: its three edges each used by one face only.
   Mesh holed = sphere;
   holed.faces.erase(holed.faces.begin() + 17);
-  EXPECT_FALSE(mass_properties(holed).closed);
+  const MassProperties h = mass_properties(holed);
+  EXPECT_FALSE(h.closed);
+  EXPECT_EQ(h.open_edges, 3u);
+  EXPECT_TRUE(corner_of(sphere.faces[17], h.an_open_edge[0]));
+  EXPECT_TRUE(corner_of(sphere.faces[17], h.an_open_edge[1]));
+  EXPECT_NE(h.an_open_edge[0], h.an_open_edge[1]);
+  // A flipped face runs its three edges the way its neighbours do: twice each in one
+  // direction, none the other way.
   Mesh flipped = sphere;
   std::swap(flipped.faces[17][1], flipped.faces[17][2]);
-  EXPECT_FALSE(mass_properties(flipped).closed);
-  // The same faces twice (two coincident shells) use every edge four times.
+  const MassProperties f = mass_properties(flipped);
+  EXPECT_FALSE(f.closed);
+  EXPECT_EQ(f.open_edges, 6u);
+  EXPECT_TRUE(corner_of(sphere.faces[17], f.an_open_edge[0]));
+  EXPECT_TRUE(corner_of(sphere.faces[17], f.an_open_edge[1]));
+  // The same faces twice (two coincident shells) use every edge four times: each
+  // direction twice, so every use after the first in a direction.
   Mesh doubled = sphere;
   doubled.faces.insert(doubled.faces.end(), sphere.faces.begin(), sphere.faces.end());
-  EXPECT_FALSE(mass_properties(doubled).closed);
+  const MassProperties d = mass_properties(doubled);
+  EXPECT_FALSE(d.closed);
+  EXPECT_EQ(d.open_edges, 3 * sphere.faces.size());
   EXPECT_FALSE(mass_properties(Mesh{}).closed);
 }
 
