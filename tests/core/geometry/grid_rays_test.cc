@@ -32,11 +32,10 @@ struct Tally {
   int rays = 0, hits = 0, mismatches = 0;
 };
 
-void compare(const TriangleBvh& bvh, const Eigen::Isometry3d& X_OP, double y0, double dy, int ny,
-             const std::vector<double>& z, double t_max, Tally& tally) {
-  std::vector<double> t(static_cast<size_t>(ny) * z.size());
-  front_hits_on_grid(bvh, X_OP.linear(), X_OP.translation(), y0, dy, ny, z.data(),
-                     static_cast<int>(z.size()), t_max, t.data());
+// A grid's distances t (ray (i, j) at t[j·ny + i]) against one cast per ray.
+void tally_against_single_casts(const TriangleBvh& bvh, const Eigen::Isometry3d& X_OP, double y0,
+                                double dy, int ny, const std::vector<double>& z, double t_max,
+                                const std::vector<double>& t, Tally& tally) {
   const Eigen::Matrix3d R = X_OP.linear();
   const Eigen::Vector3d p = X_OP.translation();
   for (size_t j = 0; j < z.size(); ++j)
@@ -49,6 +48,14 @@ void compare(const TriangleBvh& bvh, const Eigen::Isometry3d& X_OP, double y0, d
       // Bit for bit: the same arithmetic on the same ray.
       if (!(alone == together || (std::isinf(alone) && std::isinf(together)))) ++tally.mismatches;
     }
+}
+
+void compare(const TriangleBvh& bvh, const Eigen::Isometry3d& X_OP, double y0, double dy, int ny,
+             const std::vector<double>& z, double t_max, Tally& tally) {
+  std::vector<double> t(static_cast<size_t>(ny) * z.size());
+  front_hits_on_grid(bvh, X_OP.linear(), X_OP.translation(), y0, dy, ny, z.data(),
+                     static_cast<int>(z.size()), t_max, t.data());
+  tally_against_single_casts(bvh, X_OP, y0, dy, ny, z, t_max, t, tally);
 }
 
 std::vector<double> rows(double z0, double dz, int nz) {
@@ -126,20 +133,7 @@ TEST(GridRays, GridsCastFromOneGatherAreTheSingleCasts) {
       std::vector<double> t(static_cast<size_t>(ny) * nz);
       grids.cast(y_lo, dy, ny, z.data(), nz, t_max, t.data());
       (beyond ? past : covered) += 1;
-      const Eigen::Matrix3d R = X_OP.linear();
-      const Eigen::Vector3d p = X_OP.translation();
-      for (int j = 0; j < nz; ++j)
-        for (int i = 0; i < ny; ++i) {
-          const double alone =
-              first_front_hit(bvh, p + (y_lo + i * dy) * R.col(1) + z[j] * R.col(2), R.col(0),
-                              t_max)
-                  .t;
-          const double together = t[j * ny + i];
-          ++tally.rays;
-          if (alone < t_max) ++tally.hits;
-          if (!(alone == together || (std::isinf(alone) && std::isinf(together))))
-            ++tally.mismatches;
-        }
+      tally_against_single_casts(bvh, X_OP, y_lo, dy, ny, z, t_max, t, tally);
     }
   }
   EXPECT_EQ(tally.mismatches, 0) << tally.rays << " rays";
