@@ -221,12 +221,17 @@ Figures resolve_figures(const FigureRequest& request, const Mesh& mesh, const Ma
     r.volume_m3 = mass.volume_m3;
     r.parts = mass.parts;
     if (o.density_kg_m3) {
-      if (!mass.closed || !(mass.volume_m3 > 0))
+      if (!mass.closed)
         unprocessable(
             "object.density: the mesh is not closed (some edge is not shared by exactly two faces "
             "running it in opposite directions" +
             where_open(mass) +
             "), so it has no volume to multiply the density by: give object.mass (kg) instead");
+      if (!(mass.volume_m3 > 0))
+        unprocessable(
+            "object.density: the mesh is closed but encloses no volume (its faces lie back to "
+            "back, as a flat sheet's two sides), so there is none to multiply the density by: "
+            "give object.mass (kg) instead");
       r.density_kg_m3 = o.density_kg_m3;
       r.load.mass_kg = *o.density_kg_m3 * mass.volume_m3;
     } else {

@@ -254,6 +254,24 @@ TEST(FigureResolution, DensityTimesTheClosedBoxsVolumeAndItsCentroid) {
   EXPECT_FALSE(answer.contains("rank_by")) << "a score has no ranking";
 }
 
+// A closed mesh of no volume (a triangle's two sides, back to back): the density has
+// nothing to multiply, and the message says so rather than "not closed".
+TEST(FigureResolution, AClosedMeshOfNoVolumeNeedsAMass) {
+  Mesh sheet;
+  sheet.vertices = {{0, 0, 0}, {0.05, 0, 0}, {0.05, 0.05, 0}};
+  sheet.faces = {{0, 1, 2}, {0, 2, 1}};
+  const MassProperties mass = mass_properties(sheet);
+  ASSERT_TRUE(mass.closed);
+  ASSERT_EQ(mass.volume_m3, 0);
+  Scene scene;
+  FigureRequest request;
+  request.object = ObjectRequest{.density_kg_m3 = 1000, .p_OOcm = Eigen::Vector3d(0, 0, 0)};
+  auto [what, kind] = error_of([&] { resolve_figures(request, sheet, mass, scene); });
+  EXPECT_EQ(kind, InputErrorKind::malformed) << "an unprocessable mesh: HTTP 422";
+  EXPECT_EQ(what.substr(0, 56), "object.density: the mesh is closed but encloses no volum") << what;
+  EXPECT_NE(what.find("give object.mass (kg) instead"), std::string::npos) << what;
+}
+
 TEST(FigureResolution, AMeshThatIsNotClosedNeedsMassAndCenterOfMass) {
   const MassProperties mass = mass_properties(open_box());
   ASSERT_FALSE(mass.closed);
