@@ -93,11 +93,11 @@ double ferrari_canny_epsilon(const std::vector<SoftContact>& contacts, double fr
 namespace {
 
 // Every directed edge used once, and its reverse once: each undirected edge has exactly
-// two faces, traversing it in opposite directions. So the sorted directed edges, with
-// no repeat, are exactly the sorted reversed ones (each edge a 64-bit key: two sorts of
-// integers instead of a binary search per edge). When they are not: the directed edges
-// used more than once and those whose reverse no face uses, counted, and the first of
-// them (in key order: the same one on every run).
+// two faces, traversing it in opposite directions. So, with each edge a 64-bit key and
+// both lists sorted (two sorts of integers instead of a binary search per edge), one
+// merge pass finds the directed edges that break it: used more than once, or whose
+// reverse no face uses. None of them (and a face at all): closed. Otherwise they are
+// counted, and the first (in key order: the same one on every run) kept.
 struct EdgeCheck {
   bool closed = false;
   size_t open = 0;
@@ -119,20 +119,16 @@ EdgeCheck check_edges(const Mesh& mesh) {
     }
   std::sort(directed.begin(), directed.end());
   std::sort(reversed.begin(), reversed.end());
-  out.closed = std::adjacent_find(directed.begin(), directed.end()) == directed.end() &&
-               directed == reversed;
-  if (out.closed) return out;
-  uint64_t first = ~uint64_t(0);
   for (size_t i = 0, j = 0; i < directed.size(); ++i) {
     const bool repeat = i > 0 && directed[i] == directed[i - 1];
     while (j < reversed.size() && reversed[j] < directed[i]) ++j;
     const bool unmatched = j == reversed.size() || reversed[j] != directed[i];
-    if (repeat || unmatched) {
-      ++out.open;
-      first = std::min(first, directed[i]);
-    }
+    if (!repeat && !unmatched) continue;
+    if (out.open++ == 0)
+      out.from = int32_t(directed[i] >> 32), out.to = int32_t(directed[i] & 0xffffffff);
   }
-  if (first != ~uint64_t(0)) out.from = int32_t(first >> 32), out.to = int32_t(first & 0xffffffff);
+  // No repeat and every edge's reverse used: the two lists are the same set.
+  out.closed = out.open == 0;
   return out;
 }
 
