@@ -336,8 +336,9 @@ PadContact press(const Cast& cast, const Eigen::Isometry3d& X_OP, double w, doub
   out.cop_y_m = stats.cop_y_m;
   out.cop_z_m = stats.cop_z_m;
   out.p_OC = X_OP * Eigen::Vector3d(t_min, stats.cop_y_m, stats.cop_z_m);
-  out.stress_model =
-      stats.force > 0 ? classify_stress_model(grid, stats, depth) : StressModel::general;
+  out.stress_model = stats.force > 0 && sampling.name_stress_model
+                         ? classify_stress_model(grid, stats, depth)
+                         : StressModel::general;
   if (field) *field = grid;
   return out;
 }

@@ -49,6 +49,10 @@ struct PressureGrid;  // pad_pressure.h
 struct PadSampling {
   int coarse_spans = 12;  // coarse node spacing = the pad's longer side / coarse_spans
   int fine_cells = 256;   // about this many cells over the pressed region's box
+  // Whether to name the pressed region's StressModel (a quadratic fit to it, ~4 % of a
+  // plan's instructions). false leaves every pad's stress_model `general`: for presses
+  // whose contacts nobody sees (the planner's quadric screening and robust figures).
+  bool name_stress_model = true;
 };
 
 // CC1: the pressed region is one patch; CC2: two or more (a flat pad bridging a waist).

@@ -91,7 +91,7 @@ std::string_view pose_key(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s,
   key.clear();
   put_pose(key, X_OG);
   put(key, int32_t(s.model)), put(key, int32_t(sampling.coarse_spans));
-  put(key, int32_t(sampling.fine_cells));
+  put(key, int32_t(sampling.fine_cells)), put(key, int32_t(sampling.name_stress_model));
   put(key, int32_t(s.target_clusters.empty() ? -1 : level));
   put(key, int32_t(s.target_clusters.size()));
   for (int32_t c : s.target_clusters) put(key, c);

@@ -56,7 +56,8 @@ namespace {
 // The perturbed poses' pads are sampled more coarsely than the default (12 coarse
 // spans, 256 fine cells): 6 spans (6.3 mm on a 38 mm pad) and 64 cells cost a third
 // and stay within 1 % of it on the shipped bottle's waist, off it and on its body.
-constexpr PadSampling kPerturbedSampling{6, 64};
+// Only their indices and forces are kept: no stress model named.
+constexpr PadSampling kPerturbedSampling{6, 64, false};
 
 SoftContact soft_contact(const PadContact& pad) {
   return {pad.p_OC, -pad.n_O, pad.e_n};  // the push: inward

@@ -97,8 +97,12 @@ struct Checker {
   const GripperParams& gripper;
   EvaluationCache* cache;  // null: every contact and collision computed
 
+  // The pads' stress models are named on the mesh model only: a plan returns mesh-model
+  // contacts (the quadric model's seeds and refinement only rank).
   GraspEvaluation contact(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s) const {
-    return evaluate_contact(context, cache, X_OG, s, gripper);
+    PadSampling sampling;
+    sampling.name_stress_model = s.model == ContactModelKind::mesh;
+    return evaluate_contact(context, cache, X_OG, s, gripper, sampling);
   }
 
   // check_collisions(), with the object's half through the cache when there is one.

@@ -72,6 +72,23 @@ PressureStats reference(const std::function<double(double y, double z)>& t, doub
       sample_indentation(g, -w / 2, w / 2, -l / 2, l / 2, n, static_cast<int>(n * l / w)));
 }
 
+TEST(ContactModel, AnUnnamedStressModelChangesNoOtherFigure) {
+  PadSampling unnamed;
+  unnamed.name_stress_model = false;
+  for (const auto& surface : {one_piece(sphere(0.02)), one_piece(cylinder_z(0.015))}) {
+    const PadContact a = press_pad(surface, pad_on_minus_x(), kW, kL, 0.001);
+    const PadContact b = press_pad(surface, pad_on_minus_x(), kW, kL, 0.001, unnamed);
+    EXPECT_NE(a.stress_model, StressModel::general);
+    EXPECT_EQ(b.stress_model, StressModel::general);
+    EXPECT_EQ(a.first_touch_m, b.first_touch_m);
+    EXPECT_EQ(a.e_n, b.e_n);
+    EXPECT_EQ(a.force_integral_m3, b.force_integral_m3);
+    EXPECT_EQ(a.area, b.area);
+    EXPECT_EQ(a.p_OC, b.p_OC);
+    EXPECT_EQ(a.regions, b.regions);
+  }
+}
+
 TEST(ContactModel, FlatPadOnASphereMakesACircleOfRadiusSqrt2RDelta) {
   const double R = 0.02, depth = 0.001;
   const PadContact c = press_pad(one_piece(sphere(R)), pad_on_minus_x(), kW, kL, depth);

@@ -130,6 +130,7 @@ TEST(Planner, ScoreOfASideGraspMatchesTheReferee) {
 }
 
 TEST(Planner, ScoringThePlansTopGraspReproducesItsIndex) {
+  int named = 0;  // pads whose stress model is not `general`
   for (const char* name : {"pet_bottle", "tokkuri", "snowman", "box"}) {
     Mesh mesh;
     for (auto& [n, m] : example_meshes())
@@ -141,7 +142,14 @@ TEST(Planner, ScoringThePlansTopGraspReproducesItsIndex) {
         score(p->context, top.X_OG, top.source, GripperParams{}, ContactModelKind::quadric);
     ASSERT_EQ(r.reject, RejectReason::none) << name;
     EXPECT_NEAR(r.grasp.stability_index, top.stability_index, 0.01 * top.stability_index) << name;
+    // The returned contacts are the mesh model's, stress models named (the screening's
+    // are not): the same as scoring the pose on it.
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(top.contacts[k].stress_model, r.grasp.contacts[k].stress_model) << name << k;
+      named += top.contacts[k].stress_model != StressModel::general;
+    }
   }
+  EXPECT_GT(named, 0);
 }
 
 TEST(Planner, BottleWaistSideGraspIsCC2AndBeatsTheBodySideGrasps) {
