@@ -27,14 +27,14 @@ RefitFrame refit_frame(const Mesh& mesh) {
 
 FaceMoments::FaceMoments(const Mesh& mesh, const RefitFrame& refit)
     : mesh_(&mesh),
-      refit_(&refit),
+      refit_(refit),
       state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)) {}
 
 FaceMoments::Figures FaceMoments::figures(size_t f) const {
   const auto& corners = mesh_->faces[f];
   const Eigen::Vector3d &a = mesh_->vertices[corners[0]], &b = mesh_->vertices[corners[1]],
                         &c = mesh_->vertices[corners[2]];
-  const NormalizedFrame& frame = refit_->frame;
+  const NormalizedFrame& frame = refit_.frame;
   const Eigen::Vector3d centroid = (a + b + c) / 3, normal = (b - a).cross(c - a).normalized();
   return {triangle_moments(frame.to_normalized(a), frame.to_normalized(b), frame.to_normalized(c)),
           {centroid.x(), centroid.y(), centroid.z()},

@@ -45,7 +45,7 @@ RefitFrame refit_frame(const Mesh& mesh);
 // ~500 evaluations: ~90 % of the 19k-face bottle's faces, once each). The same bits as
 // computing every face at once. Thread-safe: any number of threads may ask at once; a
 // thread that finds the block being filled by another computes its face into `scratch`
-// rather than wait. The mesh and the frame must outlive it.
+// rather than wait. The mesh must outlive it (the frame is copied).
 class FaceMoments {
  public:
   struct Figures {
@@ -65,7 +65,7 @@ class FaceMoments {
     if (state_[block].load(std::memory_order_acquire) == kReady || fill(block)) return faces_[f];
     return scratch = figures(f);
   }
-  const RefitFrame& refit() const { return *refit_; }
+  const RefitFrame& refit() const { return refit_; }
   // How many faces are kept (for tests and benchmarks).
   size_t kept() const;
 
@@ -77,7 +77,7 @@ class FaceMoments {
   bool fill(int32_t block) const;
 
   const Mesh* mesh_;
-  const RefitFrame* refit_;
+  RefitFrame refit_;
   std::unique_ptr<std::atomic<uint8_t>[]> state_;  // per block: kEmpty, kBusy, kReady
   // Room for every face, made when the first block is filled (a plan whose contacts all
   // come from the evaluation cache asks for none: ~0.1 ms of mapping saved), written

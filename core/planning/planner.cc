@@ -18,6 +18,8 @@ struct PlanMemo {
   std::mutex mutex;
   std::deque<std::pair<std::string, PlanResult>> entries;  // oldest first
   size_t bytes = sizeof(PlanMemo);                         // of all the entries, see entry_bytes()
+  // The faces' moments, while this mesh is the one planned last (kept_face_moments()).
+  std::shared_ptr<const FaceMoments> moments;
 };
 
 namespace {
@@ -35,7 +37,37 @@ size_t entry_bytes(const std::string& key, const PlanResult& r) {
   return bytes;
 }
 
+// The face moments a plan's refits read. A context with a memo keeps them for its next
+// plan while it is the one planned last in the process; a plan on another releases
+// them (plans still running on it keep theirs until they end). So beyond the running
+// plans' own, the moments of one mesh are kept: 328 B a face, at most kKeptMomentsBytes.
+constexpr size_t kKeptMomentsBytes = size_t(64) << 20;
+std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c) {
+  const size_t bytes = c.mesh->faces.size() * sizeof(FaceMoments::Figures);
+  if (!c.memo || bytes > kKeptMomentsBytes) return std::make_shared<FaceMoments>(*c.mesh, c.refit);
+  static std::mutex mutex;
+  static std::weak_ptr<PlanMemo> last;  // the context planned last
+  std::lock_guard lock(mutex);
+  const std::shared_ptr<PlanMemo> previous = last.lock();
+  if (previous != c.memo) {
+    if (previous) {
+      std::lock_guard memo_lock(previous->mutex);
+      previous->moments.reset();
+    }
+    last = c.memo;
+  }
+  std::lock_guard memo_lock(c.memo->mutex);
+  if (!c.memo->moments) c.memo->moments = std::make_shared<FaceMoments>(*c.mesh, c.refit);
+  return c.memo->moments;
+}
+
 }  // namespace
+
+size_t kept_face_moments(const PlanningContext& c) {
+  if (!c.memo) return 0;
+  std::lock_guard lock(c.memo->mutex);
+  return c.memo->moments ? c.memo->moments->kept() : 0;
+}
 
 std::string_view to_string(RankBy rank_by) {
   switch (rank_by) {
@@ -396,9 +428,12 @@ PlanResult plan_with(const PlanningContext& c, const PlanOptions& options, Threa
 
   const auto scene = make_scene_collision_model(options.scene);
   const Checker checker{c, scene.get(), options.scene.object_pose(), g, cache};
-  // The faces' moments this plan's refits need, computed as they are asked for.
-  const FaceMoments moments(*c.mesh, c.refit);
-  const Seeds seeds = seed_candidates(c, set, options, moments, checker, pool, result.stats);
+  // The faces' moments this plan's refits need, computed as they are asked for (or
+  // kept from the last plan on this mesh: the same numbers). None kept without a cache:
+  // plan_uncached() computes everything.
+  const std::shared_ptr<const FaceMoments> moments =
+      cache ? plan_moments(c) : std::make_shared<FaceMoments>(*c.mesh, c.refit);
+  const Seeds seeds = seed_candidates(c, set, options, *moments, checker, pool, result.stats);
   const std::vector<size_t>& alive = seeds.alive;
 
   // Refine every survivor: no bound on what refinement gains is known that is tighter

@@ -2,8 +2,9 @@
 // (collision: the next stage) → scoring → ranking, spread over a worker pool.
 //
 // A PlanningContext holds what does not depend on the gripper: the mesh, its
-// segmentation, the BVHs (rays, FCL), the quadric model's refit frame (each plan computes
-// the moments of the faces it refits: FaceMoments), the face → cluster map of every
+// segmentation, the BVHs (rays, FCL), the quadric model's refit frame (the moments of
+// the faces a plan refits are computed as asked for: FaceMoments, kept only for the mesh
+// planned last, kept_face_moments()), the face → cluster map of every
 // level and the mass properties. Build it once per mesh (it is what the server caches)
 // and share it: plan() and score() only read it.
 //
@@ -86,7 +87,7 @@ struct PlanningContext {
   const Mesh* mesh = nullptr;
   const Segmentation* segmentation = nullptr;
   MeshRaySurface mesh_surface;
-  RefitFrame refit;  // for the quadric model's refit: each plan its own FaceMoments
+  RefitFrame refit;  // for the quadric model's refit (FaceMoments: kept_face_moments())
   std::shared_ptr<const ObjectCollisionModel> collision;  // FCL's BVH of the object
   std::vector<std::vector<int32_t>> cluster_of_face;      // per level
   MassProperties mass;
@@ -206,6 +207,11 @@ PlanResult plan_uncached(const PlanningContext& context, const PlanOptions& opti
 // up to 32 results and 2 MiB of evaluations; the server's cache charges it to the
 // entry that holds the context. Thread-safe.
 size_t plan_memo_bytes(const PlanningContext& context);
+// How many faces' moments (FaceMoments, 328 B each) the context keeps for its next plan:
+// those its plans have computed, while it is the context planned last in the process (a
+// plan on another releases them), for meshes of up to 64 MiB of moments (~200k faces).
+// Outside plan_memo_bytes(): at most one mesh's, whatever the cache holds. Thread-safe.
+size_t kept_face_moments(const PlanningContext& context);
 
 // Score one pose. With a source (as a plan answer gives it) the pads are judged against
 // its target; without one, each pad against whatever it touches first. `reject` tells

@@ -66,6 +66,31 @@ TEST(EvaluationCache, OtherPadsGetTheirOwnEvaluations) {
   EXPECT_LE(context.evaluations->bytes(), 2 * EvaluationCache::kKindBytes);
 }
 
+// The faces' moments are kept for the mesh planned last (its next plan with new pads
+// refits without computing them again: OtherPadsGetTheirOwnEvaluations checks those
+// plans against full ones) and released when another mesh is planned.
+TEST(EvaluationCache, TheMeshPlannedLastKeepsItsFaceMoments) {
+  const SegmentedMesh& b = segmented_bottle();
+  static const auto cup = segment_for_planning(make_cylinder(0.03, 0.1));
+  PlanningContext bottle = make_planning_context(b.mesh, b.segmentation);
+  PlanningContext other = make_planning_context(cup->mesh, cup->segmentation);
+  PlanOptions options = on_table(0.0);
+  plan_uncached(bottle, options);
+  EXPECT_EQ(kept_face_moments(bottle), 0u) << "plan_uncached() keeps nothing";
+  plan(bottle, options);
+  const size_t kept = kept_face_moments(bottle);
+  EXPECT_GT(kept, b.mesh.faces.size() / 2);  // the refits reach most of a bottle's faces
+  EXPECT_LE(kept, b.mesh.faces.size());
+  options.gripper.pad_width = 0.018;
+  plan(bottle, options);
+  EXPECT_GE(kept_face_moments(bottle), kept);
+  PlanningContext copy = bottle;  // copies share them
+  EXPECT_EQ(kept_face_moments(copy), kept_face_moments(bottle));
+  plan(other, PlanOptions{});
+  EXPECT_EQ(kept_face_moments(bottle), 0u) << "another mesh planned: released";
+  EXPECT_GT(kept_face_moments(other), 0u);
+}
+
 // A fleet with three hands asks in turn: each hand's plans are remembered beside the
 // others', so the fourth request (the first hand again) computes nothing new.
 TEST(EvaluationCache, HandsAskingInTurnKeepTheirEvaluations) {
