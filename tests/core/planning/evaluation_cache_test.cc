@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <thread>
 
 #include "core/planning/collision_filter.h"
 #include "core/planning/grasp_figures.h"
@@ -89,6 +90,43 @@ TEST(EvaluationCache, TheMeshPlannedLastKeepsItsFaceMoments) {
   plan(other, PlanOptions{});
   EXPECT_EQ(kept_face_moments(bottle), 0u) << "another mesh planned: released";
   EXPECT_GT(kept_face_moments(other), 0u);
+}
+
+// Two meshes planned at once, each with new pads again and again: each plan takes the
+// other's moments away (or finds its own kept) while that one may still be running on
+// them. Every answer is the full plan's (under ThreadSanitizer too: scripts/sanitize.sh).
+TEST(EvaluationCache, TwoMeshesPlannedAtOnceTakeTurnsKeepingTheirMoments) {
+  static const auto cylinder = segment_for_planning(make_cylinder(0.03, 0.1));
+  static const auto sphere = segment_for_planning(make_sphere(0.035));
+  const SegmentedMesh* meshes[2] = {cylinder.get(), sphere.get()};
+  const double widths[] = {0.022, 0.018, 0.02};
+  std::vector<PlanResult> full[2], kept[2];
+  for (int m = 0; m < 2; ++m) {
+    const PlanningContext c = make_planning_context(meshes[m]->mesh, meshes[m]->segmentation);
+    for (double w : widths) {
+      PlanOptions o;
+      o.gripper.pad_width = w;
+      full[m].push_back(plan_uncached(c, o));
+    }
+  }
+  const PlanningContext contexts[2] = {
+      make_planning_context(meshes[0]->mesh, meshes[0]->segmentation),
+      make_planning_context(meshes[1]->mesh, meshes[1]->segmentation)};
+  std::thread threads[2];
+  for (int m = 0; m < 2; ++m)
+    threads[m] = std::thread([&, m] {
+      const PlanningContext& c = contexts[m];
+      for (double w : widths) {
+        PlanOptions o;
+        o.gripper.pad_width = w;
+        kept[m].push_back(plan(c, o));
+      }
+    });
+  for (std::thread& t : threads) t.join();
+  for (int m = 0; m < 2; ++m)
+    for (size_t k = 0; k < full[m].size(); ++k)
+      testing::expect_identical_plans(kept[m][k], full[m][k],
+                                      "mesh " + std::to_string(m) + ", plan " + std::to_string(k));
 }
 
 // A fleet with three hands asks in turn: each hand's plans are remembered beside the
