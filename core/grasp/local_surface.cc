@@ -62,6 +62,11 @@ size_t FaceMoments::kept() const {
   return n;
 }
 
+size_t FaceMoments::bytes() const {
+  // The room is made before a block turns ready (fill()), so a kept face means it is there.
+  return kept() > 0 ? mesh_->faces.size() * sizeof(Figures) : 0;
+}
+
 void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
                                 const Eigen::Vector3d& hi, std::vector<int32_t>& out) {
   if (bvh.nodes.empty()) return;

@@ -68,6 +68,8 @@ class FaceMoments {
   const RefitFrame& refit() const { return refit_; }
   // How many faces are kept (for tests and benchmarks).
   size_t kept() const;
+  // The bytes of its room for every face: 0 until a face is asked for.
+  size_t bytes() const;
 
  private:
   static constexpr uint8_t kEmpty = 0, kBusy = 1, kReady = 2;

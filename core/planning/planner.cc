@@ -42,12 +42,19 @@ size_t entry_bytes(const std::string& key, const PlanResult& r) {
 // them (plans still running on it keep theirs until they end). So beyond the running
 // plans' own, the moments of one mesh are kept: 328 B a face, at most kKeptMomentsBytes.
 constexpr size_t kKeptMomentsBytes = size_t(64) << 20;
+struct LastPlanned {
+  std::mutex mutex;
+  std::weak_ptr<PlanMemo> memo;  // the context planned last
+};
+LastPlanned& last_planned() {
+  static LastPlanned last;
+  return last;
+}
 std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c) {
   const size_t bytes = c.mesh->faces.size() * sizeof(FaceMoments::Figures);
   if (!c.memo || bytes > kKeptMomentsBytes) return std::make_shared<FaceMoments>(*c.mesh, c.refit);
-  static std::mutex mutex;
-  static std::weak_ptr<PlanMemo> last;  // the context planned last
-  std::lock_guard lock(mutex);
+  std::weak_ptr<PlanMemo>& last = last_planned().memo;
+  std::lock_guard lock(last_planned().mutex);
   const std::shared_ptr<PlanMemo> previous = last.lock();
   if (previous != c.memo) {
     if (previous) {
@@ -67,6 +74,14 @@ size_t kept_face_moments(const PlanningContext& c) {
   if (!c.memo) return 0;
   std::lock_guard lock(c.memo->mutex);
   return c.memo->moments ? c.memo->moments->kept() : 0;
+}
+
+size_t kept_face_moments_bytes() {
+  std::lock_guard lock(last_planned().mutex);
+  const std::shared_ptr<PlanMemo> memo = last_planned().memo.lock();
+  if (!memo) return 0;
+  std::lock_guard memo_lock(memo->mutex);
+  return memo->moments ? memo->moments->bytes() : 0;
 }
 
 std::string_view to_string(RankBy rank_by) {

@@ -212,6 +212,9 @@ size_t plan_memo_bytes(const PlanningContext& context);
 // plan on another releases them), for meshes of up to 64 MiB of moments (~200k faces).
 // Outside plan_memo_bytes(): at most one mesh's, whatever the cache holds. Thread-safe.
 size_t kept_face_moments(const PlanningContext& context);
+// The bytes the process keeps that way (the room for every face of that one mesh), for
+// the server's metrics: 0 once that context is gone. Thread-safe.
+size_t kept_face_moments_bytes();
 
 // Score one pose. With a source (as a plan answer gives it) the pads are judged against
 // its target; without one, each pad against whatever it touches first. `reject` tells

@@ -416,6 +416,10 @@ std::vector<Gauge> Service::gauges() const {
       {"quadgrasp_cache_restores",
        "Shelved entries whose planning structures were rebuilt, since start",
        double(cache_.restores())},
+      {"quadgrasp_face_moments_bytes",
+       "Face moments kept for the mesh planned last, for its next plan (outside the cache's "
+       "bound)",
+       double(kept_face_moments_bytes())},
       {"quadgrasp_queue_depth", "Compute jobs waiting for a worker", double(compute_.waiting())},
       {"quadgrasp_queue_capacity", "Compute jobs that may wait (--queue)",
        double(compute_.capacity())},

@@ -87,9 +87,11 @@ TEST(EvaluationCache, TheMeshPlannedLastKeepsItsFaceMoments) {
   EXPECT_GE(kept_face_moments(bottle), kept);
   PlanningContext copy = bottle;  // copies share them
   EXPECT_EQ(kept_face_moments(copy), kept_face_moments(bottle));
+  EXPECT_EQ(kept_face_moments_bytes(), b.mesh.faces.size() * sizeof(FaceMoments::Figures));
   plan(other, PlanOptions{});
   EXPECT_EQ(kept_face_moments(bottle), 0u) << "another mesh planned: released";
   EXPECT_GT(kept_face_moments(other), 0u);
+  EXPECT_EQ(kept_face_moments_bytes(), cup->mesh.faces.size() * sizeof(FaceMoments::Figures));
 }
 
 // Two meshes planned at once, each with new pads again and again: each plan takes the

@@ -227,6 +227,10 @@ TEST(ServerCache, RawStlAndBase64JsonShareAMeshIdAndTheSecondIsCached) {
   ASSERT_EQ(s["segmentations"].size(), 1u);
   EXPECT_EQ(s["segmentations"][0]["levels"], Json::array({0.001, 0.002, 0.004, 0.008}));
   EXPECT_GT(s["bytes"].get<size_t>(), 1'000'000u);  // ~1.2 KB a face
+  // The plan's face moments kept for the next one: 328 B a face of that mesh, no more.
+  const double moments = testing::metric(c->Get("/metrics")->body, "quadgrasp_face_moments_bytes");
+  EXPECT_GT(moments, 0);
+  EXPECT_LE(moments, 328.0 * double(a["mesh"]["faces"].get<size_t>()));
 
   auto deleted = c->Delete(("/v1/meshes/" + id).c_str());
   ASSERT_TRUE(deleted);
@@ -251,7 +255,8 @@ TEST(ServerCache, RawStlAndBase64JsonShareAMeshIdAndTheSecondIsCached) {
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_segmentations_total"), 1);
   EXPECT_EQ(testing::metric(metrics, "quadgrasp_imports_total"), 1);
   EXPECT_GE(testing::metric(metrics, "quadgrasp_cache_hits_total"), 2);
-  EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_bytes"), 0);  // deleted
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_cache_bytes"), 0);         // deleted
+  EXPECT_EQ(testing::metric(metrics, "quadgrasp_face_moments_bytes"), 0);  // and its moments
 }
 
 // "The answers are the command line's answers": the same JSON but for timings and
