@@ -73,6 +73,11 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
   // Far above the rounding of a centroid at any coordinate a mesh in metres has.
   constexpr double kMargin = 1e-9;
   const Eigen::Vector3d lo_m = lo.array() - kMargin, hi_m = hi.array() + kMargin;
+  // A leaf whose box lies in [lo, hi] has every centroid within the margin of it, as
+  // computed below (its rounding, a few ulps of the coordinates, is under the margin
+  // where they are under 1e6 m): its faces go in untested, the same list.
+  constexpr double kExact = 1e6;
+  const bool exact = (lo.array().abs() < kExact).all() && (hi.array().abs() < kExact).all();
   int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -83,6 +88,13 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
       overlaps = overlaps && node.hi[i] >= lo_m[i] && node.lo[i] <= hi_m[i];
     if (!overlaps) continue;
     if (node.count > 0) {
+      bool inside = exact;
+      for (int i = 0; i < 3; ++i) inside = inside && node.lo[i] >= lo[i] && node.hi[i] <= hi[i];
+      if (inside) {
+        for (int32_t k = node.first; k < node.first + node.count; ++k)
+          out.push_back(bvh.faces[k].face);
+        continue;
+      }
       for (int32_t k = node.first; k < node.first + node.count; ++k) {
         const TriangleBvh::Triangle t = bvh.triangle(k);
         const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;

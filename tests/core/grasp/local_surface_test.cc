@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/geometry/triangle_bvh.h"
 #include "core/grasp/local_surface.h"
 #include "core/shapes/mesh_generators.h"
 
@@ -32,6 +33,37 @@ bool same_bits(const FaceMoments::Figures& x, const FaceMoments::Figures& y) {
   return std::memcmp(x.moments.m.data(), y.moments.m.data(), sizeof(x.moments.m)) == 0 &&
          std::memcmp(x.p_OC.data(), y.p_OC.data(), sizeof(x.p_OC)) == 0 &&
          std::memcmp(x.n_O.data(), y.n_O.data(), sizeof(x.n_O)) == 0;
+}
+
+// The box query against testing every face in leaf order (its walk's order): the same
+// list, whether leaves are inside the box (their faces taken untested), cut by it or
+// outside, for a bottle at the origin and one 10 km away (where the untested leaves'
+// centroids are still well within the margin).
+TEST(FacesWithCentroidInBox, TheSameListAsTestingEveryFace) {
+  std::mt19937 random(7);
+  for (const double away : {0.0, 1e4}) {
+    Mesh mesh = make_pet_bottle();
+    for (Eigen::Vector3d& v : mesh.vertices) v.x() += away;
+    const TriangleBvh bvh = build_triangle_bvh(mesh);
+    std::uniform_real_distribution<double> x(away - 0.05, away + 0.02), y(-0.05, 0.02),
+        z(-0.02, 0.2), size(0.002, 0.06);
+    size_t listed = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+      const Eigen::Vector3d lo(x(random), y(random), z(random));
+      const Eigen::Vector3d hi = lo + Eigen::Vector3d(size(random), size(random), size(random));
+      std::vector<int32_t> got, expected;
+      faces_with_centroid_in_box(bvh, lo, hi, got);
+      for (size_t k = 0; k < bvh.faces.size(); ++k) {
+        const TriangleBvh::Triangle t = bvh.triangle(int32_t(k));
+        const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;
+        if ((c.array() >= lo.array() - 1e-9).all() && (c.array() <= hi.array() + 1e-9).all())
+          expected.push_back(t.face);
+      }
+      ASSERT_EQ(got, expected) << "box " << trial << ", " << away << " m away";
+      listed += got.size();
+    }
+    EXPECT_GT(listed, 20'000u);  // boxes that hold many leaves whole, not only empty ones
+  }
 }
 
 TEST(FaceMoments, EachFacesFiguresAreThoseOfItsTriangleWhateverTheOrder) {
