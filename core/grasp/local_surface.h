@@ -40,9 +40,10 @@ RefitFrame refit_frame(const Mesh& mesh);
 
 // What the refit needs per face: its moments in the RefitFrame, its centroid and unit
 // outward (counter-clockwise) normal in O, metres. Computed when first asked for, a
-// block of 32 consecutive faces at a time, and kept while the object lives: one object
-// per plan, which asks for the same faces many times over (a pad's ~300 per evaluation,
-// ~500 evaluations: ~90 % of the 19k-face bottle's faces, once each). The same bits as
+// block of 32 consecutive faces at a time, and kept while the object lives: a plan asks
+// for the same faces many times over (a pad's ~300 per evaluation, ~500 evaluations:
+// ~90 % of the 19k-face bottle's faces, once each), and the planner keeps the object of
+// the mesh planned last for its next plan (kept_face_moments()). The same bits as
 // computing every face at once. Thread-safe: any number of threads may ask at once; a
 // thread that finds the block being filled by another computes its face into `scratch`
 // rather than wait. The mesh must outlive it (the frame is copied).
