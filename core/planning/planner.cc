@@ -41,6 +41,7 @@ size_t entry_bytes(const std::string& key, const PlanResult& r) {
 // plan while it is the one planned last in the process; a plan on another releases
 // them (plans still running on it keep theirs until they end). So beyond the running
 // plans' own, the moments of one mesh are kept: 328 B a face, at most kKeptMomentsBytes.
+// keep false (plan_uncached()): new ones, kept by nobody.
 constexpr size_t kKeptMomentsBytes = size_t(64) << 20;
 struct LastPlanned {
   std::mutex mutex;
@@ -50,9 +51,10 @@ LastPlanned& last_planned() {
   static LastPlanned last;
   return last;
 }
-std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c) {
+std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c, bool keep) {
   const size_t bytes = c.mesh->faces.size() * sizeof(FaceMoments::Figures);
-  if (!c.memo || bytes > kKeptMomentsBytes) return std::make_shared<FaceMoments>(*c.mesh, c.refit);
+  if (!keep || !c.memo || bytes > kKeptMomentsBytes)
+    return std::make_shared<FaceMoments>(*c.mesh, c.refit);
   std::weak_ptr<PlanMemo>& last = last_planned().memo;
   std::lock_guard lock(last_planned().mutex);
   const std::shared_ptr<PlanMemo> previous = last.lock();
@@ -446,8 +448,7 @@ PlanResult plan_with(const PlanningContext& c, const PlanOptions& options, Threa
   // The faces' moments this plan's refits need, computed as they are asked for (or
   // kept from the last plan on this mesh: the same numbers). None kept without a cache:
   // plan_uncached() computes everything.
-  const std::shared_ptr<const FaceMoments> moments =
-      cache ? plan_moments(c) : std::make_shared<FaceMoments>(*c.mesh, c.refit);
+  const std::shared_ptr<const FaceMoments> moments = plan_moments(c, cache != nullptr);
   const Seeds seeds = seed_candidates(c, set, options, *moments, checker, pool, result.stats);
   const std::vector<size_t>& alive = seeds.alive;
 

@@ -72,9 +72,9 @@ TEST(EvaluationCache, OtherPadsGetTheirOwnEvaluations) {
 // plans against full ones) and released when another mesh is planned.
 TEST(EvaluationCache, TheMeshPlannedLastKeepsItsFaceMoments) {
   const SegmentedMesh& b = segmented_bottle();
-  static const auto cup = segment_for_planning(make_cylinder(0.03, 0.1));
+  static const auto cylinder = segment_for_planning(make_cylinder(0.03, 0.1));
   PlanningContext bottle = make_planning_context(b.mesh, b.segmentation);
-  PlanningContext other = make_planning_context(cup->mesh, cup->segmentation);
+  PlanningContext other = make_planning_context(cylinder->mesh, cylinder->segmentation);
   PlanOptions options = on_table(0.0);
   plan_uncached(bottle, options);
   EXPECT_EQ(kept_face_moments(bottle), 0u) << "plan_uncached() keeps nothing";
@@ -91,7 +91,7 @@ TEST(EvaluationCache, TheMeshPlannedLastKeepsItsFaceMoments) {
   plan(other, PlanOptions{});
   EXPECT_EQ(kept_face_moments(bottle), 0u) << "another mesh planned: released";
   EXPECT_GT(kept_face_moments(other), 0u);
-  EXPECT_EQ(kept_face_moments_bytes(), cup->mesh.faces.size() * sizeof(FaceMoments::Figures));
+  EXPECT_EQ(kept_face_moments_bytes(), cylinder->mesh.faces.size() * sizeof(FaceMoments::Figures));
 }
 
 // Two meshes planned at once, each with new pads again and again: each plan takes the
