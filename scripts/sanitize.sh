@@ -4,6 +4,7 @@
 #   scripts/sanitize.sh thread    ThreadSanitizer, the concurrency tests: thread pool, single
 #                                 flight, compute queue, mesh cache, shared store, the server,
 #                                 the planner's workers, the refit's face moments,
+#                                 segmentation on a pool,
 #                                 with cpp-httplib rebuilt instrumented (scripts/tsan-httplib.sh)
 # g++'s sanitizers (the other libraries' own code is not instrumented, only quadgrasp's). Any
 # report fails the test it appears in (halt_on_error; UBSan does not recover), and every
@@ -32,10 +33,11 @@ case "$mode" in
     build=build-tsan
     flags="thread"
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:log_path=$PWD/$build/reports/tsan"
-    tests=(-R '^(ThreadPool|SingleFlight|ComputeQueue|MeshCache|SharedStore|Server|ImportWorkerPool|Planner.*Workers|FaceMoments|EvaluationCache)')
+    tests=(-R '^(ThreadPool|SingleFlight|ComputeQueue|MeshCache|SharedStore|Server|ImportWorkerPool|Planner.*Workers|FaceMoments|EvaluationCache|FaceClustering.ThePool|Segmentation.ThePool)')
     # Only the binaries those tests are in, and the server they start.
     targets=(--target core_common_test server_service_test server_http_test core_import_test
-             core_grasp_test core_planning_test quadgrasp quadgrasp-import)
+             core_grasp_test core_planning_test core_segmentation_test quadgrasp
+             quadgrasp-import)
     ;;
   *)
     echo "scripts/sanitize.sh: address or thread, not '$mode'" >&2

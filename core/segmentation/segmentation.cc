@@ -204,10 +204,13 @@ Segmentation segment(const Mesh& mesh, const SegmentationOptions& options, const
   Segmentation result;
   result.merges = tree.merges.size();
   result.fits = tree.fits;
-  for (double t : levels) {
+  // The levels are independent cuts of one tree: one per pool job (cut_level() reads
+  // the mesh and the tree only), each the same as cut alone.
+  result.levels.resize(levels.size());
+  parallel_for(pool, levels.size(), [&](size_t k) {
     deadline.check();
-    result.levels.push_back(cut_level(mesh, tree, t, clustering));
-  }
+    result.levels[k] = cut_level(mesh, tree, levels[k], clustering);
+  });
   return result;
 }
 

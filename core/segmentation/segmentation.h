@@ -56,8 +56,8 @@ struct Segmentation {
 };
 
 // Throws InputError (invalid_argument) for levels that are not positive and finite.
-// With a pool, part of the work is spread over it (build_merge_tree()): the same
-// segmentation on any number of workers.
+// With a pool, part of the work is spread over it (build_merge_tree()'s first fits, and
+// the levels, one job each): the same segmentation on any number of workers.
 Segmentation segment(const Mesh& mesh, const SegmentationOptions& options,
                      const Deadline& deadline = {}, ThreadPool* pool = nullptr);
 

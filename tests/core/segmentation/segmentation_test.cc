@@ -5,8 +5,10 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
 #include <functional>
 
+#include "core/common/thread_pool.h"
 #include "core/segmentation/segmentation.h"
 #include "core/shapes/mesh_generators.h"
 #include "tests/support/test_poses.h"
@@ -211,6 +213,56 @@ TEST(Segmentation, LevelsArePrefixesOfOneMergeOrder) {
     size_t faces = 0;
     for (const auto& c : level.clusters) faces += c.faces.size();
     EXPECT_EQ(faces, mesh.faces.size());
+  }
+}
+
+// The same bits (NaN radii included, which == would call different).
+template <class M>
+bool same_bits(const Eigen::MatrixBase<M>& a, const Eigen::MatrixBase<M>& b) {
+  const typename M::PlainObject x = a, y = b;
+  return std::memcmp(x.data(), y.data(), sizeof(double) * size_t(x.size())) == 0;
+}
+
+// With a pool the levels are cut in parallel (and part of the tree is built on it):
+// every level the same, bit for bit, as on one thread.
+TEST(Segmentation, ThePoolCutsTheSameLevelsBitForBit) {
+  const Mesh mesh = make_pet_bottle(0.5);
+  SegmentationOptions options;
+  options.levels_m = {0.0005, 0.001, 0.002, 0.004, 0.008};
+  ThreadPool pool(2);
+  const Segmentation alone = segment(mesh, options);
+  const Segmentation pooled = run_in_pool(pool, [&] { return segment(mesh, options, {}, &pool); });
+  ASSERT_EQ(pooled.levels.size(), alone.levels.size());
+  EXPECT_EQ(pooled.merges, alone.merges);
+  EXPECT_EQ(pooled.fits, alone.fits);
+  for (size_t k = 0; k < alone.levels.size(); ++k) {
+    const SegmentationLevel &a = alone.levels[k], &p = pooled.levels[k];
+    EXPECT_EQ(p.max_error_m, a.max_error_m);
+    ASSERT_EQ(p.clusters.size(), a.clusters.size()) << "level " << k;
+    ASSERT_GT(a.clusters.size(), 1u);
+    for (size_t i = 0; i < a.clusters.size(); ++i) {
+      const Cluster &x = a.clusters[i], &y = p.clusters[i];
+      EXPECT_EQ(y.id, x.id);
+      EXPECT_EQ(y.faces, x.faces) << "level " << k << " cluster " << i;
+      EXPECT_EQ(y.vertices, x.vertices);
+      EXPECT_TRUE(same_bits(y.coefficients, x.coefficients));
+      EXPECT_EQ(std::memcmp(&y.rms_error_m, &x.rms_error_m, sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(&y.area_m2, &x.area_m2, sizeof(double)), 0);
+      EXPECT_EQ(y.form.type, x.form.type);
+      for (auto [u, v] : {std::pair{&y.form.center, &x.form.center},
+                          {&y.form.q, &x.form.q},
+                          {&y.form.radii, &x.form.radii},
+                          {&y.form.extent_min, &x.form.extent_min},
+                          {&y.form.extent_max, &x.form.extent_max}})
+        EXPECT_TRUE(same_bits(*u, *v)) << "level " << k << " cluster " << i;
+      EXPECT_TRUE(same_bits(y.form.R_CO, x.form.R_CO));
+    }
+    ASSERT_EQ(p.boundaries.size(), a.boundaries.size());
+    for (size_t b = 0; b < a.boundaries.size(); ++b) {
+      EXPECT_EQ(p.boundaries[b].a, a.boundaries[b].a);
+      EXPECT_EQ(p.boundaries[b].b, a.boundaries[b].b);
+      EXPECT_EQ(p.boundaries[b].vertices, a.boundaries[b].vertices);
+    }
   }
 }
 
