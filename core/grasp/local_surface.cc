@@ -25,10 +25,18 @@ RefitFrame refit_frame(const Mesh& mesh) {
   return out;
 }
 
-FaceMoments::FaceMoments(const Mesh& mesh, const RefitFrame& refit)
+FaceMoments::FaceMoments(const Mesh& mesh, const RefitFrame& refit, const TriangleBvh* leaf_order)
     : mesh_(&mesh),
       refit_(refit),
-      state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)) {}
+      state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)) {
+  if (!leaf_order || leaf_order->faces.size() != mesh.faces.size()) return;
+  face_of_slot_.resize(mesh.faces.size());
+  slot_of_face_.resize(mesh.faces.size());
+  for (size_t k = 0; k < face_of_slot_.size(); ++k) {
+    face_of_slot_[k] = leaf_order->faces[k].face;
+    slot_of_face_[face_of_slot_[k]] = int32_t(k);
+  }
+}
 
 FaceMoments::Figures FaceMoments::figures(size_t f) const {
   const auto& corners = mesh_->faces[f];
@@ -48,7 +56,8 @@ bool FaceMoments::fill(int32_t block) const {
   std::call_once(made_, [this] { faces_ = ScratchArray<Figures>(mesh_->faces.size()); });
   const size_t begin = size_t(block) << kBlockBits;
   const size_t end = std::min(mesh_->faces.size(), begin + (size_t(1) << kBlockBits));
-  for (size_t f = begin; f < end; ++f) faces_[f] = figures(f);
+  for (size_t k = begin; k < end; ++k)
+    faces_[k] = figures(face_of_slot_.empty() ? k : size_t(face_of_slot_[k]));
   state_[block].store(kReady, std::memory_order_release);
   return true;
 }
@@ -64,7 +73,8 @@ size_t FaceMoments::kept() const {
 
 size_t FaceMoments::bytes() const {
   // The room is made before a block turns ready (fill()), so a kept face means it is there.
-  return kept() > 0 ? mesh_->faces.size() * sizeof(Figures) : 0;
+  const size_t order = (slot_of_face_.capacity() + face_of_slot_.capacity()) * sizeof(int32_t);
+  return order + (kept() > 0 ? mesh_->faces.size() * sizeof(Figures) : 0);
 }
 
 void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,

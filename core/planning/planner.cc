@@ -40,7 +40,8 @@ size_t entry_bytes(const std::string& key, const PlanResult& r) {
 // The face moments a plan's refits read. A context with a memo keeps them for its next
 // plan while it is the one planned last in the process; a plan on another releases
 // them (plans still running on it keep theirs until they end). So beyond the running
-// plans' own, the moments of one mesh are kept: 328 B a face, at most kKeptMomentsBytes.
+// plans' own, the moments of one mesh are kept: 336 B a face (its figures and their
+// leaf order), at most kKeptMomentsBytes.
 // keep false (plan_uncached()): new ones, kept by nobody.
 constexpr size_t kKeptMomentsBytes = size_t(64) << 20;
 struct LastPlanned {
@@ -52,9 +53,9 @@ LastPlanned& last_planned() {
   return last;
 }
 std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c, bool keep) {
-  const size_t bytes = c.mesh->faces.size() * sizeof(FaceMoments::Figures);
+  const size_t bytes = c.mesh->faces.size() * (sizeof(FaceMoments::Figures) + 2 * sizeof(int32_t));
   if (!keep || !c.memo || bytes > kKeptMomentsBytes)
-    return std::make_shared<FaceMoments>(*c.mesh, c.refit);
+    return std::make_shared<FaceMoments>(*c.mesh, c.refit, &c.mesh_surface.bvh);
   std::weak_ptr<PlanMemo>& last = last_planned().memo;
   std::lock_guard lock(last_planned().mutex);
   const std::shared_ptr<PlanMemo> previous = last.lock();
@@ -66,7 +67,8 @@ std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c, bool k
     last = c.memo;
   }
   std::lock_guard memo_lock(c.memo->mutex);
-  if (!c.memo->moments) c.memo->moments = std::make_shared<FaceMoments>(*c.mesh, c.refit);
+  if (!c.memo->moments)
+    c.memo->moments = std::make_shared<FaceMoments>(*c.mesh, c.refit, &c.mesh_surface.bvh);
   return c.memo->moments;
 }
 

@@ -66,20 +66,39 @@ TEST(FacesWithCentroidInBox, TheSameListAsTestingEveryFace) {
   }
 }
 
-TEST(FaceMoments, EachFacesFiguresAreThoseOfItsTriangleWhateverTheOrder) {
+// Kept in face order, or in a BVH's leaf order (as the planner keeps them): the faces
+// a block holds differ, their figures do not.
+class FaceMomentsIn : public ::testing::TestWithParam<bool> {
+ protected:
   const Mesh mesh = make_pet_bottle(0.5);
   const RefitFrame refit = refit_frame(mesh);
+  const TriangleBvh bvh = build_triangle_bvh(mesh);
+  const TriangleBvh* order() const { return GetParam() ? &bvh : nullptr; }
+  // The block of 32 face f is kept in, and that block's size.
+  size_t block_size_of(int32_t f) const {
+    size_t slot = size_t(f);
+    if (GetParam())
+      for (size_t k = 0; k < bvh.faces.size(); ++k)
+        if (bvh.faces[k].face == f) slot = k;
+    const size_t first = slot / 32 * 32;
+    return std::min<size_t>(32, mesh.faces.size() - first);
+  }
+};
+
+TEST_P(FaceMomentsIn, EachFacesFiguresAreThoseOfItsTriangleWhateverTheOrder) {
   ASSERT_GT(refit.frame.scale, 0);
   ASSERT_GT(refit.half_face_size_m, 0);
-  const FaceMoments moments(mesh, refit);
+  const FaceMoments moments(mesh, refit, order());
   EXPECT_EQ(moments.kept(), 0u) << "nothing is computed before it is asked for";
   const int32_t n = int32_t(mesh.faces.size());
   ASSERT_GT(n, 200);
   FaceMoments::Figures scratch;
-  // The last face first: a short last block.
+  // The last face first: in face order, a short last block.
   EXPECT_TRUE(same_bits(moments.face(n - 1, scratch), expected_figures(mesh, refit, n - 1)));
-  const size_t last_block = size_t(n) - (size_t(n - 1) / 32) * 32;
-  EXPECT_EQ(moments.kept(), last_block) << "a block of 32 faces at a time";
+  EXPECT_EQ(moments.kept(), block_size_of(n - 1)) << "a block of 32 faces at a time";
+  if (!GetParam()) {
+    EXPECT_LT(moments.kept(), 32u);
+  }
   std::vector<int32_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), std::mt19937(7));
@@ -92,14 +111,30 @@ TEST(FaceMoments, EachFacesFiguresAreThoseOfItsTriangleWhateverTheOrder) {
     EXPECT_TRUE(same_bits(moments.face(f, scratch), expected_figures(mesh, refit, f)));
 }
 
-TEST(FaceMoments, ThreadsAskingAtOnceGetTheSameFigures) {
-  // Four threads over the same faces in different orders (blocks being filled by one
-  // while another asks: the scratch path), under ThreadSanitizer in CI.
+// In leaf order the faces of one leaf share a block: a pad's faces are few blocks.
+TEST(FaceMoments, InLeafOrderALeafsFacesShareABlock) {
   const Mesh mesh = make_pet_bottle(0.5);
   const RefitFrame refit = refit_frame(mesh);
+  const TriangleBvh bvh = build_triangle_bvh(mesh);
+  const FaceMoments moments(mesh, refit, &bvh);
+  FaceMoments::Figures scratch;
+  const TriangleBvh::Node* leaf = nullptr;
+  for (const TriangleBvh::Node& node : bvh.nodes)
+    if (node.count >= 2 && node.first % 32 + node.count <= 32) leaf = &node;
+  ASSERT_NE(leaf, nullptr);
+  moments.face(bvh.faces[leaf->first].face, scratch);
+  const size_t kept = moments.kept();
+  for (int32_t k = leaf->first; k < leaf->first + leaf->count; ++k)
+    moments.face(bvh.faces[k].face, scratch);
+  EXPECT_EQ(moments.kept(), kept) << "the leaf's other faces were kept with its first";
+}
+
+TEST_P(FaceMomentsIn, ThreadsAskingAtOnceGetTheSameFigures) {
+  // Four threads over the same faces in different orders (blocks being filled by one
+  // while another asks: the scratch path), under ThreadSanitizer in CI.
   const int32_t n = int32_t(mesh.faces.size());
   for (int round = 0; round < 3; ++round) {
-    const FaceMoments moments(mesh, refit);
+    const FaceMoments moments(mesh, refit, order());
     std::vector<int> mismatches(4, 0);
     std::vector<std::thread> threads;
     for (int t = 0; t < 4; ++t)
@@ -117,6 +152,9 @@ TEST(FaceMoments, ThreadsAskingAtOnceGetTheSameFigures) {
     EXPECT_EQ(moments.kept(), size_t(n));
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Orders, FaceMomentsIn, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "LeafOrder" : "FaceOrder"; });
 
 TEST(FaceMoments, AnEmptyMeshHasNoFaces) {
   const Mesh mesh;
