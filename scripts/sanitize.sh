@@ -33,7 +33,7 @@ case "$mode" in
     build=build-tsan
     flags="thread"
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:log_path=$PWD/$build/reports/tsan"
-    tests=(-R '^(ThreadPool|SingleFlight|ComputeQueue|MeshCache|SharedStore|Server|ImportWorkerPool|Planner.*Workers|FaceMoments|EvaluationCache|FaceClustering.ThePool|Segmentation.ThePool)')
+    tests=(-R '^([A-Za-z]+/)?(ThreadPool|SingleFlight|ComputeQueue|MeshCache|SharedStore|Server|ImportWorkerPool|Planner.*Workers|FaceMoments|EvaluationCache|FaceClustering.ThePool|Segmentation.ThePool)')
     # Only the binaries those tests are in, and the server they start.
     targets=(--target core_common_test server_service_test server_http_test core_import_test
              core_grasp_test core_planning_test core_segmentation_test quadgrasp
