@@ -30,12 +30,19 @@ FaceMoments::FaceMoments(const Mesh& mesh, const RefitFrame& refit, const Triang
       refit_(refit),
       state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)) {
   if (!leaf_order || leaf_order->faces.size() != mesh.faces.size()) return;
-  face_of_slot_.resize(mesh.faces.size());
-  slot_of_face_.resize(mesh.faces.size());
-  for (size_t k = 0; k < face_of_slot_.size(); ++k) {
-    face_of_slot_[k] = leaf_order->faces[k].face;
-    slot_of_face_[face_of_slot_[k]] = int32_t(k);
+  const size_t n = mesh.faces.size();
+  face_of_slot_.resize(n);
+  slot_of_face_.assign(n, -1);
+  for (size_t k = 0; k < n; ++k) {
+    const int32_t f = leaf_order->faces[k].face;
+    if (f < 0 || size_t(f) >= n || slot_of_face_[f] >= 0) {  // not every face once: face order
+      face_of_slot_.clear(), slot_of_face_.clear();
+      break;
+    }
+    face_of_slot_[k] = f;
+    slot_of_face_[f] = int32_t(k);
   }
+  face_of_slot_.shrink_to_fit(), slot_of_face_.shrink_to_fit();
 }
 
 FaceMoments::Figures FaceMoments::figures(size_t f) const {

@@ -60,8 +60,8 @@ class FaceMoments {
     Vector centroid() const { return Vector(p_OC.data()); }
     Vector normal() const { return Vector(n_O.data()); }
   };
-  // leaf_order: a TriangleBvh of `mesh` whose leaf order to keep the faces in; null (or
-  // one of another mesh's size) keeps them in face order.
+  // leaf_order: a TriangleBvh of `mesh` whose leaf order to keep the faces in; null, or
+  // one that does not list every face of the mesh exactly once, keeps them in face order.
   FaceMoments(const Mesh& mesh, const RefitFrame& refit, const TriangleBvh* leaf_order = nullptr);
   FaceMoments(const FaceMoments&) = delete;
   FaceMoments& operator=(const FaceMoments&) = delete;

@@ -129,6 +129,20 @@ TEST(FaceMoments, InLeafOrderALeafsFacesShareABlock) {
   EXPECT_EQ(moments.kept(), kept) << "the leaf's other faces were kept with its first";
 }
 
+// An order that does not list every face once (a BVH of another mesh of as many faces,
+// here one face twice) is not taken: the faces are kept in face order, their own figures.
+TEST(FaceMoments, AnOrderThatMissesAFaceIsNotTaken) {
+  const Mesh mesh = make_pet_bottle(0.5);
+  const RefitFrame refit = refit_frame(mesh);
+  TriangleBvh other = build_triangle_bvh(mesh);
+  other.faces[1].face = other.faces[0].face;
+  const FaceMoments moments(mesh, refit, &other);
+  EXPECT_EQ(moments.bytes(), 0u) << "no order kept, no figures yet";
+  FaceMoments::Figures scratch;
+  for (int32_t f = 0; f < int32_t(mesh.faces.size()); ++f)
+    ASSERT_TRUE(same_bits(moments.face(f, scratch), expected_figures(mesh, refit, f))) << f;
+}
+
 TEST_P(FaceMomentsIn, ThreadsAskingAtOnceGetTheSameFigures) {
   // Four threads over the same faces in different orders (blocks being filled by one
   // while another asks: the scratch path), under ThreadSanitizer in CI.
