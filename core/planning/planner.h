@@ -210,8 +210,8 @@ size_t plan_memo_bytes(const PlanningContext& context);
 // How many faces' moments (FaceMoments, 336 B each with their order) the context keeps for
 // its next plan: those its plans have computed, while it is the context planned last in
 // the process (a plan on another releases them), for meshes of up to 64 MiB of moments
-// (~200k faces).
-// Outside plan_memo_bytes(): at most one mesh's, whatever the cache holds. Thread-safe.
+// (~200k faces). Outside plan_memo_bytes(): at most one mesh's, whatever the cache holds.
+// Thread-safe.
 size_t kept_face_moments(const PlanningContext& context);
 // The bytes the process keeps that way (the room for every face of that one mesh), for
 // the server's metrics: 0 once that context is gone. Thread-safe.
