@@ -3,6 +3,7 @@
 #include <atomic>
 #include <exception>
 #include <memory>
+#include <utility>
 
 namespace quadgrasp {
 
@@ -94,7 +95,13 @@ void ThreadPool::parallel_for(size_t n, const std::function<void(size_t)>& step)
   // Every step is taken; wait for the helpers still running one.
   std::unique_lock lock(state->mutex);
   state->done.wait(lock, [&] { return state->active.load() == 0; });
-  if (state->error) std::rethrow_exception(state->error);
+  // Taken out of the state, which a helper's job may be the last to release: the
+  // exception is then this thread's alone (ThreadSanitizer cannot see the exception's
+  // own reference count, kept by the uninstrumented C++ runtime).
+  if (std::exception_ptr error = std::exchange(state->error, nullptr)) {
+    lock.unlock();
+    std::rethrow_exception(error);
+  }
 }
 
 void parallel_for(ThreadPool* pool, size_t n, const std::function<void(size_t)>& step) {
