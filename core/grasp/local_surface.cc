@@ -25,25 +25,30 @@ RefitFrame refit_frame(const Mesh& mesh) {
   return out;
 }
 
-FaceMoments::FaceMoments(const Mesh& mesh, const RefitFrame& refit, const TriangleBvh* leaf_order)
+std::shared_ptr<const FaceOrder> FaceOrder::of(const TriangleBvh& bvh, size_t faces) {
+  if (bvh.faces.size() != faces) return nullptr;
+  auto order = std::make_shared<FaceOrder>();
+  order->face_of_slot.resize(faces);
+  order->slot_of_face.assign(faces, -1);
+  for (size_t k = 0; k < faces; ++k) {
+    const int32_t f = bvh.faces[k].face;
+    if (f < 0 || size_t(f) >= faces || order->slot_of_face[f] >= 0) return nullptr;
+    order->face_of_slot[k] = f;
+    order->slot_of_face[f] = int32_t(k);
+  }
+  return order;
+}
+
+size_t FaceOrder::bytes() const {
+  return sizeof(FaceOrder) + (slot_of_face.capacity() + face_of_slot.capacity()) * sizeof(int32_t);
+}
+
+FaceMoments::FaceMoments(const Mesh& mesh, const RefitFrame& refit,
+                         std::shared_ptr<const FaceOrder> order)
     : mesh_(&mesh),
       refit_(refit),
-      state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)) {
-  if (!leaf_order || leaf_order->faces.size() != mesh.faces.size()) return;
-  const size_t n = mesh.faces.size();
-  face_of_slot_.resize(n);
-  slot_of_face_.assign(n, -1);
-  for (size_t k = 0; k < n; ++k) {
-    const int32_t f = leaf_order->faces[k].face;
-    if (f < 0 || size_t(f) >= n || slot_of_face_[f] >= 0) {  // not every face once: face order
-      face_of_slot_.clear(), slot_of_face_.clear();
-      break;
-    }
-    face_of_slot_[k] = f;
-    slot_of_face_[f] = int32_t(k);
-  }
-  face_of_slot_.shrink_to_fit(), slot_of_face_.shrink_to_fit();
-}
+      order_(order && order->face_of_slot.size() == mesh.faces.size() ? std::move(order) : nullptr),
+      state_(std::make_unique<std::atomic<uint8_t>[]>((mesh.faces.size() >> kBlockBits) + 1)) {}
 
 FaceMoments::Figures FaceMoments::figures(size_t f) const {
   const auto& corners = mesh_->faces[f];
@@ -64,7 +69,7 @@ bool FaceMoments::fill(int32_t block) const {
   const size_t begin = size_t(block) << kBlockBits;
   const size_t end = std::min(mesh_->faces.size(), begin + (size_t(1) << kBlockBits));
   for (size_t k = begin; k < end; ++k)
-    faces_[k] = figures(face_of_slot_.empty() ? k : size_t(face_of_slot_[k]));
+    faces_[k] = figures(order_ ? size_t(order_->face_of_slot[k]) : k);
   state_[block].store(kReady, std::memory_order_release);
   return true;
 }
@@ -80,8 +85,7 @@ size_t FaceMoments::kept() const {
 
 size_t FaceMoments::bytes() const {
   // The room is made before a block turns ready (fill()), so a kept face means it is there.
-  const size_t order = (slot_of_face_.capacity() + face_of_slot_.capacity()) * sizeof(int32_t);
-  return order + (kept() > 0 ? mesh_->faces.size() * sizeof(Figures) : 0);
+  return kept() > 0 ? mesh_->faces.size() * sizeof(Figures) : 0;
 }
 
 void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,

@@ -38,19 +38,28 @@ struct RefitFrame {
 };
 RefitFrame refit_frame(const Mesh& mesh);
 
+// An order of a mesh's faces: a TriangleBvh's leaf order (the order
+// faces_with_centroid_in_box() lists them in), face ↔ place, 8 B a face. of() gives
+// none (null) for a BVH that does not list every one of the `faces` faces exactly once.
+// Immutable: shared by the FaceMoments of one mesh (the planner's memo keeps it).
+struct FaceOrder {
+  std::vector<int32_t> slot_of_face, face_of_slot;
+  static std::shared_ptr<const FaceOrder> of(const TriangleBvh& bvh, size_t faces);
+  size_t bytes() const;
+};
+
 // What the refit needs per face: its moments in the RefitFrame, its centroid and unit
 // outward (counter-clockwise) normal in O, metres. Computed when first asked for, a
 // block of 32 faces at a time, and kept while the object lives: a plan asks for the
 // same faces many times over (a pad's ~300 per evaluation, ~500 evaluations: ~90 % of
 // the 19k-face bottle's faces, once each), and the planner keeps the object of the mesh
 // planned last for its next plan (kept_face_moments()). The same bits as computing every
-// face at once. Given a TriangleBvh of the mesh, the faces are kept in its leaf order
-// (the order faces_with_centroid_in_box() lists them in), so a block is 32 faces side by
-// side on the surface and a pad's faces lie together in memory (the figures are
-// 328 B a face: asked for by face index they are a cache miss each); its order is
-// copied (8 B a face). Thread-safe: any number of threads may ask at once; a thread
-// that finds the block being filled by another computes its face into `scratch` rather
-// than wait. The mesh must outlive it (the frame and the order are copied).
+// face at once. Given a FaceOrder, the faces are kept in it: in a BVH's leaf order a
+// block is 32 faces side by side on the surface and a pad's faces lie together in
+// memory (the figures are 328 B a face: asked for by face index they are a cache miss
+// each). Thread-safe: any number of threads may ask at once; a thread that finds the
+// block being filled by another computes its face into `scratch` rather than wait. The
+// mesh must outlive it (the frame is copied, the order shared).
 class FaceMoments {
  public:
   struct Figures {
@@ -60,15 +69,15 @@ class FaceMoments {
     Vector centroid() const { return Vector(p_OC.data()); }
     Vector normal() const { return Vector(n_O.data()); }
   };
-  // leaf_order: a TriangleBvh of `mesh` whose leaf order to keep the faces in; null, or
-  // one that does not list every face of the mesh exactly once, keeps them in face order.
-  FaceMoments(const Mesh& mesh, const RefitFrame& refit, const TriangleBvh* leaf_order = nullptr);
+  // order: of `mesh`'s faces, to keep them in; null keeps them in face order.
+  FaceMoments(const Mesh& mesh, const RefitFrame& refit,
+              std::shared_ptr<const FaceOrder> order = nullptr);
   FaceMoments(const FaceMoments&) = delete;
   FaceMoments& operator=(const FaceMoments&) = delete;
 
   // Face f's figures: the kept ones, or `scratch` holding them.
   const Figures& face(int32_t f, Figures& scratch) const {
-    const int32_t slot = slot_of_face_.empty() ? f : slot_of_face_[f];
+    const int32_t slot = order_ ? order_->slot_of_face[f] : f;
     const int32_t block = slot >> kBlockBits;
     if (state_[block].load(std::memory_order_acquire) == kReady || fill(block)) return faces_[slot];
     return scratch = figures(size_t(f));
@@ -76,7 +85,8 @@ class FaceMoments {
   const RefitFrame& refit() const { return refit_; }
   // How many faces are kept (for tests and benchmarks).
   size_t kept() const;
-  // The bytes of its room for every face (0 until a face is asked for) and of its order.
+  // The bytes of its room for every face: 0 until a face is asked for (the order is
+  // its owner's).
   size_t bytes() const;
 
  private:
@@ -88,8 +98,7 @@ class FaceMoments {
 
   const Mesh* mesh_;
   RefitFrame refit_;
-  // The faces' places in faces_ and back (leaf order), or both empty (face order).
-  std::vector<int32_t> slot_of_face_, face_of_slot_;
+  std::shared_ptr<const FaceOrder> order_;         // the faces' places in faces_; null: face order
   std::unique_ptr<std::atomic<uint8_t>[]> state_;  // per block: kEmpty, kBusy, kReady
   // Room for every face, made when the first block is filled (a plan whose contacts all
   // come from the evaluation cache asks for none: ~0.1 ms of mapping saved), written

@@ -20,6 +20,11 @@ struct PlanMemo {
   size_t bytes = sizeof(PlanMemo);                         // of all the entries, see entry_bytes()
   // The faces' moments, while this mesh is the one planned last (kept_face_moments()).
   std::shared_ptr<const FaceMoments> moments;
+  // The order they are kept in (the ray BVH's leaf order, FaceOrder), made by the first
+  // plan and kept with the memo (in `bytes`): so a plan after another mesh's, which
+  // makes new moments, does not order the faces again (~50 µs for 19k faces).
+  std::shared_ptr<const FaceOrder> order;
+  bool ordered = false;  // order made (it may be null: a BVH not of every face)
 };
 
 namespace {
@@ -40,8 +45,8 @@ size_t entry_bytes(const std::string& key, const PlanResult& r) {
 // The face moments a plan's refits read. A context with a memo keeps them for its next
 // plan while it is the one planned last in the process; a plan on another releases
 // them (plans still running on it keep theirs until they end). So beyond the running
-// plans' own, the moments of one mesh are kept: 336 B a face (its figures and their
-// leaf order), at most kKeptMomentsBytes.
+// plans' own, the moments of one mesh are kept: 328 B a face, at most kKeptMomentsBytes.
+// They are kept in the ray BVH's leaf order, which the memo keeps (8 B a face).
 // keep false (plan_uncached()): new ones, kept by nobody.
 constexpr size_t kKeptMomentsBytes = size_t(64) << 20;
 struct LastPlanned {
@@ -53,9 +58,10 @@ LastPlanned& last_planned() {
   return last;
 }
 std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c, bool keep) {
-  const size_t bytes = c.mesh->faces.size() * (sizeof(FaceMoments::Figures) + 2 * sizeof(int32_t));
+  const size_t bytes = c.mesh->faces.size() * sizeof(FaceMoments::Figures);
   if (!keep || !c.memo || bytes > kKeptMomentsBytes)
-    return std::make_shared<FaceMoments>(*c.mesh, c.refit, &c.mesh_surface.bvh);
+    return std::make_shared<FaceMoments>(*c.mesh, c.refit,
+                                         FaceOrder::of(c.mesh_surface.bvh, c.mesh->faces.size()));
   std::weak_ptr<PlanMemo>& last = last_planned().memo;
   std::lock_guard lock(last_planned().mutex);
   const std::shared_ptr<PlanMemo> previous = last.lock();
@@ -67,8 +73,13 @@ std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c, bool k
     last = c.memo;
   }
   std::lock_guard memo_lock(c.memo->mutex);
+  if (!c.memo->ordered) {
+    c.memo->order = FaceOrder::of(c.mesh_surface.bvh, c.mesh->faces.size());
+    c.memo->ordered = true;
+    if (c.memo->order) c.memo->bytes += c.memo->order->bytes();
+  }
   if (!c.memo->moments)
-    c.memo->moments = std::make_shared<FaceMoments>(*c.mesh, c.refit, &c.mesh_surface.bvh);
+    c.memo->moments = std::make_shared<FaceMoments>(*c.mesh, c.refit, c.memo->order);
   return c.memo->moments;
 }
 

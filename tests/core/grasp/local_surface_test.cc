@@ -73,7 +73,8 @@ class FaceMomentsIn : public ::testing::TestWithParam<bool> {
   const Mesh mesh = make_pet_bottle(0.5);
   const RefitFrame refit = refit_frame(mesh);
   const TriangleBvh bvh = build_triangle_bvh(mesh);
-  const TriangleBvh* order() const { return GetParam() ? &bvh : nullptr; }
+  const std::shared_ptr<const FaceOrder> leaf_order = FaceOrder::of(bvh, mesh.faces.size());
+  std::shared_ptr<const FaceOrder> order() const { return GetParam() ? leaf_order : nullptr; }
   // The block of 32 face f is kept in, and that block's size.
   size_t block_size_of(int32_t f) const {
     size_t slot = size_t(f);
@@ -116,7 +117,7 @@ TEST(FaceMoments, InLeafOrderALeafsFacesShareABlock) {
   const Mesh mesh = make_pet_bottle(0.5);
   const RefitFrame refit = refit_frame(mesh);
   const TriangleBvh bvh = build_triangle_bvh(mesh);
-  const FaceMoments moments(mesh, refit, &bvh);
+  const FaceMoments moments(mesh, refit, FaceOrder::of(bvh, mesh.faces.size()));
   FaceMoments::Figures scratch;
   const TriangleBvh::Node* leaf = nullptr;
   for (const TriangleBvh::Node& node : bvh.nodes)
@@ -129,15 +130,18 @@ TEST(FaceMoments, InLeafOrderALeafsFacesShareABlock) {
   EXPECT_EQ(moments.kept(), kept) << "the leaf's other faces were kept with its first";
 }
 
-// An order that does not list every face once (a BVH of another mesh of as many faces,
-// here one face twice) is not taken: the faces are kept in face order, their own figures.
-TEST(FaceMoments, AnOrderThatMissesAFaceIsNotTaken) {
+// A BVH that does not list every face once (one of another mesh of as many faces, here
+// one face twice) gives no order: the faces are kept in face order, their own figures.
+TEST(FaceOrder, ABvhThatMissesAFaceGivesNone) {
   const Mesh mesh = make_pet_bottle(0.5);
   const RefitFrame refit = refit_frame(mesh);
   TriangleBvh other = build_triangle_bvh(mesh);
+  ASSERT_NE(FaceOrder::of(other, mesh.faces.size()), nullptr);
+  EXPECT_EQ(FaceOrder::of(other, mesh.faces.size() + 1), nullptr);
   other.faces[1].face = other.faces[0].face;
-  const FaceMoments moments(mesh, refit, &other);
-  EXPECT_EQ(moments.bytes(), 0u) << "no order kept, no figures yet";
+  const std::shared_ptr<const FaceOrder> order = FaceOrder::of(other, mesh.faces.size());
+  EXPECT_EQ(order, nullptr);
+  const FaceMoments moments(mesh, refit, order);
   FaceMoments::Figures scratch;
   for (int32_t f = 0; f < int32_t(mesh.faces.size()); ++f)
     ASSERT_TRUE(same_bits(moments.face(f, scratch), expected_figures(mesh, refit, f))) << f;

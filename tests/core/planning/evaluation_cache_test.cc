@@ -87,13 +87,11 @@ TEST(EvaluationCache, TheMeshPlannedLastKeepsItsFaceMoments) {
   EXPECT_GE(kept_face_moments(bottle), kept);
   PlanningContext copy = bottle;  // copies share them
   EXPECT_EQ(kept_face_moments(copy), kept_face_moments(bottle));
-  // Every face's room, and the faces' leaf order (two int32 a face).
-  const size_t per_face = sizeof(FaceMoments::Figures) + 2 * sizeof(int32_t);
-  EXPECT_EQ(kept_face_moments_bytes(), b.mesh.faces.size() * per_face);
+  EXPECT_EQ(kept_face_moments_bytes(), b.mesh.faces.size() * sizeof(FaceMoments::Figures));
   plan(other, PlanOptions{});
   EXPECT_EQ(kept_face_moments(bottle), 0u) << "another mesh planned: released";
   EXPECT_GT(kept_face_moments(other), 0u);
-  EXPECT_EQ(kept_face_moments_bytes(), cylinder->mesh.faces.size() * per_face);
+  EXPECT_EQ(kept_face_moments_bytes(), cylinder->mesh.faces.size() * sizeof(FaceMoments::Figures));
 }
 
 // Two meshes planned at once, each with new pads again and again: each plan takes the

@@ -227,11 +227,10 @@ TEST(ServerCache, RawStlAndBase64JsonShareAMeshIdAndTheSecondIsCached) {
   ASSERT_EQ(s["segmentations"].size(), 1u);
   EXPECT_EQ(s["segmentations"][0]["levels"], Json::array({0.001, 0.002, 0.004, 0.008}));
   EXPECT_GT(s["bytes"].get<size_t>(), 1'000'000u);  // ~1.2 KB a face
-  // The plan's face moments kept for the next one: 336 B a face of that mesh (328 of
-  // figures, 8 of their leaf order), no more.
+  // The plan's face moments kept for the next one: 328 B a face of that mesh, no more.
   const double moments = testing::metric(c->Get("/metrics")->body, "quadgrasp_face_moments_bytes");
   EXPECT_GT(moments, 0);
-  EXPECT_LE(moments, 336.0 * double(a["mesh"]["faces"].get<size_t>()));
+  EXPECT_LE(moments, 328.0 * double(a["mesh"]["faces"].get<size_t>()));
 
   auto deleted = c->Delete(("/v1/meshes/" + id).c_str());
   ASSERT_TRUE(deleted);

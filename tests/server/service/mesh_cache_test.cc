@@ -345,7 +345,7 @@ TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
   const size_t faces = imported->mesh.faces.size();
   // The ray BVH (its faces 16 B each, their vertices, its nodes), FCL's model (~180 B a
   // face) and the levels (the clusters' lists, a cluster id per face and level); not
-  // the face moments (336 B a face: each plan computes those it needs).
+  // the face moments (328 B a face: each plan computes those it needs).
   const TriangleBvh& bvh = p->context.mesh_surface.bvh;
   const size_t rays = bvh.faces.capacity() * sizeof(bvh.faces[0]) +
                       bvh.vertices.capacity() * sizeof(bvh.vertices[0]) +
