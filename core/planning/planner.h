@@ -203,15 +203,15 @@ PlanResult plan(const PlanningContext& context, const PlanOptions& options,
 PlanResult plan_uncached(const PlanningContext& context, const PlanOptions& options,
                          ThreadPool* pool = nullptr);
 // What the context's memo and evaluation cache hold now, in bytes (the results by
-// capacity, the evaluations with their keys, the faces' leaf order; 0 without them). It grows with
-// each plan, up to 32 results and 2 MiB of evaluations; the server's cache charges it to the entry
-// that holds the context. Thread-safe.
+// capacity, the evaluations with their keys, the faces' leaf order; 0 without them). It
+// grows with each plan, up to 32 results and 2 MiB of evaluations; the server's cache
+// charges it to the entry that holds the context. Thread-safe.
 size_t plan_memo_bytes(const PlanningContext& context);
 // How many faces' moments (FaceMoments, 328 B each) the context keeps for its next plan:
 // those its plans have computed, while it is the context planned last in the process (a
 // plan on another releases them), for meshes of up to 64 MiB of moments (~200k faces).
 // Outside plan_memo_bytes(): at most one mesh's, whatever the cache holds (the order they
-// are kept in, 8 B a face, is in it). Thread-safe.
+// are kept in, 8 B a face, is counted there). Thread-safe.
 size_t kept_face_moments(const PlanningContext& context);
 // The bytes the process keeps that way (the room for every face of that one mesh), for
 // the server's metrics: 0 once that context is gone. Thread-safe.
