@@ -11,8 +11,9 @@
 #      pads: the contacts from the evaluation cache, every collision check computed);
 #   3. cold: segment+plan of meshes the server has never seen (raw STL, each request a
 #      different copy of the bottle), COLD_CONNECTIONS connections for DURATION;
-# and prints requests/s, latencies and errors of each. Run it by hand; the figures go
-# to the README with the machine they ran on.
+# and prints requests/s, latencies and errors of each, with the machine's state before
+# and after (cpu_capacity.py: on a VM the cores come and go). Run it by hand; the
+# figures go to the README with the machine they ran on.
 #
 #   tests/bench/http_load.sh [BUILD_DIR]        (default: build)
 #   env: WORKERS=2 CONNECTIONS=64 COLD_CONNECTIONS=4 DURATION=10s RINGS=200 SEGMENTS=48
@@ -76,6 +77,10 @@ done
 [ -n "$port" ] || { cat "$work/server.log" >&2; exit 1; }
 url="http://127.0.0.1:$port"
 echo "server: $bin, --workers $workers, port $port; $(nproc) cores: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
+here=$(dirname "$0")
+capacity() { python3 "$here/cpu_capacity.py" 2>&1 || echo "cpu capacity: not measured (no cc?)"; }
+capacity_before=$(capacity)
+echo "before: $capacity_before"
 
 first=$(curl -s -o "$work/first.json" -w '%{time_total}' -H 'Content-Type: model/stl' --data-binary @"$work/bottle0.stl" "$url/v1/plan")
 mesh_id=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['mesh_id'])" "$work/first.json")
@@ -175,3 +180,5 @@ report "cold segment+plan" "$cold"
 report "GET /healthz" "$health"
 curl -s "$url/metrics" | grep -E '^quadgrasp_(segmentations_total|cache_hits_total|cache_misses_total|cache_bytes|cache_evictions) '
 echo "server peak RSS: $(grep VmHWM /proc/$server_pid/status | awk '{print $2/1024 " MiB"}')"
+echo "machine before: $capacity_before"
+echo "machine after:  $(capacity)"
