@@ -96,6 +96,9 @@ wrk.headers["Content-Type"] = "application/json"
 LUA
 # A script that sends, each request, one gripper field at a new value: BASE plus a
 # tenth of a micrometre per request ($1 file, $2 field, $3 base, $4 what the comment says).
+# Steps that small leave the faces under a pad as they were: a cache keyed by anything
+# coarser than the exact numbers would be measured here as a speed-up no fleet sees
+# (see BM_PlanNewQuestion in planner_bench.cc).
 gripper_field_lua() {
   cat > "$1" << LUA
 -- $4

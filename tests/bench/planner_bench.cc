@@ -109,7 +109,12 @@ BENCHMARK(BM_PlanSegmentedBottle)
 //      checks and figures are computed;
 //   1  the gripper's friction (a hand with other pad material): the same, the index
 //      rescaled;
-//   2  the pads' width: nothing is shared, a whole plan plus filling the cache;
+//   2  the pads' width: nothing is shared, a whole plan plus filling the cache (a tenth
+//      of a micrometre more each request: the faces under a pad hardly change, so a
+//      cache keyed by anything coarser than the exact numbers, such as a refit's face
+//      list, would serve most of the plan from the requests before (84 % of the refits'
+//      face lists repeat across requests, 3 % within one) and say nothing of a fleet
+//      whose grippers differ by millimetres);
 //   3  the fingers' length (another hand with the same pads): the contacts from the
 //      cache, every collision check computed;
 //   4  three hands with pads of their own asking in turn, each on a new table height:
