@@ -44,18 +44,20 @@ size_t estimate_bytes(const ImportedMesh& m) {
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
                                            const Deadline& deadline,
-                                           std::shared_ptr<const Segmentation> known) {
+                                           std::shared_ptr<const Segmentation> known,
+                                           ThreadPool* pool) {
   const auto start = std::chrono::steady_clock::now();
   auto p = std::make_shared<PreparedMesh>();
   p->imported = std::move(imported);
   p->levels = levels;
   SegmentationOptions options;
   options.levels_m = levels;
-  // The mesh's planning structures (BVHs, FCL model: ~60 ms for 19k faces) on one thread
-  // of their own while this one segments (~70 ms): a cold request waits for the longer
-  // of the two, not their sum. Two threads on two cores: the structures' own second
-  // thread, or the pool's help for the segmentation, made the cold 19k-face plan
-  // 10-15 ms slower (143 vs 133 ms median; 100k faces: the same). The future's
+  // The mesh's planning structures (BVHs, FCL model: 46-75 ms for 19k faces in a cold
+  // request) on one thread of their own while this one segments (85-125 ms): a cold
+  // request waits for the longer of the two, not their sum. The segmentation is the
+  // longer, so the pool's idle threads help it (its first fits and its levels): its
+  // segment step 93-98 → 91 ms median, 3 runs side by side. The structures' own second
+  // thread made the cold plan 10-15 ms slower (143 vs 133 ms median). The future's
   // destructor joins if segment() throws.
   const Mesh& mesh = p->imported->mesh;
   if (known) {
@@ -64,7 +66,7 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
   } else {
     auto structures = std::async(
         std::launch::async, [&mesh] { return make_mesh_structures(mesh, StructureThreads::one); });
-    p->segmentation = std::make_shared<const Segmentation>(segment(mesh, options, deadline));
+    p->segmentation = std::make_shared<const Segmentation>(segment(mesh, options, deadline, pool));
     deadline.check();
     p->context = structures.get();
   }

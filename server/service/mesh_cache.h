@@ -65,11 +65,13 @@ struct PreparedMesh {
 
 // Builds the entry in place (PlanningContext holds pointers into it). With `known` (a
 // segmentation another replica made at these levels, from the shared store) only the
-// planning structures are built.
+// planning structures are built. `pool`: the segmentation's parallel steps may use its
+// idle threads (the caller may be one of its jobs); the same segmentation either way.
 std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
                                            const Deadline& deadline,
-                                           std::shared_ptr<const Segmentation> known = nullptr);
+                                           std::shared_ptr<const Segmentation> known = nullptr,
+                                           ThreadPool* pool = nullptr);
 
 size_t estimate_bytes(const ImportedMesh& mesh);
 

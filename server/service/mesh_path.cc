@@ -22,10 +22,13 @@ std::shared_ptr<const ImportedMesh> import_step(const api::MeshPayload& payload,
 std::shared_ptr<PreparedMesh> segment_step(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
                                            const Deadline& deadline, const StepRunner& run,
-                                           double* ms, std::shared_ptr<const Segmentation> known) {
+                                           double* ms, std::shared_ptr<const Segmentation> known,
+                                           ThreadPool* pool) {
   const auto start = std::chrono::steady_clock::now();
   std::shared_ptr<PreparedMesh> prepared;
-  run([&] { prepared = prepare_mesh(std::move(imported), levels, deadline, std::move(known)); });
+  run([&] {
+    prepared = prepare_mesh(std::move(imported), levels, deadline, std::move(known), pool);
+  });
   if (ms) *ms = ms_since(start);
   return prepared;
 }

@@ -34,12 +34,14 @@ std::shared_ptr<const ImportedMesh> import_step(const api::MeshPayload& payload,
                                                 const ImportOptions& options, const StepRunner& run,
                                                 double* ms);
 
-// prepare_mesh() on the runner (`known`: a stored segmentation, see prepare_mesh()).
+// prepare_mesh() on the runner (`known`: a stored segmentation, `pool`: threads the
+// segmentation may borrow, see prepare_mesh()).
 std::shared_ptr<PreparedMesh> segment_step(std::shared_ptr<const ImportedMesh> imported,
                                            const std::vector<double>& levels,
                                            const Deadline& deadline, const StepRunner& run,
                                            double* ms,
-                                           std::shared_ptr<const Segmentation> known = nullptr);
+                                           std::shared_ptr<const Segmentation> known = nullptr,
+                                           ThreadPool* pool = nullptr);
 
 // timing_ms {import, segment, [step: step_ms], total (since timing.start)}, milliseconds.
 api::Json timing_json(const PathTiming& timing, const char* step = nullptr, double step_ms = 0);

@@ -93,8 +93,8 @@ Service::Service(const ServeConfig& config, Metrics& metrics, SharedStore::Log s
 std::shared_ptr<PreparedMesh> Service::segmented(std::shared_ptr<const ImportedMesh> mesh,
                                                  const std::vector<double>& levels,
                                                  const RequestClock& clock) {
-  auto made =
-      segment_step(std::move(mesh), levels, clock.deadline, on_queue(clock.deadline), nullptr);
+  auto made = segment_step(std::move(mesh), levels, clock.deadline, on_queue(clock.deadline),
+                           nullptr, nullptr, &compute_.pool());
   metrics_.count_segmentation();
   return made;
 }
