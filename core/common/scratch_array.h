@@ -49,6 +49,7 @@ class ScratchArray {
   }
 
   size_t size() const { return size_; }
+  T* data() { return data_.get(); }  // null when empty
   T& operator[](size_t i) { return data_.get()[i]; }
   const T& operator[](size_t i) const { return data_.get()[i]; }
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <queue>
+#include <span>
 
 #include "core/common/scratch_array.h"
 #include "core/geometry/quadric_fit.h"
@@ -18,7 +19,10 @@ std::vector<MeshEdge> mesh_edges(const Mesh& mesh, ThreadPool* pool) {
     uint64_t key;
     int32_t face;
   };
-  std::vector<HalfEdge> half(mesh.faces.size() * 3);
+  // On huge pages (ScratchArray): 16 B a face corner, ~0.9 MB for 19k faces, which the
+  // server's malloc would map afresh in 4 KiB pages for every segmentation.
+  ScratchArray<HalfEdge> scratch(mesh.faces.size() * 3);  // every one written below
+  const std::span<HalfEdge> half(scratch.data(), scratch.size());
   for (size_t f = 0; f < mesh.faces.size(); ++f)
     for (int k = 0; k < 3; ++k) {
       uint32_t v = mesh.faces[f][k], w = mesh.faces[f][(k + 1) % 3];
@@ -37,16 +41,20 @@ std::vector<MeshEdge> mesh_edges(const Mesh& mesh, ThreadPool* pool) {
     else
       std::sort(middle, half.end(), before);
   });
-  std::inplace_merge(half.begin(), middle, half.end(), before);
+  // Merged out of place into a second array on huge pages (std::inplace_merge would take
+  // a buffer of its own from malloc).
+  ScratchArray<HalfEdge> merged_scratch(half.size());
+  const std::span<HalfEdge> sorted(merged_scratch.data(), merged_scratch.size());
+  std::merge(half.begin(), middle, middle, half.end(), sorted.begin(), before);
   std::vector<MeshEdge> edges;
-  edges.reserve(half.size() / 2 + 16);
-  for (size_t i = 0; i < half.size();) {
+  edges.reserve(sorted.size() / 2 + 16);
+  for (size_t i = 0; i < sorted.size();) {
     size_t j = i;
-    while (j < half.size() && half[j].key == half[i].key) ++j;
-    const int32_t v0 = int32_t(half[i].key >> 32), v1 = int32_t(half[i].key & 0xffffffffu);
-    if (j - i == 1) edges.push_back({v0, v1, half[i].face, -1});
+    while (j < sorted.size() && sorted[j].key == sorted[i].key) ++j;
+    const int32_t v0 = int32_t(sorted[i].key >> 32), v1 = int32_t(sorted[i].key & 0xffffffffu);
+    if (j - i == 1) edges.push_back({v0, v1, sorted[i].face, -1});
     for (size_t a = i; a < j; ++a)
-      for (size_t b = a + 1; b < j; ++b) edges.push_back({v0, v1, half[a].face, half[b].face});
+      for (size_t b = a + 1; b < j; ++b) edges.push_back({v0, v1, sorted[a].face, sorted[b].face});
     i = j;
   }
   return edges;
