@@ -76,7 +76,11 @@ def main():
         source, program = os.path.join(work, "loop.c"), os.path.join(work, "loop")
         with open(source, "w") as f:
             f.write(LOOP)
-        subprocess.run(["cc", "-O2", "-o", program, source], check=True)
+        try:
+            subprocess.run(["cc", "-O2", "-o", program, source], check=True)
+        except (OSError, subprocess.CalledProcessError) as e:
+            print("cpu capacity: not measured (cannot compile the loop with cc: %s)" % e)
+            return
         iterations = 1_000_000
         while True:  # size the loop to about `seconds` alone
             t = timed(program, iterations, 1)

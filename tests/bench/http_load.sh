@@ -78,7 +78,7 @@ done
 url="http://127.0.0.1:$port"
 echo "server: $bin, --workers $workers, port $port; $(nproc) cores: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 here=$(dirname "$0")
-capacity() { python3 "$here/cpu_capacity.py" 2>&1 || echo "cpu capacity: not measured (no cc?)"; }
+capacity() { python3 "$here/cpu_capacity.py" 2>&1 || echo "cpu capacity: not measured"; }
 capacity_before=$(capacity)
 echo "before: $capacity_before"
 
