@@ -315,7 +315,8 @@ struct GreedyMerging {
 // neighbour (a merged patch rarely fits better than its parts). The order stays
 // independent of any threshold, so the levels are prefixes of one merge sequence.
 MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options,
-                           const Deadline& deadline, ThreadPool* pool) {
+                           const Deadline& deadline, ThreadPool* pool,
+                           const std::function<void()>& merging_starts) {
   MergeTree tree;
   tree.face_count = int32_t(mesh.faces.size());
   tree.frame = normalized_frame(mesh);
@@ -324,6 +325,7 @@ MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options,
   const std::vector<Eigen::Vector3d> normals = merging.start_from_faces(mesh, pool);
   deadline.check();
   MergeQueue queue(std::greater<>{}, merging.join_neighbours(normals, pool));
+  if (merging_starts) merging_starts();
   while (!queue.empty()) {
     Candidate top = queue.top();
     queue.pop();

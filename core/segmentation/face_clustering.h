@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <unordered_map>
 #include <vector>
 
@@ -85,8 +86,11 @@ double merge_error_m(const QuadricMoments& a, int32_t faces_a, const QuadricMome
 
 // With a pool, the faces' moments and the first fit of every pair of neighbours (about
 // 60 % of the fits) are spread over it; the merging itself is sequential. The same tree
-// on any number of workers.
+// on any number of workers. merging_starts, when given, is called once, on the calling
+// thread, as the sequential merging begins: from then on the pool's threads are not
+// needed (a caller with other work for its cores can start it there).
 MergeTree build_merge_tree(const Mesh& mesh, const ClusteringOptions& options,
-                           const Deadline& deadline = {}, ThreadPool* pool = nullptr);
+                           const Deadline& deadline = {}, ThreadPool* pool = nullptr,
+                           const std::function<void()>& merging_starts = {});
 
 }  // namespace quadgrasp

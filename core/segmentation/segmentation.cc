@@ -185,7 +185,7 @@ SegmentationLevel cut_level(const Mesh& mesh, const MergeTree& tree, double max_
 }
 
 Segmentation segment(const Mesh& mesh, const SegmentationOptions& options, const Deadline& deadline,
-                     ThreadPool* pool) {
+                     ThreadPool* pool, const std::function<void()>& merging_starts) {
   if (options.levels_m.empty())
     throw InputError(InputErrorKind::invalid_argument,
                      "levels: at least one error threshold is needed");
@@ -200,7 +200,7 @@ Segmentation segment(const Mesh& mesh, const SegmentationOptions& options, const
   ClusteringOptions clustering = options.clustering;
   clustering.max_error_m = levels.back();
   clustering.level_errors_m = levels;
-  const MergeTree tree = build_merge_tree(mesh, clustering, deadline, pool);
+  const MergeTree tree = build_merge_tree(mesh, clustering, deadline, pool, merging_starts);
   Segmentation result;
   result.merges = tree.merges.size();
   result.fits = tree.fits;

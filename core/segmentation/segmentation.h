@@ -58,8 +58,10 @@ struct Segmentation {
 // Throws InputError (invalid_argument) for levels that are not positive and finite.
 // With a pool, part of the work is spread over it (build_merge_tree()'s first fits, and
 // the levels, one job each): the same segmentation on any number of workers.
+// merging_starts: see build_merge_tree() (called once, unless segment() throws first).
 Segmentation segment(const Mesh& mesh, const SegmentationOptions& options,
-                     const Deadline& deadline = {}, ThreadPool* pool = nullptr);
+                     const Deadline& deadline = {}, ThreadPool* pool = nullptr,
+                     const std::function<void()>& merging_starts = {});
 
 // The level at threshold t from an existing merge tree, which must have been built with
 // t among ClusteringOptions::level_errors_m.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <future>
+#include <utility>
 
 namespace quadgrasp::server {
 namespace {
@@ -64,9 +65,26 @@ std::shared_ptr<PreparedMesh> prepare_mesh(std::shared_ptr<const ImportedMesh> i
     p->segmentation = std::move(known);
     p->context = make_mesh_structures(mesh, StructureThreads::two);
   } else {
-    auto structures = std::async(
-        std::launch::async, [&mesh] { return make_mesh_structures(mesh, StructureThreads::one); });
-    p->segmentation = std::make_shared<const Segmentation>(segment(mesh, options, deadline, pool));
+    // The structures' thread starts building when the segmentation's parallel part is
+    // over (the sequential merging leaves the other core free), or not at all when
+    // segment() throws first: the 19k bottle's segment step 88-106 → 79-96 ms median,
+    // 5 runs side by side (4 faster, 1 the same).
+    std::promise<bool> go;
+    auto structures = std::async(std::launch::async, [&mesh, go_ahead = go.get_future()]() mutable {
+      return go_ahead.get() ? make_mesh_structures(mesh, StructureThreads::one) : PlanningContext{};
+    });
+    bool told = false;
+    const auto tell = [&](bool build) {
+      if (!std::exchange(told, true)) go.set_value(build);
+    };
+    try {
+      p->segmentation = std::make_shared<const Segmentation>(
+          segment(mesh, options, deadline, pool, [&] { tell(true); }));
+    } catch (...) {
+      tell(false);
+      throw;
+    }
+    tell(true);
     deadline.check();
     p->context = structures.get();
   }

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/common/errors.h"
 #include "core/shapes/mesh_generators.h"
 #include "server/service/config.h"
 #include "server/service/problem.h"
@@ -357,6 +358,39 @@ TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
   EXPECT_EQ(p->segmentation->levels.size(), 2u);
   EXPECT_EQ(p->context.mesh, &p->imported->mesh);
   EXPECT_EQ(p->context.segmentation, p->segmentation.get());
+}
+
+// The planning structures start when the segmentation's merging does: a segmentation
+// that fails before (bad levels, a deadline already past) fails the preparation at once,
+// and one on a pool still gets its structures.
+TEST(MeshCache, APreparationWhoseSegmentationFailsEarlyThrowsItsError) {
+  auto imported = std::make_shared<ImportedMesh>();
+  imported->mesh = make_sphere(0.04);
+  imported->info.mesh_id = "sphere";
+  EXPECT_THROW(prepare_mesh(imported, {-0.001}, Deadline()), InputError);
+  const Deadline past(Deadline::Clock::now() - std::chrono::seconds(1));
+  EXPECT_THROW(prepare_mesh(imported, {0.002}, past), DeadlineExceeded);
+}
+
+TEST(MeshCache, APreparationOnAPoolHasTheSameLevelsAndItsStructures) {
+  auto imported = std::make_shared<ImportedMesh>();
+  imported->mesh = make_pet_bottle();
+  imported->info.mesh_id = "bottle";
+  ThreadPool pool(2);
+  const auto alone = prepare_mesh(imported, {0.001, 0.002}, Deadline());
+  const auto pooled = run_in_pool(pool, [&] {
+    return prepare_mesh(imported, {0.001, 0.002}, Deadline(), nullptr, &pool);
+  });
+  ASSERT_EQ(pooled->segmentation->levels.size(), alone->segmentation->levels.size());
+  for (size_t k = 0; k < alone->segmentation->levels.size(); ++k) {
+    const auto &a = alone->segmentation->levels[k].clusters,
+               &b = pooled->segmentation->levels[k].clusters;
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i].faces, b[i].faces);
+  }
+  ASSERT_TRUE(pooled->context.collision);
+  EXPECT_EQ(pooled->context.mesh_surface.bvh.faces.size(), imported->mesh.faces.size());
+  EXPECT_EQ(pooled->bytes, alone->bytes);
 }
 
 }  // namespace
