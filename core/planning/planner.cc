@@ -20,11 +20,6 @@ struct PlanMemo {
   size_t bytes = sizeof(PlanMemo);                         // of all the entries, see entry_bytes()
   // The faces' moments, while this mesh is the one planned last (kept_face_moments()).
   std::shared_ptr<const FaceMoments> moments;
-  // The order they are kept in (the ray BVH's leaf order, FaceOrder), made by the first
-  // plan and kept with the memo (in `bytes`): so a plan after another mesh's, which
-  // makes new moments, does not order the faces again (~50 µs for 19k faces).
-  std::shared_ptr<const FaceOrder> order;
-  bool ordered = false;  // order made (it may be null: a BVH not of every face)
 };
 
 namespace {
@@ -46,7 +41,7 @@ size_t entry_bytes(const std::string& key, const PlanResult& r) {
 // plan while it is the one planned last in the process; a plan on another releases
 // them (plans still running on it keep theirs until they end). So beyond the running
 // plans' own, the moments of one mesh are kept: 328 B a face, at most kKeptMomentsBytes.
-// They are kept in the ray BVH's leaf order, which the memo keeps (8 B a face).
+// They are kept in the context's face_order (the ray BVH's leaf order).
 // keep false (plan_uncached()): new ones, kept by nobody.
 constexpr size_t kKeptMomentsBytes = size_t(64) << 20;
 struct LastPlanned {
@@ -60,8 +55,7 @@ LastPlanned& last_planned() {
 std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c, bool keep) {
   const size_t bytes = c.mesh->faces.size() * sizeof(FaceMoments::Figures);
   if (!keep || !c.memo || bytes > kKeptMomentsBytes)
-    return std::make_shared<FaceMoments>(*c.mesh, c.refit,
-                                         FaceOrder::of(c.mesh_surface.bvh, c.mesh->faces.size()));
+    return std::make_shared<FaceMoments>(*c.mesh, c.refit, c.face_order);
   std::weak_ptr<PlanMemo>& last = last_planned().memo;
   std::lock_guard lock(last_planned().mutex);
   const std::shared_ptr<PlanMemo> previous = last.lock();
@@ -73,13 +67,8 @@ std::shared_ptr<const FaceMoments> plan_moments(const PlanningContext& c, bool k
     last = c.memo;
   }
   std::lock_guard memo_lock(c.memo->mutex);
-  if (!c.memo->ordered) {
-    c.memo->order = FaceOrder::of(c.mesh_surface.bvh, c.mesh->faces.size());
-    c.memo->ordered = true;
-    if (c.memo->order) c.memo->bytes += c.memo->order->bytes();
-  }
   if (!c.memo->moments)
-    c.memo->moments = std::make_shared<FaceMoments>(*c.mesh, c.refit, c.memo->order);
+    c.memo->moments = std::make_shared<FaceMoments>(*c.mesh, c.refit, c.face_order);
   return c.memo->moments;
 }
 
@@ -124,6 +113,7 @@ PlanningContext make_mesh_structures(const Mesh& mesh, StructureThreads threads)
     collision =
         std::async(std::launch::async, [&mesh] { return make_object_collision_model(mesh); });
   c.mesh_surface = make_mesh_ray_surface(mesh);
+  c.face_order = FaceOrder::of(c.mesh_surface.bvh, mesh.faces.size());  // ~50 µs for 19k
   c.refit = refit_frame(mesh);
   c.mass = mass_properties(mesh);
   c.collision = collision.valid() ? collision.get() : make_object_collision_model(mesh);

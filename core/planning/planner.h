@@ -88,6 +88,9 @@ struct PlanningContext {
   const Segmentation* segmentation = nullptr;
   MeshRaySurface mesh_surface;
   RefitFrame refit;  // for the quadric model's refit (FaceMoments: kept_face_moments())
+  // The ray BVH's leaf order, which the refit's FaceMoments keep the faces in (8 B a
+  // face; null keeps them in face order). Made with mesh_surface; shared by copies.
+  std::shared_ptr<const FaceOrder> face_order;
   std::shared_ptr<const ObjectCollisionModel> collision;  // FCL's BVH of the object
   std::vector<std::vector<int32_t>> cluster_of_face;      // per level
   MassProperties mass;
@@ -203,15 +206,15 @@ PlanResult plan(const PlanningContext& context, const PlanOptions& options,
 PlanResult plan_uncached(const PlanningContext& context, const PlanOptions& options,
                          ThreadPool* pool = nullptr);
 // What the context's memo and evaluation cache hold now, in bytes (the results by
-// capacity, the evaluations with their keys, the faces' leaf order; 0 without them). It
-// grows with each plan, up to 32 results and 2 MiB of evaluations; the server's cache
-// charges it to the entry that holds the context. Thread-safe.
+// capacity, the evaluations with their keys; 0 without them). It grows with each plan,
+// up to 32 results and 2 MiB of evaluations; the server's cache charges it to the entry
+// that holds the context. Thread-safe.
 size_t plan_memo_bytes(const PlanningContext& context);
 // How many faces' moments (FaceMoments, 328 B each) the context keeps for its next plan:
 // those its plans have computed, while it is the context planned last in the process (a
 // plan on another releases them), for meshes of up to 64 MiB of moments (~200k faces).
 // Outside plan_memo_bytes(): at most one mesh's, whatever the cache holds (the order they
-// are kept in, 8 B a face, is counted there). Thread-safe.
+// are kept in is the context's face_order). Thread-safe.
 size_t kept_face_moments(const PlanningContext& context);
 // The bytes the process keeps that way (the room for every face of that one mesh), for
 // the server's metrics: 0 once that context is gone. Thread-safe.

@@ -30,6 +30,7 @@ size_t estimate_bytes(const PlanningContext& c) {
                  capacity_bytes(c.mesh_surface.bvh.vertices) + capacity_bytes(c.cluster_of_face);
   for (const auto& level : c.cluster_of_face) bytes += capacity_bytes(level);
   if (c.collision) bytes += object_collision_model_bytes(*c.collision);
+  if (c.face_order) bytes += c.face_order->bytes();
   return bytes;
 }
 
