@@ -41,7 +41,7 @@ RefitFrame refit_frame(const Mesh& mesh);
 // An order of a mesh's faces: a TriangleBvh's leaf order (the order
 // faces_with_centroid_in_box() lists them in), face ↔ place, 8 B a face. of() gives
 // none (null) for a BVH that does not list every one of the `faces` faces exactly once.
-// Immutable: shared by the FaceMoments of one mesh (the planner's memo keeps it).
+// Immutable: shared by the FaceMoments of one mesh (PlanningContext::face_order keeps it).
 struct FaceOrder {
   std::vector<int32_t> slot_of_face, face_of_slot;
   static std::shared_ptr<const FaceOrder> of(const TriangleBvh& bvh, size_t faces);
