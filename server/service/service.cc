@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -14,6 +16,7 @@
 #include "api/warnings.h"
 #include "core/common/errors.h"
 #include "core/common/sha256.h"
+#include "core/import/import_worker_client.h"
 #include "core/planning/planner.h"
 #include "server/service/problem.h"
 
@@ -70,6 +73,14 @@ Service::Service(const ServeConfig& config, Metrics& metrics, SharedStore::Log s
   import_options_.limits.max_faces = config.max_faces;
   import_options_.limits.max_vertices = config.max_faces;
   import_options_.limits.max_input_bytes = config.max_body_bytes;
+  // Every mesh file is parsed by the worker: without it the server would start and then
+  // answer every file with a 500. A broken installation is said at start-up instead.
+  const std::string worker = find_import_worker(import_options_.worker_path);
+  if (::access(worker.c_str(), X_OK) != 0)
+    throw std::runtime_error("cannot run the import worker " + worker + " (" +
+                             std::strerror(errno) +
+                             "): install quadgrasp-import beside quadgrasp, or name it "
+                             "with QUADGRASP_IMPORT_WORKER");
   if (config.import_pool > 0) {
     import_pool_ = std::make_unique<ImportWorkerPool>(config.import_pool, import_options_);
     import_options_.worker_pool = import_pool_.get();

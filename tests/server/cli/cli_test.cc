@@ -242,6 +242,24 @@ TEST(CommandLine, BadInputExitsTwoWithOneLine) {
   EXPECT_EQ(run("plan " + ok + " --contact-model magic").status, 2);
 }
 
+// A server without its import worker (a binary copied alone) refuses to start, naming the
+// path it looked for and how to name another, instead of answering every file with 500.
+TEST(CommandLine, ServeWithoutItsImportWorkerRefusesToStart) {
+  const std::string err_path = testing::write_temp_file("serve_stderr.txt", "");
+  const std::string command = "QUADGRASP_IMPORT_WORKER=/nonexistent/quadgrasp-import timeout 20 " +
+                              testing::bin_dir() + "/quadgrasp serve --listen 127.0.0.1:0 2> " +
+                              err_path;
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string err = testing::read_file(err_path);
+  EXPECT_EQ(err.find("\"listening\""), std::string::npos) << err;
+  EXPECT_NE(err.find("cannot run the import worker /nonexistent/quadgrasp-import"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("QUADGRASP_IMPORT_WORKER"), std::string::npos) << err;
+}
+
 // A non-finite vertex is named with the file's own coordinates, not with what the
 // node transform (identity here) makes of them (NaN in all three).
 TEST(CommandLine, ANonFiniteVertexIsNamedWithItsOwnCoordinates) {
