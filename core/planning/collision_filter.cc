@@ -198,6 +198,29 @@ bool meets_object(const ObjectCollisionModel& object, const TriangleBvh& object_
   return object_part(object, object_bvh, X_OG, grasp_boxes(width, g)) != CollisionPart::none;
 }
 
+bool palm_blocks_every_width(const ObjectCollisionModel& object, const SceneCollisionModel* scene,
+                             const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_OG,
+                             const GripperParams& g) {
+  // A contact that passes re-centres the pose by s = (t₁ − t₀)/2 along x_G with both
+  // first touches t > 0 and a width 2·start − t₀ − t₁ of at least min_opening + 2δ:
+  // |s| < start − min_opening/2 − δ. The palm swept back to pregrasp (a box of every
+  // approach) at every such s holds the slab they share.
+  const double s_max = g.max_opening / 2 - g.min_opening / 2 - g.closing_depth + 1e-9;
+  GripperBox slab = gripper_boxes(g, g.max_opening, 0, g.pregrasp_distance)[2];
+  slab.size.x() -= 2 * s_max;
+  if (!(slab.size.x() > 0)) return false;
+  const fcl::Boxf box = box_geometry<float>(slab);
+  if (collide<float>(&box, object.in_model(X_OG * slab.X_GB), object.bvh.get(),
+                     fcl::Transform3f::Identity()))
+    return true;
+  if (!scene) return false;
+  const fcl::Boxd box_d = box_geometry<double>(slab);
+  const fcl::Transform3d X_WB = X_WO * X_OG * slab.X_GB;
+  for (const auto& e : scene->obstacles)
+    if (collide<double>(&box_d, X_WB, e.geometry.get(), e.X_WE)) return true;
+  return false;
+}
+
 CollisionPart first_collision(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
                               const SceneCollisionModel* scene, const Eigen::Isometry3d& X_WO,
                               const Eigen::Isometry3d& X_OG, double width, const GripperParams& g) {

@@ -63,6 +63,14 @@ bool meets_obstacle(const SceneCollisionModel* scene, const Eigen::Isometry3d& X
 bool meets_object(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,
                   const Eigen::Isometry3d& X_OG, double width_m, const GripperParams& gripper);
 
+// Whether the palm meets the object or an obstacle at X_OG whatever width and
+// re-centring along x_G the pads' contact gives the grasp (evaluate_grasp()): then every
+// grasp from X_OG is rejected as a collision or an obstacle, so its contact need not be
+// computed. False says nothing.
+bool palm_blocks_every_width(const ObjectCollisionModel& object, const SceneCollisionModel* scene,
+                             const Eigen::Isometry3d& X_WO, const Eigen::Isometry3d& X_OG,
+                             const GripperParams& gripper);
+
 // Which part failed, for tests and diagnostics.
 enum class CollisionPart { none, finger_at_grasp, palm_at_grasp, contained, approach, obstacle };
 CollisionPart first_collision(const ObjectCollisionModel& object, const TriangleBvh& object_bvh,

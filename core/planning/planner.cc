@@ -178,16 +178,29 @@ struct Checker {
 
   // The seed, backed off along −z_G while the palm or finger roots hit something: steps
   // of a quarter pad length up to one pad length, then halving back towards the last
-  // blocked offset to keep the pads as deep as the gripper allows.
+  // blocked offset to keep the pads as deep as the gripper allows. A seed is the seed
+  // at 0 (and its reason) unless some step is free; when the palm blocks every step
+  // whatever the contact there (palm_blocks_every_width()), none is, and no step's
+  // contact is computed: the same answer for 4 contacts and collisions less. 16 of the 22
+  // blocked seeds of BM_PlanNewQuestion's bottle; a plan on a table, by instructions:
+  // the shipped 10k-face bottle −15 %, the 19k-face one −7 %.
   GraspEvaluation seed(const Eigen::Isometry3d& X_OG, const GraspSurfaces& s) const {
-    auto backed = [&](double d) {
+    auto backed_pose = [&](double d) {
       Eigen::Isometry3d X = X_OG;
       X.translation() -= d * X_OG.linear().col(2);
-      return evaluate(X, s);
+      return X;
     };
+    auto backed = [&](double d) { return evaluate(backed_pose(d), s); };
     GraspEvaluation e = backed(0);
     if (e.reject != RejectReason::collision && e.reject != RejectReason::obstacle) return e;
     const double step = gripper.pad_length / 4;
+    const auto palm_blocks = [&](double d) {
+      return palm_blocks_every_width(*context.collision, scene, X_WO, backed_pose(d), gripper);
+    };
+    bool every_step_blocked = true;
+    for (double d = step; d <= gripper.pad_length + 1e-9 && every_step_blocked; d += step)
+      every_step_blocked = palm_blocks(d);
+    if (every_step_blocked) return e;
     double blocked = 0;
     for (double d = step; d <= gripper.pad_length + 1e-9; d += step) {
       GraspEvaluation next = backed(d);

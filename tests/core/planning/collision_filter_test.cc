@@ -4,6 +4,7 @@
 #include <malloc.h>
 
 #include <numbers>
+#include <random>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -246,6 +247,51 @@ TEST(CollisionFilter, RefereeChecksEveryGraspWithATable) {
         EXPECT_EQ(c.condition, ContactCondition::CC2);
     }
   }
+}
+
+// palm_blocks_every_width() lets the planner skip a blocked seed's backed-off contacts:
+// where it holds, every width and re-centring a contact could give the grasp must be a
+// collision or an obstacle. Checked on poses all around the bottle on a table (random
+// positions and orientations), each against widths and re-centrings across their range;
+// it must also hold for many poses, or it saves nothing.
+TEST(CollisionFilter, APalmThatBlocksEveryWidthBlocksEveryGrasp) {
+  const auto p = prepare(make_pet_bottle(0.5));
+  const Scene scene = table_at(0);
+  const auto obstacles = make_scene_collision_model(scene);
+  const GripperParams g;
+  const double w_min = g.min_opening + 2 * g.closing_depth;
+  const double s_max = g.max_opening / 2 - w_min / 2;
+  std::mt19937 random(12);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int blocking = 0, free = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::Isometry3d X_OG = Eigen::Isometry3d::Identity();
+    X_OG.linear() =
+        Eigen::Quaterniond(
+            Eigen::Vector4d(unit(random), unit(random), unit(random), unit(random)).normalized())
+            .toRotationMatrix();
+    X_OG.translation() =
+        Eigen::Vector3d(0.06 * unit(random), 0.06 * unit(random), 0.11 + 0.12 * unit(random));
+    if (!palm_blocks_every_width(*p->context.collision, obstacles.get(), scene.object_pose(), X_OG,
+                                 g)) {
+      ++free;
+      continue;
+    }
+    ++blocking;
+    for (double width : {w_min, (w_min + g.max_opening) / 2, g.max_opening})
+      for (double s : {-0.999 * s_max, -s_max / 3, 0.0, s_max / 2, 0.999 * s_max}) {
+        const Eigen::Isometry3d X = X_OG * Eigen::Translation3d(s, 0, 0);
+        EXPECT_NE(part(*p, X, width, g, scene), CollisionPart::none)
+            << "trial " << trial << ", width " << width << ", s " << s;
+      }
+  }
+  EXPECT_GT(blocking, 40);
+  EXPECT_GT(free, 40);
+  // Far from everything, nothing blocks.
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(1, 0, 1);
+  EXPECT_FALSE(
+      palm_blocks_every_width(*p->context.collision, obstacles.get(), scene.object_pose(), far, g));
 }
 
 TEST(CollisionFilter, GripperBoxesFollowTheDesign) {
