@@ -75,8 +75,14 @@ pid_t spawn(const std::string& path, const std::vector<std::string>& args, int c
   const int err = posix_spawn(&pid, path.c_str(), &actions, &attr, argv.data(), envp.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
-  if (err != 0)
-    throw std::runtime_error("cannot start the import worker " + path + ": " + strerror(err));
+  if (err != 0) {
+    // A worker that is not there or cannot run is an installation's fault: say the cure.
+    const bool missing = err == ENOENT || err == EACCES || err == ENOEXEC;
+    throw std::runtime_error("cannot start the import worker " + path + ": " + strerror(err) +
+                             (missing ? " (install quadgrasp-import beside quadgrasp, or name it "
+                                        "with QUADGRASP_IMPORT_WORKER)"
+                                      : ""));
+  }
   return pid;
 }
 

@@ -22,6 +22,7 @@ inline void expect_missing_worker_error(const ImportOptions& o) {
     FAIL() << "a missing worker is not the client's fault";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(o.worker_path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("QUADGRASP_IMPORT_WORKER"), std::string::npos) << e.what();
   }
 }
 
