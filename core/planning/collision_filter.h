@@ -12,7 +12,8 @@
 //   - no box, at the grasp or on the approach, meets an obstacle of the scene.
 // The object's BVH is built once per mesh (ObjectCollisionModel, kept with the
 // segmentation); the obstacles once per request (SceneCollisionModel). Both are
-// immutable and thread-safe to query. FCL stays inside collision_filter.cc.
+// immutable and thread-safe to query. FCL stays inside collision_filter.cc and the
+// fitter of its tree (obb_fitter.h).
 #pragma once
 
 #include <Eigen/Geometry>

@@ -1,0 +1,49 @@
+// The fitter of the object's FCL tree (collision_filter.cc): FCL's own OBB fit
+// (detail::BVFitter<OBB>: the axes are the eigenvectors of the covariance of the
+// triangles' corners, largest eigenvalue first; the box is the corners' extent along
+// them, FCL's getExtentAndCenter()) with Eigen's closed-form 3×3 solver
+// (SelfAdjointEigenSolver::computeDirect, in double) in place of FCL's eigen_old(), a
+// Jacobi sweep that took 40 % of building the planning structures. The axes decide only
+// how well the tree culls: every box holds its triangles whatever its axes, and the
+// triangles decide whether the mesh is met. obb_fitter_test pins both: the boxes hold
+// their triangles, and the trees answer the same collisions as FCL's own.
+#pragma once
+
+#include <fcl/geometry/bvh/BVH_model.h>
+
+#include <Eigen/Eigenvalues>
+
+namespace quadgrasp {
+
+template <class S>
+class ObbFitter final : public fcl::detail::BVFitterBase<fcl::OBB<S>> {
+ public:
+  void set(fcl::Vector3<S>* vertices, fcl::Triangle* triangles, fcl::BVHModelType) override {
+    vertices_ = vertices, previous_ = nullptr, triangles_ = triangles;
+  }
+  void set(fcl::Vector3<S>* vertices, fcl::Vector3<S>* previous, fcl::Triangle* triangles,
+           fcl::BVHModelType) override {
+    vertices_ = vertices, previous_ = previous, triangles_ = triangles;
+  }
+  fcl::OBB<S> fit(unsigned int* indices, int n) override {
+    fcl::Matrix3<S> covariance;
+    fcl::getCovariance(vertices_, previous_, triangles_, indices, n, covariance);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+    eigen.computeDirect(covariance.template cast<double>());  // ascending eigenvalues
+    fcl::OBB<S> bv;
+    bv.axis.col(0) = eigen.eigenvectors().col(2).template cast<S>();
+    bv.axis.col(1) = eigen.eigenvectors().col(1).template cast<S>();
+    bv.axis.col(2) = bv.axis.col(0).cross(bv.axis.col(1));
+    fcl::getExtentAndCenter(vertices_, previous_, triangles_, indices, n, bv.axis, bv.To,
+                            bv.extent);
+    return bv;
+  }
+  void clear() override { vertices_ = previous_ = nullptr, triangles_ = nullptr; }
+
+ private:
+  fcl::Vector3<S>* vertices_ = nullptr;
+  fcl::Vector3<S>* previous_ = nullptr;
+  fcl::Triangle* triangles_ = nullptr;
+};
+
+}  // namespace quadgrasp
