@@ -21,7 +21,7 @@ namespace quadgrasp {
 // the same byte for byte. The model is of the mesh moved to its box's centre, so that a
 // float resolves ~1e-7 of the object's size wherever it stands (a model in O would have
 // 61 µm between neighbouring floats 600 m out). Its boxes are fitted by obb_fitter.h:
-// FCL's fit with a closed-form eigensolver, BM_PlanningContext 29.1 -> 22.0 ms.
+// FCL's fit with a closed-form eigensolver, BM_PlanningContext 29.1 -> 20.3 ms.
 using ObjectBvh = fcl::BVHModel<fcl::OBBf>;
 
 class ObjectCollisionModel {

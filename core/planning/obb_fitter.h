@@ -3,7 +3,8 @@
 // triangles' corners, largest eigenvalue first; the box is the corners' extent along
 // them, FCL's getExtentAndCenter()) with Eigen's closed-form 3×3 solver
 // (SelfAdjointEigenSolver::computeDirect, in double) in place of FCL's eigen_old(), a
-// Jacobi sweep that took 40 % of building the planning structures. The axes decide only
+// Jacobi sweep that took 40 % of building the planning structures; a leaf's one triangle
+// gets its own frame (longest edge, normal) with no solve at all. The axes decide only
 // how well the tree culls: every box holds its triangles whatever its axes, and the
 // triangles decide whether the mesh is met. obb_fitter_test pins both: the boxes hold
 // their triangles, and the trees answer the same collisions as FCL's own.
@@ -26,11 +27,16 @@ class ObbFitter final : public fcl::detail::BVFitterBase<fcl::OBB<S>> {
     vertices_ = vertices, previous_ = previous, triangles_ = triangles;
   }
   fcl::OBB<S> fit(unsigned int* indices, int n) override {
+    fcl::OBB<S> bv;
+    if (n == 1 && !previous_ && leaf_axes(triangles_[indices[0]], bv.axis)) {
+      fcl::getExtentAndCenter(vertices_, previous_, triangles_, indices, n, bv.axis, bv.To,
+                              bv.extent);
+      return bv;
+    }
     fcl::Matrix3<S> covariance;
     fcl::getCovariance(vertices_, previous_, triangles_, indices, n, covariance);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
     eigen.computeDirect(covariance.template cast<double>());  // ascending eigenvalues
-    fcl::OBB<S> bv;
     bv.axis.col(0) = eigen.eigenvectors().col(2).template cast<S>();
     bv.axis.col(1) = eigen.eigenvectors().col(1).template cast<S>();
     bv.axis.col(2) = bv.axis.col(0).cross(bv.axis.col(1));
@@ -41,6 +47,22 @@ class ObbFitter final : public fcl::detail::BVFitterBase<fcl::OBB<S>> {
   void clear() override { vertices_ = previous_ = nullptr, triangles_ = nullptr; }
 
  private:
+  // One triangle's own frame: its longest edge, the in-plane normal to it, its normal.
+  bool leaf_axes(const fcl::Triangle& t, fcl::Matrix3<S>& axis) const {
+    const Eigen::Vector3d a = vertices_[t[0]].template cast<double>();
+    const Eigen::Vector3d b = vertices_[t[1]].template cast<double>();
+    const Eigen::Vector3d c = vertices_[t[2]].template cast<double>();
+    Eigen::Vector3d edge = b - a;
+    if ((c - b).squaredNorm() > edge.squaredNorm()) edge = c - b;
+    if ((a - c).squaredNorm() > edge.squaredNorm()) edge = a - c;
+    const Eigen::Vector3d normal = (b - a).cross(c - a);
+    if (!(normal.norm() > 1e-12 * edge.squaredNorm()) || edge.squaredNorm() == 0) return false;
+    axis.col(0) = edge.normalized().template cast<S>();
+    axis.col(2) = normal.normalized().template cast<S>();
+    axis.col(1) = axis.col(2).cross(axis.col(0));
+    return true;
+  }
+
   fcl::Vector3<S>* vertices_ = nullptr;
   fcl::Vector3<S>* previous_ = nullptr;
   fcl::Triangle* triangles_ = nullptr;
