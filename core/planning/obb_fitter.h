@@ -3,8 +3,7 @@
 // triangles' corners, largest eigenvalue first; the box is the corners' extent along
 // them, FCL's getExtentAndCenter()) with Eigen's closed-form 3×3 solver
 // (SelfAdjointEigenSolver::computeDirect, in double) in place of FCL's eigen_old(), a
-// Jacobi sweep that took 40 % of building the planning structures; a leaf's one triangle
-// gets its own frame (longest edge, normal) with no solve at all. The axes decide only
+// Jacobi sweep that took 40 % of building the planning structures. The axes decide only
 // how well the tree culls: every box holds its triangles whatever its axes, and the
 // triangles decide whether the mesh is met. obb_fitter_test pins both: the boxes hold
 // their triangles, and the trees answer the same collisions as FCL's own.
@@ -55,8 +54,12 @@ class ObbFitter final : public fcl::detail::BVFitterBase<fcl::OBB<S>> {
     Eigen::Vector3d edge = b - a;
     if ((c - b).squaredNorm() > edge.squaredNorm()) edge = c - b;
     if ((a - c).squaredNorm() > edge.squaredNorm()) edge = a - c;
+    // The normal's rounding (double, from float corners) tilts it off the edge by about
+    // 1e-16 |edge|² / |normal|: a triangle more than 1e-6 of its longest edge high has
+    // axes orthonormal far below float's resolution; a sliver or a point keeps the
+    // covariance's axes.
     const Eigen::Vector3d normal = (b - a).cross(c - a);
-    if (!(normal.norm() > 1e-12 * edge.squaredNorm()) || edge.squaredNorm() == 0) return false;
+    if (!(normal.norm() > 1e-6 * edge.squaredNorm())) return false;
     axis.col(0) = edge.normalized().template cast<S>();
     axis.col(2) = normal.normalized().template cast<S>();
     axis.col(1) = axis.col(2).cross(axis.col(0));

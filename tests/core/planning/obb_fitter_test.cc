@@ -64,10 +64,11 @@ std::vector<std::pair<std::string, Mesh>> meshes() {
   auto all = example_meshes();
   all.emplace_back("box of 12 triangles", make_box({0.1, 0.05, 0.02}));
   // Flat and degenerate: a square of two triangles, a triangle with two corners in one
-  // place, and a long thin rod.
+  // place, a sliver 0.1 µm high on a 10 cm base, and a long thin rod.
   Mesh flat;
-  flat.vertices = {{0, 0, 0}, {0.1, 0, 0}, {0.1, 0.1, 0}, {0, 0.1, 0}, {0.05, 0.05, 0}};
-  flat.faces = {{0, 1, 2}, {0, 2, 3}, {0, 4, 4}};
+  flat.vertices = {{0, 0, 0},       {0.1, 0, 0},     {0.1, 0.1, 0},     {0, 0.1, 0},
+                   {0.05, 0.05, 0}, {0, 0.02, 0.01}, {0.1, 0.03, 0.02}, {0.05, 0.025, 0.0150001}};
+  flat.faces = {{0, 1, 2}, {0, 2, 3}, {0, 4, 4}, {5, 6, 7}};
   all.emplace_back("flat", flat);
   all.emplace_back("rod", make_cylinder(0.002, 0.3));
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
