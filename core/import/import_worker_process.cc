@@ -79,9 +79,7 @@ pid_t spawn(const std::string& path, const std::vector<std::string>& args, int c
     // A worker that is not there or cannot run is an installation's fault: say the cure.
     const bool missing = err == ENOENT || err == EACCES || err == ENOEXEC;
     throw std::runtime_error("cannot start the import worker " + path + ": " + strerror(err) +
-                             (missing ? " (install quadgrasp-import beside quadgrasp, or name it "
-                                        "with QUADGRASP_IMPORT_WORKER)"
-                                      : ""));
+                             (missing ? std::string(" (") + kMissingWorkerCure + ")" : ""));
   }
   return pid;
 }

@@ -31,6 +31,11 @@ namespace quadgrasp::import_worker {
 
 using Clock = std::chrono::steady_clock;
 
+// The cure a message about a worker that is not there or cannot run ends with (where
+// find_import_worker() looks: beside the running quadgrasp, or the variable's path).
+inline constexpr char kMissingWorkerCure[] =
+    "install quadgrasp-import beside quadgrasp, or name it with QUADGRASP_IMPORT_WORKER";
+
 // An owned descriptor, closed on destruction.
 class Fd {
  public:

@@ -78,9 +78,7 @@ Service::Service(const ServeConfig& config, Metrics& metrics, SharedStore::Log s
   const std::string worker = find_import_worker(import_options_.worker_path);
   if (::access(worker.c_str(), X_OK) != 0)
     throw std::runtime_error("cannot run the import worker " + worker + " (" +
-                             std::strerror(errno) +
-                             "): install quadgrasp-import beside quadgrasp, or name it "
-                             "with QUADGRASP_IMPORT_WORKER");
+                             std::strerror(errno) + "): " + import_worker::kMissingWorkerCure);
   if (config.import_pool > 0) {
     import_pool_ = std::make_unique<ImportWorkerPool>(config.import_pool, import_options_);
     import_options_.worker_pool = import_pool_.get();
