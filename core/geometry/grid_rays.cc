@@ -29,8 +29,16 @@ void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
     lo_O = lo_O.cwiseMin(p), hi_O = hi_O.cwiseMax(p);
   }
   lo_O.array() -= kMargin, hi_O.array() += kMargin;
-  const Eigen::Matrix3d R_PO = R_OP.transpose();
-  const Eigen::Vector3d d_O = R_OP.col(0);
+  // R_PO·v written out: the call Eigen's product would be here costs more than its
+  // nine products (the boxes only choose which rays to test, with a margin: any
+  // rounding will do).
+  const Eigen::Vector3d x_P = R_OP.col(0), y_P = R_OP.col(1), z_P = R_OP.col(2);
+  const auto in_P = [&](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(x_P.x() * v.x() + x_P.y() * v.y() + x_P.z() * v.z(),
+                           y_P.x() * v.x() + y_P.y() * v.y() + y_P.z() * v.z(),
+                           z_P.x() * v.x() + z_P.y() * v.y() + z_P.z() * v.z());
+  };
+  const Eigen::Vector3d& d_O = x_P;
   int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -51,8 +59,8 @@ void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
       const TriangleBvh::Triangle tri = bvh.triangle(k);
       const FrontFaceSetup setup = front_face_setup(tri, d_O);
       if (!(setup.det > 0)) continue;  // back or edge-on: never hit
-      const Eigen::Vector3d a = R_PO * (tri.v0 - p_OP);
-      const Eigen::Vector3d b = a + R_PO * tri.e1, c = a + R_PO * tri.e2;
+      const Eigen::Vector3d a = in_P(tri.v0 - p_OP);
+      const Eigen::Vector3d b = a + in_P(tri.e1), c = a + in_P(tri.e2);
       const Eigen::Vector3d t_lo = a.cwiseMin(b).cwiseMin(c), t_hi = a.cwiseMax(b).cwiseMax(c);
       if ((t_hi.array() < lo_P.array() - kMargin).any() ||
           (t_lo.array() > hi_P.array() + kMargin).any())
@@ -89,14 +97,39 @@ void cast_candidates(const std::vector<GridRayCandidates::Candidate>& candidates
     for (int i = 0; i < ny; ++i)
       starts[j * ny + i] = p_OP + (y0 + i * dy) * R_OP.col(1) + z[j] * R_OP.col(2);
   const Eigen::Vector3d lo_m = lo_P.array() - kMargin, hi_m = hi_P.array() + kMargin;
+  // The rows under a box: what std::lower_bound and std::upper_bound give, walked from
+  // where an even spacing puts them (the rows of a pad's grids are evenly spaced, so
+  // the walk is a step or none; any ascending z gets the same rows).
+  const double per_row = nz > 1 ? (nz - 1) / (z[nz - 1] - z[0]) : 0;
+  const auto guess = [&](double v) {
+    const double g = (v - z[0]) * per_row;
+    return g > 0 ? (g < nz ? static_cast<int>(g) : nz) : 0;  // NaN (one row): 0
+  };
+  const auto first_not_below = [&](double v) {  // std::lower_bound
+    int j = guess(v);
+    while (j > 0 && !(z[j - 1] < v)) --j;
+    while (j < nz && z[j] < v) ++j;
+    return j;
+  };
+  const auto first_above = [&](double v) {  // std::upper_bound
+    int j = guess(v);
+    while (j > 0 && v < z[j - 1]) --j;
+    while (j < nz && !(v < z[j])) ++j;
+    return j;
+  };
+  // The columns under a box from a product, not a division: an ulp either way moves a
+  // bound only where a ray passes the box a margin (1e-9 m) outside it, which no ray
+  // there hits (the hit test, not this, decides: the same distances).
+  const double per_column = 1 / dy;
   for (const GridRayCandidates::Candidate& c : candidates) {
     if ((c.hi_P.array() < lo_m.array()).any() || (c.lo_P.array() > hi_m.array()).any()) continue;
-    const double a = (c.lo_P.y() - kMargin - y0) / dy, b = (c.hi_P.y() + kMargin - y0) / dy;
+    const double a = (c.lo_P.y() - kMargin - y0) * per_column,
+                 b = (c.hi_P.y() + kMargin - y0) * per_column;
     const double lo = std::max(-1.0, std::min(a, b)), hi = std::min(double(ny), std::max(a, b));
     const int i0 = std::max(0, ceil_small(lo));
     const int i1 = std::min(ny - 1, floor_small(hi));
-    const int j0 = static_cast<int>(std::lower_bound(z, z + nz, c.lo_P.z() - kMargin) - z);
-    const int j1 = static_cast<int>(std::upper_bound(z, z + nz, c.hi_P.z() + kMargin) - z) - 1;
+    const int j0 = first_not_below(c.lo_P.z() - kMargin);
+    const int j1 = first_above(c.hi_P.z() + kMargin) - 1;
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         const double hit = front_face_entry(c.tri, c.setup, starts[j * ny + i], d_O);
