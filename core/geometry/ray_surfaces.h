@@ -43,7 +43,7 @@ struct OrientedBox {
   Eigen::Vector3d p_SB = Eigen::Vector3d::Zero();      // B's origin in S, metres
   Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // in B, metres
 
-  bool contains(const Eigen::Vector3d& p_SQ) const {
+  [[gnu::always_inline]] bool contains(const Eigen::Vector3d& p_SQ) const {
     const Eigen::Vector3d u = R_BS * (p_SQ - p_SB);
     return (u.array() >= lo.array()).all() && (u.array() <= hi.array()).all();
   }
@@ -64,7 +64,8 @@ struct QuadricPiece {
   std::optional<OrientedBox> box;
   std::optional<HalfSpace> half_space;
 
-  bool valid(const Eigen::Vector3d& p) const {
+  // Inlined: a ray row tests every hit (the call cost ~3 % of a plan).
+  [[gnu::always_inline]] bool valid(const Eigen::Vector3d& p) const {
     return (!box || box->contains(p)) && (!half_space || half_space->contains(p));
   }
 };

@@ -57,28 +57,32 @@ struct MeshTouch {
 // Each ray looks only as far as a hit could still matter: a hit no nearer than the
 // target's changes neither figure (any <= target), nor does one closing_depth or more
 // past the nearest hit (a target there is off target, as is none): the same two
-// figures, or the same rejection, as casting every ray to the end.
+// figures, or the same rejection, as casting every ray to the end, in any order. The
+// pad's centre goes first: on a surface it is often the nearest, and the others then
+// look only that far.
 MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP,
                      const GripperParams& g) {
   constexpr int ny = 3, nz = 5;
   MeshTouch touch;
   const Eigen::Vector3d d = X_OP.linear().col(0);
-  for (int iy = 0; iy < ny; ++iy)
-    for (int iz = 0; iz < nz; ++iz) {
-      const double y = g.pad_width * (double(iy) / (ny - 1) - 0.5),
-                   z = g.pad_length * (double(iz) / (nz - 1) - 0.5);
-      const Eigen::Vector3d p = X_OP * Eigen::Vector3d(0, y, z);
-      // Twice the depth and a nanometre past the nearest hit: clear of rounding in the
-      // test evaluate_grasp() makes of them, however small the depth.
-      const double reach = std::min(touch.target, touch.any + 2 * g.closing_depth + 1e-9);
-      const RayHit hit = first_front_hit(s.mesh_surface->bvh, p, d, reach);
-      if (hit.face < 0) continue;
-      touch.any = std::min(touch.any, hit.t);
-      if (s.target_clusters.empty() ||
-          std::binary_search(s.target_clusters.begin(), s.target_clusters.end(),
-                             (*s.cluster_of_face)[hit.face]))
-        touch.target = std::min(touch.target, hit.t);
-    }
+  for (int k = 0; k < ny * nz; ++k) {
+    const int centre = (ny / 2) * nz + nz / 2;
+    const int node = k == 0 ? centre : k <= centre ? k - 1 : k;
+    const int iy = node / nz, iz = node % nz;
+    const double y = g.pad_width * (double(iy) / (ny - 1) - 0.5),
+                 z = g.pad_length * (double(iz) / (nz - 1) - 0.5);
+    const Eigen::Vector3d p = X_OP * Eigen::Vector3d(0, y, z);
+    // Twice the depth and a nanometre past the nearest hit: clear of rounding in the
+    // test evaluate_grasp() makes of them, however small the depth.
+    const double reach = std::min(touch.target, touch.any + 2 * g.closing_depth + 1e-9);
+    const RayHit hit = first_front_hit(s.mesh_surface->bvh, p, d, reach);
+    if (hit.face < 0) continue;
+    touch.any = std::min(touch.any, hit.t);
+    if (s.target_clusters.empty() ||
+        std::binary_search(s.target_clusters.begin(), s.target_clusters.end(),
+                           (*s.cluster_of_face)[hit.face]))
+      touch.target = std::min(touch.target, hit.t);
+  }
   return touch;
 }
 
@@ -107,8 +111,16 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   thread_local std::vector<int32_t> candidates, own;
   candidates.clear();
   faces_with_centroid_in_box(s.mesh_surface->bvh, lo, hi, candidates);
-  const Eigen::Matrix3d R_PO = X_OP.linear().transpose();
-  const Eigen::Vector3d x_P = X_OP.linear().col(0);
+  // u = R_PO·v written out (Eigen's product was a call per face, ~2 % of a plan), its
+  // sums grouped as Eigen 3.4 groups them on SSE2, so the same bits: x and y as a pair
+  // of lanes, ((a₀b₀ + a₁b₁) + a₂b₂), z alone, a₀b₀ + (a₁b₁ + a₂b₂).
+  const Eigen::Vector3d x_P = X_OP.linear().col(0), y_P = X_OP.linear().col(1),
+                        z_P = X_OP.linear().col(2);
+  const auto in_pad = [&](const Eigen::Vector3d& v) {
+    return Eigen::Vector3d(x_P.x() * v.x() + x_P.y() * v.y() + x_P.z() * v.z(),
+                           y_P.x() * v.x() + y_P.y() * v.y() + y_P.z() * v.z(),
+                           z_P.x() * v.x() + (z_P.y() * v.y() + z_P.z() * v.z()));
+  };
   // The faces facing the pad with their centroid in reach, grouped by cluster (one
   // group without a constriction), with the centroid's (y, z) on the pad.
   struct Kept {
@@ -125,7 +137,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   for (int32_t f : candidates) {
     const FaceMoments::Figures& face = fm.face(f, scratch);
     if (face.normal().dot(x_P) >= 0) continue;  // faces away from the pad
-    const Eigen::Vector3d u = R_PO * (face.centroid() - reach.p_SB);
+    const Eigen::Vector3d u = in_pad(face.centroid() - reach.p_SB);
     if ((u.array() < reach.lo.array()).any() || (u.array() > reach.hi.array()).any()) continue;
     int32_t group = 0;
     if (s.cluster_of_face && !s.target_clusters.empty()) {

@@ -99,23 +99,34 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
   // where they are under 1e6 m): its faces go in untested, the same list.
   constexpr double kExact = 1e6;
   const bool exact = (lo.array().abs() < kExact).all() && (hi.array().abs() < kExact).all();
+  // The same for an inner node: its subtree's leaves are side by side in depth-first
+  // order, so its faces are the run from its leftmost leaf's first to its rightmost
+  // leaf's last, in leaf order.
+  const auto subtree_faces = [&](int32_t n) {
+    int32_t left = n, right = n;
+    while (bvh.nodes[left].count == 0) ++left;  // the first child follows its parent
+    while (bvh.nodes[right].count == 0) right = bvh.nodes[right].first;
+    for (int32_t k = bvh.nodes[left].first; k < bvh.nodes[right].first + bvh.nodes[right].count;
+         ++k)
+      out.push_back(bvh.faces[k].face);
+  };
   int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
-    const TriangleBvh::Node& node = bvh.nodes[stack[--top]];
+    const int32_t n = stack[--top];
+    const TriangleBvh::Node& node = bvh.nodes[n];
     bool overlaps = true;
     for (int i = 0; i < 3; ++i)
       overlaps = overlaps && node.hi[i] >= lo_m[i] && node.lo[i] <= hi_m[i];
     if (!overlaps) continue;
+    bool inside = exact;
+    for (int i = 0; i < 3; ++i) inside = inside && node.lo[i] >= lo[i] && node.hi[i] <= hi[i];
+    if (inside) {
+      subtree_faces(n);
+      continue;
+    }
     if (node.count > 0) {
-      bool inside = exact;
-      for (int i = 0; i < 3; ++i) inside = inside && node.lo[i] >= lo[i] && node.hi[i] <= hi[i];
-      if (inside) {
-        for (int32_t k = node.first; k < node.first + node.count; ++k)
-          out.push_back(bvh.faces[k].face);
-        continue;
-      }
       for (int32_t k = node.first; k < node.first + node.count; ++k) {
         const TriangleBvh::Triangle t = bvh.triangle(k);
         const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;
@@ -125,10 +136,9 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
       continue;
     }
     // Inner node: the first child follows it, `first` is the second child.
-    const int32_t self = int32_t(&node - bvh.nodes.data());
     if (top + 2 > 128) continue;  // deeper than any tree the builder makes
     stack[top++] = node.first;
-    stack[top++] = self + 1;
+    stack[top++] = n + 1;
   }
 }
 
