@@ -110,7 +110,8 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   }
   thread_local std::vector<int32_t> candidates, own;
   candidates.clear();
-  faces_with_centroid_in_box(s.mesh_surface->bvh, lo, hi, candidates);
+  const TriangleBvh& bvh = s.mesh_surface->bvh;
+  leaves_with_centroid_in_box(bvh, lo, hi, candidates);
   // u = R_PO·v written out (Eigen's product was a call per face, ~2 % of a plan), its
   // sums grouped as Eigen 3.4 groups them on SSE2, so the same bits: x and y as a pair
   // of lanes, ((a₀b₀ + a₁b₁) + a₂b₂), z alone, a₀b₀ + (a₁b₁ + a₂b₂).
@@ -124,7 +125,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   // The faces facing the pad with their centroid in reach, grouped by cluster (one
   // group without a constriction), with the centroid's (y, z) on the pad.
   struct Kept {
-    int32_t group, face;
+    int32_t group, face, slot;  // slot: the face's place in the face moments
     double y, z;
     bool operator<(const Kept& o) const {
       return group != o.group ? group < o.group : face < o.face;
@@ -134,8 +135,9 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   kept.clear();
   const FaceMoments& fm = *s.face_moments;
   FaceMoments::Figures scratch;
-  for (int32_t f : candidates) {
-    const FaceMoments::Figures& face = fm.face(f, scratch);
+  for (int32_t k : candidates) {
+    const int32_t f = bvh.faces[k].face, slot = fm.slot_of(f, k);
+    const FaceMoments::Figures& face = fm.in_slot(slot, scratch);
     if (face.normal().dot(x_P) >= 0) continue;  // faces away from the pad
     const Eigen::Vector3d u = in_pad(face.centroid() - reach.p_SB);
     if ((u.array() < reach.lo.array()).any() || (u.array() > reach.hi.array()).any()) continue;
@@ -146,7 +148,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
         continue;
       if (s.ccp) group = cluster;
     }
-    kept.push_back({group, f, u.y(), u.z()});
+    kept.push_back({group, f, slot, u.y(), u.z()});
   }
   if (s.ccp) std::sort(kept.begin(), kept.end());  // one group otherwise: no order needed
   QuadricRaySurface surface;
@@ -159,7 +161,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
     OrientedBox box = reach;
     box.lo.tail<2>().setConstant(1e300), box.hi.tail<2>().setConstant(-1e300);
     for (; j < kept.size() && kept[j].group == kept[i].group; ++j) {
-      own.push_back(kept[j].face);
+      own.push_back(kept[j].slot);
       box.lo.tail<2>() = box.lo.tail<2>().cwiseMin(Eigen::Vector2d(kept[j].y, kept[j].z));
       box.hi.tail<2>() = box.hi.tail<2>().cwiseMax(Eigen::Vector2d(kept[j].y, kept[j].z));
     }

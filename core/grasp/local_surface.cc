@@ -90,6 +90,13 @@ size_t FaceMoments::bytes() const {
 
 void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
                                 const Eigen::Vector3d& hi, std::vector<int32_t>& out) {
+  const size_t first = out.size();
+  leaves_with_centroid_in_box(bvh, lo, hi, out);
+  for (size_t i = first; i < out.size(); ++i) out[i] = bvh.faces[out[i]].face;
+}
+
+void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
+                                 const Eigen::Vector3d& hi, std::vector<int32_t>& out) {
   if (bvh.nodes.empty()) return;
   // Far above the rounding of a centroid at any coordinate a mesh in metres has.
   constexpr double kMargin = 1e-9;
@@ -108,7 +115,7 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
     while (bvh.nodes[right].count == 0) right = bvh.nodes[right].first;
     for (int32_t k = bvh.nodes[left].first; k < bvh.nodes[right].first + bvh.nodes[right].count;
          ++k)
-      out.push_back(bvh.faces[k].face);
+      out.push_back(k);
   };
   int32_t stack[128];
   int top = 0;
@@ -131,7 +138,7 @@ void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& l
         const TriangleBvh::Triangle t = bvh.triangle(k);
         const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;
         if ((c.array() >= lo_m.array()).all() && (c.array() <= hi_m.array()).all())
-          out.push_back(t.face);
+          out.push_back(k);
       }
       continue;
     }
@@ -146,7 +153,7 @@ std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<
   if (faces.empty()) return std::nullopt;
   QuadricMoments m;
   FaceMoments::Figures scratch;
-  for (int32_t f : faces) m += moments.face(f, scratch).moments;
+  for (int32_t slot : faces) m += moments.in_slot(slot, scratch).moments;
   // A flat patch must be a plane: Taubin's answer for it is the squared plane, which
   // never changes sign and so is never entered. Same rule as the segmentation's.
   const PlaneFit plane = fit_plane(m);
@@ -170,7 +177,7 @@ std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<
   double agreement = 0;
   const size_t stride = std::max<size_t>(1, faces.size() / 16);
   for (size_t k = 0; k < faces.size(); k += stride) {
-    const FaceMoments::Figures& face = moments.face(faces[k], scratch);
+    const FaceMoments::Figures& face = moments.in_slot(faces[k], scratch);
     agreement += gradient(f_O, face.centroid()).normalized().dot(face.normal());
   }
   if (agreement < 0) f_O = -f_O;

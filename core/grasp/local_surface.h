@@ -76,11 +76,20 @@ class FaceMoments {
   FaceMoments& operator=(const FaceMoments&) = delete;
 
   // Face f's figures: the kept ones, or `scratch` holding them.
-  const Figures& face(int32_t f, Figures& scratch) const {
-    const int32_t slot = order_ ? order_->slot_of_face[f] : f;
+  const Figures& face(int32_t f, Figures& scratch) const { return in_slot(slot_of(f), scratch); }
+  // Where face f is kept (its place in the order), and the figures kept there: a caller
+  // that walks faces in the order's own sequence (a BVH's leaf order) names them by
+  // place and skips the lookup (a cache miss a face).
+  int32_t slot_of(int32_t f) const { return order_ ? order_->slot_of_face[f] : f; }
+  // The place of face f when it is the face at place `slot` (its leaf position in the
+  // BVH the order was made of), else looked up.
+  int32_t slot_of(int32_t f, int32_t slot) const {
+    return !order_ || order_->face_of_slot[slot] == f ? (order_ ? slot : f) : slot_of(f);
+  }
+  const Figures& in_slot(int32_t slot, Figures& scratch) const {
     const int32_t block = slot >> kBlockBits;
     if (state_[block].load(std::memory_order_acquire) == kReady || fill(block)) return faces_[slot];
-    return scratch = figures(size_t(f));
+    return scratch = figures(size_t(order_ ? order_->face_of_slot[slot] : slot));
   }
   const RefitFrame& refit() const { return refit_; }
   // How many faces are kept (for tests and benchmarks).
@@ -114,13 +123,17 @@ class FaceMoments {
 // (FaceMoments::centroids) is inside is among them, for the caller's exact test.
 void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
                                 const Eigen::Vector3d& hi, std::vector<int32_t>& out);
+// The same faces by their leaf positions k (bvh.faces[k].face is the face), ascending.
+void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
+                                 const Eigen::Vector3d& hi, std::vector<int32_t>& out);
 
 // Taubin fit of the faces (a plane fit for fewer than 12), in O, signed so that f > 0
 // outside (the faces' counter-clockwise normals), and its rms error. nullopt for no face.
+// The faces by their places in `moments` (FaceMoments::slot_of()).
 struct LocalFit {
   QuadricCoefficients f_O;
   double rms_error_m = 0;
 };
-std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& faces);
+std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& slots);
 
 }  // namespace quadgrasp
