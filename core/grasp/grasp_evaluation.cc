@@ -62,12 +62,11 @@ struct MeshTouch {
 // look only that far.
 MeshTouch mesh_touch(const GraspSurfaces& s, const Eigen::Isometry3d& X_OP,
                      const GripperParams& g) {
-  constexpr int ny = 3, nz = 5;
+  constexpr int ny = 3, nz = 5, centre = (ny / 2) * nz + nz / 2;
   MeshTouch touch;
   const Eigen::Vector3d d = X_OP.linear().col(0);
   for (int k = 0; k < ny * nz; ++k) {
-    const int centre = (ny / 2) * nz + nz / 2;
-    const int node = k == 0 ? centre : k <= centre ? k - 1 : k;
+    const int node = k == 0 ? centre : k <= centre ? k - 1 : k;  // the centre, then the rest
     const int iy = node / nz, iz = node % nz;
     const double y = g.pad_width * (double(iy) / (ny - 1) - 0.5),
                  z = g.pad_length * (double(iz) / (nz - 1) - 0.5);

@@ -149,20 +149,20 @@ void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& 
   }
 }
 
-std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& faces) {
-  if (faces.empty()) return std::nullopt;
+std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<int32_t>& slots) {
+  if (slots.empty()) return std::nullopt;
   QuadricMoments m;
   FaceMoments::Figures scratch;
-  for (int32_t slot : faces) m += moments.in_slot(slot, scratch).moments;
+  for (int32_t slot : slots) m += moments.in_slot(slot, scratch).moments;
   // A flat patch must be a plane: Taubin's answer for it is the squared plane, which
   // never changes sign and so is never entered. Same rule as the segmentation's.
   const PlaneFit plane = fit_plane(m);
   QuadricCoefficients f_N;
-  const QuadricFit quadric = faces.size() < 12 ? QuadricFit{} : fit_quadric(m);
+  const QuadricFit quadric = slots.size() < 12 ? QuadricFit{} : fit_quadric(m);
   const NormalizedFrame& frame = moments.refit().frame;
   const double scale_sq = frame.scale * frame.scale;
   double mean_sq;
-  if (faces.size() < 12 ||
+  if (slots.size() < 12 ||
       plane.mean_sq_distance <= std::max(4 * quadric.mean_sq_distance, 1e-12 / scale_sq)) {
     f_N.setZero();
     f_N.segment<3>(6) = plane.R_NF.col(2);
@@ -175,9 +175,9 @@ std::optional<LocalFit> fit_faces(const FaceMoments& moments, const std::vector<
   QuadricCoefficients f_O = to_object_frame(f_N, frame);
   // The sign from a sample of the faces: the fit's gradient against their normals.
   double agreement = 0;
-  const size_t stride = std::max<size_t>(1, faces.size() / 16);
-  for (size_t k = 0; k < faces.size(); k += stride) {
-    const FaceMoments::Figures& face = moments.in_slot(faces[k], scratch);
+  const size_t stride = std::max<size_t>(1, slots.size() / 16);
+  for (size_t k = 0; k < slots.size(); k += stride) {
+    const FaceMoments::Figures& face = moments.in_slot(slots[k], scratch);
     agreement += gradient(f_O, face.centroid()).normalized().dot(face.normal());
   }
   if (agreement < 0) f_O = -f_O;

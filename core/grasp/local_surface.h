@@ -81,10 +81,11 @@ class FaceMoments {
   // that walks faces in the order's own sequence (a BVH's leaf order) names them by
   // place and skips the lookup (a cache miss a face).
   int32_t slot_of(int32_t f) const { return order_ ? order_->slot_of_face[f] : f; }
-  // The place of face f when it is the face at place `slot` (its leaf position in the
-  // BVH the order was made of), else looked up.
-  int32_t slot_of(int32_t f, int32_t slot) const {
-    return !order_ || order_->face_of_slot[slot] == f ? (order_ ? slot : f) : slot_of(f);
+  // The same, for face f found at leaf position `leaf` of a BVH of this mesh: that
+  // place when the order is that BVH's leaf order (the planner's), else looked up.
+  int32_t slot_of(int32_t f, int32_t leaf) const {
+    if (!order_) return f;
+    return order_->face_of_slot[leaf] == f ? leaf : order_->slot_of_face[f];
   }
   const Figures& in_slot(int32_t slot, Figures& scratch) const {
     const int32_t block = slot >> kBlockBits;
