@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/geometry/in_frame.h"
+
 namespace quadgrasp {
 namespace {
 
@@ -29,16 +31,7 @@ void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
     lo_O = lo_O.cwiseMin(p), hi_O = hi_O.cwiseMax(p);
   }
   lo_O.array() -= kMargin, hi_O.array() += kMargin;
-  // R_PO·v written out: the call Eigen's product would be here costs more than its
-  // nine products (the boxes only choose which rays to test, with a margin: any
-  // rounding will do).
-  const Eigen::Vector3d x_P = R_OP.col(0), y_P = R_OP.col(1), z_P = R_OP.col(2);
-  const auto in_P = [&](const Eigen::Vector3d& v) {
-    return Eigen::Vector3d(x_P.x() * v.x() + x_P.y() * v.y() + x_P.z() * v.z(),
-                           y_P.x() * v.x() + y_P.y() * v.y() + y_P.z() * v.z(),
-                           z_P.x() * v.x() + z_P.y() * v.y() + z_P.z() * v.z());
-  };
-  const Eigen::Vector3d& d_O = x_P;
+  const Eigen::Vector3d d_O = R_OP.col(0);
   int32_t stack[128];
   int top = 0;
   stack[top++] = 0;
@@ -59,8 +52,8 @@ void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
       const TriangleBvh::Triangle tri = bvh.triangle(k);
       const FrontFaceSetup setup = front_face_setup(tri, d_O);
       if (!(setup.det > 0)) continue;  // back or edge-on: never hit
-      const Eigen::Vector3d a = in_P(tri.v0 - p_OP);
-      const Eigen::Vector3d b = a + in_P(tri.e1), c = a + in_P(tri.e2);
+      const Eigen::Vector3d a = in_frame(R_OP, tri.v0 - p_OP);
+      const Eigen::Vector3d b = a + in_frame(R_OP, tri.e1), c = a + in_frame(R_OP, tri.e2);
       const Eigen::Vector3d t_lo = a.cwiseMin(b).cwiseMin(c), t_hi = a.cwiseMax(b).cwiseMax(c);
       if ((t_hi.array() < lo_P.array() - kMargin).any() ||
           (t_lo.array() > hi_P.array() + kMargin).any())

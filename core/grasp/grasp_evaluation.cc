@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/geometry/in_frame.h"
 #include "core/geometry/mesh_inside.h"
 #include "core/mechanics/stability.h"
 
@@ -111,16 +112,8 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
   candidates.clear();
   const TriangleBvh& bvh = s.mesh_surface->bvh;
   leaves_with_centroid_in_box(bvh, lo, hi, candidates);
-  // u = R_PO·v written out (Eigen's product was a call per face, ~2 % of a plan), its
-  // sums grouped as Eigen 3.4 groups them on SSE2, so the same bits: x and y as a pair
-  // of lanes, ((a₀b₀ + a₁b₁) + a₂b₂), z alone, a₀b₀ + (a₁b₁ + a₂b₂).
-  const Eigen::Vector3d x_P = X_OP.linear().col(0), y_P = X_OP.linear().col(1),
-                        z_P = X_OP.linear().col(2);
-  const auto in_pad = [&](const Eigen::Vector3d& v) {
-    return Eigen::Vector3d(x_P.x() * v.x() + x_P.y() * v.y() + x_P.z() * v.z(),
-                           y_P.x() * v.x() + y_P.y() * v.y() + y_P.z() * v.z(),
-                           z_P.x() * v.x() + (z_P.y() * v.y() + z_P.z() * v.z()));
-  };
+  const Eigen::Matrix3d R_OP = X_OP.linear();
+  const Eigen::Vector3d x_P = R_OP.col(0);
   // The faces facing the pad with their centroid in reach, grouped by cluster (one
   // group without a constriction), with the centroid's (y, z) on the pad.
   struct Kept {
@@ -138,7 +131,7 @@ QuadricRaySurface local_pad_surface(const GraspSurfaces& s, const Eigen::Isometr
     const int32_t f = bvh.faces[k].face, slot = fm.slot_of(f, k);
     const FaceMoments::Figures& face = fm.in_slot(slot, scratch);
     if (face.normal().dot(x_P) >= 0) continue;  // faces away from the pad
-    const Eigen::Vector3d u = in_pad(face.centroid() - reach.p_SB);
+    const Eigen::Vector3d u = in_frame(R_OP, face.centroid() - reach.p_SB);  // in P
     if ((u.array() < reach.lo.array()).any() || (u.array() > reach.hi.array()).any()) continue;
     int32_t group = 0;
     if (s.cluster_of_face && !s.target_clusters.empty()) {

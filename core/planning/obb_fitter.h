@@ -27,18 +27,8 @@ class ObbFitter final : public fcl::detail::BVFitterBase<fcl::OBB<S>> {
   }
   fcl::OBB<S> fit(unsigned int* indices, int n) override {
     fcl::OBB<S> bv;
-    if (n == 1 && !previous_ && leaf_axes(triangles_[indices[0]], bv.axis)) {
-      fcl::getExtentAndCenter(vertices_, previous_, triangles_, indices, n, bv.axis, bv.To,
-                              bv.extent);
-      return bv;
-    }
-    fcl::Matrix3<S> covariance;
-    fcl::getCovariance(vertices_, previous_, triangles_, indices, n, covariance);
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-    eigen.computeDirect(covariance.template cast<double>());  // ascending eigenvalues
-    bv.axis.col(0) = eigen.eigenvectors().col(2).template cast<S>();
-    bv.axis.col(1) = eigen.eigenvectors().col(1).template cast<S>();
-    bv.axis.col(2) = bv.axis.col(0).cross(bv.axis.col(1));
+    if (!(n == 1 && !previous_ && leaf_axes(triangles_[indices[0]], bv.axis)))
+      covariance_axes(indices, n, bv.axis);
     fcl::getExtentAndCenter(vertices_, previous_, triangles_, indices, n, bv.axis, bv.To,
                             bv.extent);
     return bv;
@@ -46,6 +36,16 @@ class ObbFitter final : public fcl::detail::BVFitterBase<fcl::OBB<S>> {
   void clear() override { vertices_ = previous_ = nullptr, triangles_ = nullptr; }
 
  private:
+  // The covariance's eigenvectors, largest eigenvalue first (FCL's axes).
+  void covariance_axes(unsigned int* indices, int n, fcl::Matrix3<S>& axis) const {
+    fcl::Matrix3<S> covariance;
+    fcl::getCovariance(vertices_, previous_, triangles_, indices, n, covariance);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+    eigen.computeDirect(covariance.template cast<double>());  // ascending eigenvalues
+    axis.col(0) = eigen.eigenvectors().col(2).template cast<S>();
+    axis.col(1) = eigen.eigenvectors().col(1).template cast<S>();
+    axis.col(2) = axis.col(0).cross(axis.col(1));
+  }
   // One triangle's own frame: its longest edge, the in-plane normal to it, its normal.
   bool leaf_axes(const fcl::Triangle& t, fcl::Matrix3<S>& axis) const {
     const Eigen::Vector3d a = vertices_[t[0]].template cast<double>();
