@@ -40,7 +40,7 @@ void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
     const TriangleBvh::Node& node = bvh.nodes[n];
     bool overlaps = true;
     for (int i = 0; i < 3; ++i)
-      overlaps = overlaps && node.hi[i] >= lo_O[i] && node.lo[i] <= hi_O[i];
+      overlaps = overlaps && node.hi(i) >= lo_O[i] && node.lo(i) <= hi_O[i];
     if (!overlaps) continue;
     if (node.count == 0) {
       if (top + 2 > 128) continue;  // deeper than any tree the builder makes

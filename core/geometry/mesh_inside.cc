@@ -21,7 +21,7 @@ bool inside_mesh(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::
     const TriangleBvh::Node& node = bvh.nodes[index];
     double t0 = 0, t1 = best;
     for (int i = 0; i < 3; ++i) {
-      double a = (node.lo[i] - p[i]) * inv[i], b = (node.hi[i] - p[i]) * inv[i];
+      double a = (node.lo(i) - p[i]) * inv[i], b = (node.hi(i) - p[i]) * inv[i];
       if (a > b) std::swap(a, b);
       t0 = std::max(t0, a), t1 = std::min(t1, b);
     }

@@ -49,8 +49,8 @@ struct Builder {
     }
     TriangleBvh::Node& node = nodes[index];
     for (int i = 0; i < 3; ++i) {
-      node.lo[i] = box.lo[i];
-      node.hi[i] = box.hi[i];
+      node.box[0][i] = box.lo[i];
+      node.box[1][i] = box.hi[i];
     }
     const int32_t count = end - begin;
     int axis = 0;
@@ -119,20 +119,32 @@ struct Builder {
   }
 };
 
-// Slab test; inv_d has its zero components replaced by huge finite values so that
-// 0 · inv_d cannot make a NaN.
-inline bool hits_box(const TriangleBvh::Node& node, const Eigen::Vector3d& p,
-                     const Eigen::Vector3d& inv_d, double t_max, double* t_enter) {
-  double t0 = 0, t1 = t_max;
-  for (int i = 0; i < 3; ++i) {
-    double a = (node.lo[i] - p[i]) * inv_d[i], b = (node.hi[i] - p[i]) * inv_d[i];
-    if (a > b) std::swap(a, b);
-    t0 = a > t0 ? a : t0;
-    t1 = b < t1 ? b : t1;
+// A ray as the slab test takes it: its start, 1/d (zero components replaced by huge
+// finite values, so that 0 · 1/d cannot make a NaN), and which of a box's faces it
+// meets first along each axis: lo where 1/d ≥ 0, hi where it is negative. Rounding keeps
+// (lo − p)·(1/d) ≤ (hi − p)·(1/d) for a positive 1/d and ≥ for a negative one, so the
+// entry and exit are those of the test that computes both and swaps them, to the bit,
+// without its branch per axis.
+struct SlabRay {
+  double p[3], inv_d[3];
+  int near[3];  // the corner of a node's box (Node::box) the ray meets first along the axis
+  explicit SlabRay(const Eigen::Vector3d& p_OS, const Eigen::Vector3d& inv) {
+    for (int i = 0; i < 3; ++i) p[i] = p_OS[i], inv_d[i] = inv[i], near[i] = inv[i] < 0;
   }
-  *t_enter = t0;
-  return t0 <= t1;
-}
+  // Whether the ray meets the node's box before t_max, and where it enters it.
+  [[gnu::always_inline]] bool hits(const TriangleBvh::Node& node, double t_max,
+                                   double* t_enter) const {
+    double t0 = 0, t1 = t_max;
+    for (int i = 0; i < 3; ++i) {
+      const double a = (node.box[near[i]][i] - p[i]) * inv_d[i];
+      const double b = (node.box[1 - near[i]][i] - p[i]) * inv_d[i];
+      t0 = a > t0 ? a : t0;
+      t1 = b < t1 ? b : t1;
+    }
+    *t_enter = t0;
+    return t0 <= t1;
+  }
+};
 
 }  // namespace
 
@@ -183,6 +195,7 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
   for (int i = 0; i < 3; ++i)
     inv_d[i] = std::abs(d_O[i]) > 1e-300 ? 1 / d_O[i] : std::copysign(1e300, d_O[i]);
   double best = t_max;
+  const SlabRay ray(p_OS, inv_d);
   struct Entry {
     int32_t node;
     double t_enter;
@@ -190,7 +203,7 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
   Entry stack[kMaxDepth + 2];
   int top = 0;
   double t_root;
-  if (!hits_box(bvh.nodes[0], p_OS, inv_d, best, &t_root)) return hit;
+  if (!ray.hits(bvh.nodes[0], best, &t_root)) return hit;
   stack[top++] = {0, t_root};
   while (top > 0) {
     const Entry entry = stack[--top];
@@ -210,8 +223,8 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
     // Inner node: push the farther child first so the nearer one is visited first.
     const int32_t a = entry.node + 1, b = node.first;
     double ta, tb;
-    const bool ha = hits_box(bvh.nodes[a], p_OS, inv_d, best, &ta);
-    const bool hb = hits_box(bvh.nodes[b], p_OS, inv_d, best, &tb);
+    const bool ha = ray.hits(bvh.nodes[a], best, &ta);
+    const bool hb = ray.hits(bvh.nodes[b], best, &tb);
     if (ha && hb) {
       if (ta <= tb) {
         stack[top++] = {b, tb};

@@ -29,9 +29,11 @@ namespace quadgrasp {
 
 struct TriangleBvh {
   struct Node {
-    double lo[3], hi[3];  // box, object frame O, metres
-    int32_t first = 0;    // leaf: first triangle; inner: index of the second child
-    int32_t count = 0;    // triangles in a leaf; 0 for an inner node
+    double box[2][3];   // its low corner and its high one, object frame O, metres
+    int32_t first = 0;  // leaf: first triangle; inner: index of the second child
+    int32_t count = 0;  // triangles in a leaf; 0 for an inner node
+    double lo(int i) const { return box[0][i]; }
+    double hi(int i) const { return box[1][i]; }
   };
   // A face as Möller–Trumbore wants it: vertex 0 and the two edges from it.
   struct Triangle {

@@ -125,10 +125,10 @@ void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& 
     const TriangleBvh::Node& node = bvh.nodes[n];
     bool overlaps = true;
     for (int i = 0; i < 3; ++i)
-      overlaps = overlaps && node.hi[i] >= lo_m[i] && node.lo[i] <= hi_m[i];
+      overlaps = overlaps && node.hi(i) >= lo_m[i] && node.lo(i) <= hi_m[i];
     if (!overlaps) continue;
     bool inside = exact;
-    for (int i = 0; i < 3; ++i) inside = inside && node.lo[i] >= lo[i] && node.hi[i] <= hi[i];
+    for (int i = 0; i < 3; ++i) inside = inside && node.lo(i) >= lo[i] && node.hi(i) <= hi[i];
     if (inside) {
       subtree_faces(n);
       continue;
