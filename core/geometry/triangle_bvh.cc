@@ -144,7 +144,61 @@ struct SlabRay {
     *t_enter = t0;
     return t0 <= t1;
   }
+  // The same for a Node4's four boxes at once: where the ray enters child k's box and
+  // leaves it, before t_max (it meets the box when enter[k] ≤ leave[k]).
+  [[gnu::always_inline]] void hits4(const TriangleBvh::Node4& node, double t_max, double enter[4],
+                                    double leave[4]) const {
+    const double* near_x = node.box_side(0, near[0]);
+    const double* far_x = node.box_side(0, 1 - near[0]);
+    const double* near_y = node.box_side(1, near[1]);
+    const double* far_y = node.box_side(1, 1 - near[1]);
+    const double* near_z = node.box_side(2, near[2]);
+    const double* far_z = node.box_side(2, 1 - near[2]);
+    for (int k = 0; k < 4; ++k) {
+      const double ax = (near_x[k] - p[0]) * inv_d[0], bx = (far_x[k] - p[0]) * inv_d[0];
+      const double ay = (near_y[k] - p[1]) * inv_d[1], by = (far_y[k] - p[1]) * inv_d[1];
+      const double az = (near_z[k] - p[2]) * inv_d[2], bz = (far_z[k] - p[2]) * inv_d[2];
+      double t0 = 0, t1 = t_max;
+      t0 = ax > t0 ? ax : t0, t1 = bx < t1 ? bx : t1;
+      t0 = ay > t0 ? ay : t0, t1 = by < t1 ? by : t1;
+      t0 = az > t0 ? az : t0, t1 = bz < t1 ? bz : t1;
+      enter[k] = t0, leave[k] = t1;
+    }
+  }
 };
+
+// The Node4 of binary inner node n, appended with those below it (depth first); its
+// index in nodes4.
+int32_t collapse(TriangleBvh& bvh, int32_t n) {
+  const int32_t index = int32_t(bvh.nodes4.size());
+  bvh.nodes4.emplace_back();
+  int32_t children[4], count = 0;  // binary nodes, in depth-first order
+  for (int32_t child : {n + 1, bvh.nodes[n].first}) {
+    if (bvh.nodes[child].count > 0) {
+      children[count++] = child;
+    } else {
+      children[count++] = child + 1;
+      children[count++] = bvh.nodes[child].first;
+    }
+  }
+  TriangleBvh::Node4& node = bvh.nodes4[index];
+  for (int k = 0; k < 4; ++k) {
+    if (k >= count) {  // no child: an empty box, never met
+      for (int i = 0; i < 3; ++i) node.lo[i][k] = 1, node.hi[i][k] = 0;
+      node.ref[k] = 0, node.count[k] = -1;
+      continue;
+    }
+    const TriangleBvh::Node& c = bvh.nodes[children[k]];
+    for (int i = 0; i < 3; ++i) node.lo[i][k] = c.lo(i), node.hi[i][k] = c.hi(i);
+    node.ref[k] = c.first, node.count[k] = c.count;
+  }
+  for (int k = 0; k < count; ++k)
+    if (bvh.nodes[children[k]].count == 0) {
+      const int32_t below = collapse(bvh, children[k]);  // may move nodes4: index again
+      bvh.nodes4[index].ref[k] = below;
+    }
+  return index;
+}
 
 }  // namespace
 
@@ -184,6 +238,11 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
   }
   bvh.nodes.shrink_to_fit();
   bvh.vertices.shrink_to_fit();
+  if (bvh.nodes[0].count == 0) {
+    bvh.nodes4.reserve(bvh.nodes.size() / 3 + 4);
+    collapse(bvh, 0);
+    bvh.nodes4.shrink_to_fit();
+  }
   return bvh;
 }
 
@@ -196,47 +255,54 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
     inv_d[i] = std::abs(d_O[i]) > 1e-300 ? 1 / d_O[i] : std::copysign(1e300, d_O[i]);
   double best = t_max;
   const SlabRay ray(p_OS, inv_d);
+  const auto leaf = [&](int32_t first, int32_t count) {
+    for (int32_t k = first; k < first + count; ++k) {
+      const TriangleBvh::Triangle tri = bvh.triangle(k);
+      const double t = front_face_entry(tri, p_OS, d_O);
+      if (t >= 0 && t < best) {
+        best = t;
+        hit = {t, tri.face};
+      }
+    }
+  };
+  const TriangleBvh::Node& root = bvh.nodes[0];
+  double t_root;
+  if (!ray.hits(root, best, &t_root)) return hit;
+  if (root.count > 0) {
+    leaf(root.first, root.count);
+    return hit;
+  }
+  // A stack of Node4s and leaves (a leaf: its first triangle and count > 0), each with
+  // where the ray enters its box. A Node4 pushes at most 4 for the 1 it pops, and the
+  // tree is at most kMaxDepth / 2 + 1 of them deep.
   struct Entry {
-    int32_t node;
+    int32_t ref, count;
     double t_enter;
   };
-  Entry stack[kMaxDepth + 2];
+  Entry stack[3 * kMaxDepth];
   int top = 0;
-  double t_root;
-  if (!ray.hits(bvh.nodes[0], best, &t_root)) return hit;
-  stack[top++] = {0, t_root};
+  stack[top++] = {0, 0, t_root};
   while (top > 0) {
     const Entry entry = stack[--top];
     if (entry.t_enter > best) continue;  // a nearer hit was found since it was pushed
-    const TriangleBvh::Node& node = bvh.nodes[entry.node];
-    if (node.count > 0) {
-      for (int32_t k = node.first; k < node.first + node.count; ++k) {
-        const TriangleBvh::Triangle tri = bvh.triangle(k);
-        const double t = front_face_entry(tri, p_OS, d_O);
-        if (t >= 0 && t < best) {
-          best = t;
-          hit = {t, tri.face};
-        }
-      }
+    if (entry.count > 0) {
+      leaf(entry.ref, entry.count);
       continue;
     }
-    // Inner node: push the farther child first so the nearer one is visited first.
-    const int32_t a = entry.node + 1, b = node.first;
-    double ta, tb;
-    const bool ha = ray.hits(bvh.nodes[a], best, &ta);
-    const bool hb = ray.hits(bvh.nodes[b], best, &tb);
-    if (ha && hb) {
-      if (ta <= tb) {
-        stack[top++] = {b, tb};
-        stack[top++] = {a, ta};
-      } else {
-        stack[top++] = {a, ta};
-        stack[top++] = {b, tb};
-      }
-    } else if (ha) {
-      stack[top++] = {a, ta};
-    } else if (hb) {
-      stack[top++] = {b, tb};
+    const TriangleBvh::Node4& node = bvh.nodes4[entry.ref];
+    double enter[4], leave[4];
+    ray.hits4(node, best, enter, leave);
+    // The children met, nearest first (ties in the tree's order), pushed farthest first.
+    int order[4], met = 0;
+    for (int k = 0; k < 4; ++k) {
+      if (node.count[k] < 0 || !(enter[k] <= leave[k])) continue;
+      int j = met++;
+      for (; j > 0 && enter[order[j - 1]] > enter[k]; --j) order[j] = order[j - 1];
+      order[j] = k;
+    }
+    for (int j = met - 1; j >= 0; --j) {
+      const int k = order[j];
+      stack[top++] = {node.ref[k], node.count[k], enter[k]};
     }
   }
   return hit;

@@ -47,7 +47,21 @@ struct TriangleBvh {
     int32_t v[3];
     int32_t face;
   };
+  // The same tree with two of its levels in one node, for a ray's walk
+  // (first_front_hit()): a binary inner node's two children, or their children where
+  // they are inner, side by side (up to four, in the binary tree's depth-first order,
+  // their boxes as structure of arrays). Leaves stay the binary tree's leaves. A walk
+  // reads one node and tests four boxes where the binary one read three nodes for them;
+  // the box queries walk `nodes` (four-wide, they were no faster).
+  struct Node4 {
+    double lo[3][4], hi[3][4];  // child k's box: lo[axis][k] to hi[axis][k], O, metres
+    int32_t ref[4];             // leaf: its first triangle; inner: its index in nodes4
+    int32_t count[4];           // triangles in a leaf; 0 for an inner child; −1: no child
+    // The four children's low (side 0) or high (side 1) bounds along an axis.
+    const double* box_side(int axis, int side) const { return side ? hi[axis] : lo[axis]; }
+  };
   std::vector<Node> nodes;                // nodes[0] is the root; empty for an empty mesh
+  std::vector<Node4> nodes4;              // nodes4[0]: the root's children; none if it is a leaf
   std::vector<Corners> faces;             // in leaf order
   std::vector<Eigen::Vector3d> vertices;  // the corners' p_OV (O, m), in order of first use
 

@@ -2,8 +2,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "core/geometry/triangle_bvh.h"
 #include "core/shapes/mesh_generators.h"
@@ -59,6 +63,122 @@ TEST(TriangleBvh, FirstFrontHitMatchesBruteForce) {
     }
   }
   EXPECT_GT(hits, 300);
+}
+
+// The binary tree's own walk (the walk first_front_hit() took before the four-wide
+// tree), the nearer child first: what the four-wide walk must give, to the bit.
+RayHit binary_walk(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::Vector3d& d,
+                   double t_max) {
+  RayHit hit;
+  if (bvh.nodes.empty()) return hit;
+  Eigen::Vector3d inv;
+  for (int i = 0; i < 3; ++i)
+    inv[i] = std::abs(d[i]) > 1e-300 ? 1 / d[i] : std::copysign(1e300, d[i]);
+  double best = t_max;
+  const auto enters = [&](int32_t n, double* t_enter) {
+    const TriangleBvh::Node& node = bvh.nodes[n];
+    double t0 = 0, t1 = best;
+    for (int i = 0; i < 3; ++i) {
+      double a = (node.lo(i) - p[i]) * inv[i], b = (node.hi(i) - p[i]) * inv[i];
+      if (a > b) std::swap(a, b);
+      t0 = std::max(t0, a), t1 = std::min(t1, b);
+    }
+    *t_enter = t0;
+    return t0 <= t1;
+  };
+  std::vector<std::pair<int32_t, double>> stack;
+  double t;
+  if (enters(0, &t)) stack.push_back({0, t});
+  while (!stack.empty()) {
+    const auto [n, t_enter] = stack.back();
+    stack.pop_back();
+    if (t_enter > best) continue;
+    const TriangleBvh::Node& node = bvh.nodes[n];
+    if (node.count > 0) {
+      for (int32_t k = node.first; k < node.first + node.count; ++k) {
+        const double t_hit = front_face_entry(bvh.triangle(k), p, d);
+        if (t_hit >= 0 && t_hit < best) best = t_hit, hit = {t_hit, bvh.triangle(k).face};
+      }
+      continue;
+    }
+    double ta, tb;
+    const bool ha = enters(n + 1, &ta), hb = enters(node.first, &tb);
+    if (ha && hb) {
+      if (ta <= tb) {
+        stack.push_back({node.first, tb}), stack.push_back({n + 1, ta});
+      } else {
+        stack.push_back({n + 1, ta}), stack.push_back({node.first, tb});
+      }
+    } else if (ha) {
+      stack.push_back({n + 1, ta});
+    } else if (hb) {
+      stack.push_back({node.first, tb});
+    }
+  }
+  return hit;
+}
+
+TEST(TriangleBvh, TheFourWideWalkIsTheBinaryWalkToTheBit) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int hits = 0, shortened = 0;
+  for (const Mesh& mesh : {make_pet_bottle(1.0), make_sphere(0.04), make_box({0.06, 0.04, 0.1})}) {
+    const TriangleBvh bvh = build_triangle_bvh(mesh);
+    ASSERT_FALSE(bvh.nodes4.empty());
+    for (int k = 0; k < 3000; ++k) {
+      const Eigen::Vector3d target(0.03 * u(rng), 0.03 * u(rng), 0.1 * u(rng) + 0.05);
+      const Eigen::Vector3d p = target + 0.2 * Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      // Axis-aligned directions too (1/d's huge stand-ins for zero).
+      Eigen::Vector3d d = (target - p).normalized();
+      if (k % 10 == 0) d = Eigen::Vector3d::Unit(k % 3) * (k % 20 == 0 ? 1 : -1);
+      const double t_max =
+          k % 3 == 0 ? std::numeric_limits<double>::infinity() : 0.25 * (1 + u(rng));
+      const RayHit expected = binary_walk(bvh, p, d, t_max),
+                   got = first_front_hit(bvh, p, d, t_max);
+      EXPECT_EQ(got.face, expected.face) << k;
+      if (expected.face >= 0) {
+        EXPECT_EQ(got.t, expected.t) << k;
+        ++hits;
+        shortened += std::isfinite(t_max);
+      }
+    }
+  }
+  EXPECT_GT(hits, 2000);
+  EXPECT_GT(shortened, 500);
+}
+
+// Meshes of a few faces: a root that is a leaf (no four-wide node), a root whose
+// children are leaves (one node with two children), and one level further.
+TEST(TriangleBvh, SmallMeshesMatchBruteForce) {
+  // A 60 × 40 × 100 mm box of 12 faces, outward and counter-clockwise.
+  Mesh box;
+  for (int i = 0; i < 8; ++i)
+    box.vertices.emplace_back((i & 1 ? 0.03 : -0.03), (i & 2 ? 0.02 : -0.02),
+                              (i & 4 ? 0.05 : -0.05));
+  box.faces = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+               {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (size_t faces : {1, 3, 4, 5, 8, 9, 12}) {
+    Mesh mesh = box;
+    mesh.faces.resize(faces);
+    const TriangleBvh bvh = build_triangle_bvh(mesh);
+    EXPECT_EQ(bvh.nodes4.empty(), bvh.nodes[0].count > 0) << faces;
+    int hits = 0;
+    for (int k = 0; k < 500; ++k) {
+      const Eigen::Vector3d target(0.03 * u(rng), 0.02 * u(rng), 0.05 * u(rng));
+      const Eigen::Vector3d p = target + 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      const Eigen::Vector3d d = (target - p).normalized();
+      const RayHit expected = brute_force(mesh, p, d), got = first_front_hit(bvh, p, d);
+      if (expected.face < 0) {
+        EXPECT_EQ(got.face, -1) << faces << " faces, ray " << k;
+        continue;
+      }
+      EXPECT_NEAR(got.t, expected.t, 1e-12) << faces << " faces, ray " << k;
+      ++hits;
+    }
+    EXPECT_GT(hits, 0) << faces;
+  }
 }
 
 TEST(TriangleBvh, RaysThroughSharedEdgesAndVerticesDoNotSlipThrough) {
