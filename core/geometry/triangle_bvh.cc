@@ -167,6 +167,18 @@ struct SlabRay {
   }
 };
 
+// How many Node4s collapse() makes for binary inner node n: one, and those of its
+// children's or grandchildren's inner nodes below it.
+int32_t count_nodes4(const std::vector<TriangleBvh::Node>& nodes, int32_t n) {
+  int32_t count = 1;
+  for (int32_t child : {n + 1, nodes[n].first}) {
+    if (nodes[child].count > 0) continue;
+    for (int32_t grandchild : {child + 1, nodes[child].first})
+      if (nodes[grandchild].count == 0) count += count_nodes4(nodes, grandchild);
+  }
+  return count;
+}
+
 // The Node4 of binary inner node n, appended with those below it (depth first); its
 // index in nodes4.
 int32_t collapse(TriangleBvh& bvh, int32_t n) {
@@ -239,9 +251,8 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
   bvh.nodes.shrink_to_fit();
   bvh.vertices.shrink_to_fit();
   if (bvh.nodes[0].count == 0) {
-    bvh.nodes4.reserve(bvh.nodes.size() / 3 + 4);
+    bvh.nodes4.reserve(size_t(count_nodes4(bvh.nodes, 0)));  // exactly: no copy to shrink
     collapse(bvh, 0);
-    bvh.nodes4.shrink_to_fit();
   }
   return bvh;
 }
