@@ -32,23 +32,26 @@ void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
   }
   lo_O.array() -= kMargin, hi_O.array() += kMargin;
   const Eigen::Vector3d d_O = R_OP.col(0);
-  int32_t stack[128];
+  // Depth first (a node's children on the stack last first), so the leaves come in
+  // leaf order: (ref, count) a node (count 0) or a leaf's faces.
+  struct Item {
+    int32_t ref, count;
+  };
+  Item stack[4 * 128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, 0};
   while (top > 0) {
-    const int32_t n = stack[--top];
-    const TriangleBvh::Node& node = bvh.nodes[n];
-    bool overlaps = true;
-    for (int i = 0; i < 3; ++i)
-      overlaps = overlaps && node.hi(i) >= lo_O[i] && node.lo(i) <= hi_O[i];
-    if (!overlaps) continue;
-    if (node.count == 0) {
-      if (top + 2 > 128) continue;  // deeper than any tree the builder makes
-      stack[top++] = node.first;
-      stack[top++] = n + 1;
+    const Item item = stack[--top];
+    if (item.count == 0) {
+      const TriangleBvh::Node& n = bvh.nodes[item.ref];
+      for (int k = 3; k >= 0; --k)
+        if (n.count[k] >= 0 && n.lo[0][k] <= hi_O[0] && n.hi[0][k] >= lo_O[0] &&
+            n.lo[1][k] <= hi_O[1] && n.hi[1][k] >= lo_O[1] && n.lo[2][k] <= hi_O[2] &&
+            n.hi[2][k] >= lo_O[2])
+          stack[top++] = {n.ref[k], n.count[k]};
       continue;
     }
-    for (int32_t k = node.first; k < node.first + node.count; ++k) {
+    for (int32_t k = item.ref; k < item.ref + item.count; ++k) {
       const TriangleBvh::Triangle tri = bvh.triangle(k);
       const FrontFaceSetup setup = front_face_setup(tri, d_O);
       if (!(setup.det > 0)) continue;  // back or edge-on: never hit

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace quadgrasp {
 
@@ -13,26 +14,33 @@ bool inside_mesh(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::
     inv[i] = std::abs(d[i]) > 1e-300 ? 1 / d[i] : std::copysign(1e300, d[i]);
   double best = std::numeric_limits<double>::infinity();
   bool leaving = false;
-  int32_t stack[128];
+  // Depth first (a node's children on the stack last first): (ref, count) a node
+  // (count 0) or a leaf's faces, with where the ray enters its box.
+  struct Item {
+    int32_t ref, count;
+    double t_enter;
+  };
+  Item stack[4 * 128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, 0, 0.0};
   while (top > 0) {
-    const int32_t index = stack[--top];
-    const TriangleBvh::Node& node = bvh.nodes[index];
-    double t0 = 0, t1 = best;
-    for (int i = 0; i < 3; ++i) {
-      double a = (node.lo(i) - p[i]) * inv[i], b = (node.hi(i) - p[i]) * inv[i];
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a), t1 = std::min(t1, b);
-    }
-    if (t0 > t1) continue;
-    if (node.count == 0) {
-      if (top + 2 > 128) continue;
-      stack[top++] = node.first;
-      stack[top++] = index + 1;
+    const Item item = stack[--top];
+    if (item.t_enter > best) continue;  // a nearer hit was found since it was pushed
+    if (item.count == 0) {
+      const TriangleBvh::Node& node = bvh.nodes[item.ref];
+      for (int k = 3; k >= 0; --k) {
+        if (node.count[k] < 0) continue;
+        double t0 = 0, t1 = best;
+        for (int i = 0; i < 3; ++i) {
+          double a = (node.lo[i][k] - p[i]) * inv[i], b = (node.hi[i][k] - p[i]) * inv[i];
+          if (a > b) std::swap(a, b);
+          t0 = std::max(t0, a), t1 = std::min(t1, b);
+        }
+        if (t0 <= t1) stack[top++] = {node.ref[k], node.count[k], t0};
+      }
       continue;
     }
-    for (int32_t k = node.first; k < node.first + node.count; ++k) {
+    for (int32_t k = item.ref; k < item.ref + item.count; ++k) {
       const TriangleBvh::Triangle tri = bvh.triangle(k);
       const Eigen::Vector3d pvec = d.cross(tri.e2);
       const double det = tri.e1.dot(pvec);

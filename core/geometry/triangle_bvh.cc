@@ -33,11 +33,19 @@ struct Box {
   }
 };
 
+// The binary tree the builder makes, in depth-first order (a node's first child follows
+// it; `first` is the second).
+struct BinaryNode {
+  double lo[3], hi[3];  // box, object frame O, metres
+  int32_t first = 0;    // leaf: first triangle; inner: index of the second child
+  int32_t count = 0;    // triangles in a leaf; 0 for an inner node
+};
+
 struct Builder {
   std::vector<Box> boxes;                  // per face
   std::vector<Eigen::Vector3d> centroids;  // per face
   std::vector<int32_t> order;              // face indices, permuted into leaf order
-  std::vector<TriangleBvh::Node>& nodes;
+  std::vector<BinaryNode>& nodes;
 
   // Builds the subtree over order[begin, end) at nodes[index]; the children are
   // appended depth-first.
@@ -47,10 +55,10 @@ struct Builder {
       box.grow(boxes[order[k]]);
       centroid_box.grow(centroids[order[k]]);
     }
-    TriangleBvh::Node& node = nodes[index];
+    BinaryNode& node = nodes[index];
     for (int i = 0; i < 3; ++i) {
-      node.box[0][i] = box.lo[i];
-      node.box[1][i] = box.hi[i];
+      node.lo[i] = box.lo[i];
+      node.hi[i] = box.hi[i];
     }
     const int32_t count = end - begin;
     int axis = 0;
@@ -127,27 +135,14 @@ struct Builder {
 // without its branch per axis.
 struct SlabRay {
   double p[3], inv_d[3];
-  int near[3];  // the corner of a node's box (Node::box) the ray meets first along the axis
+  int near[3];  // the side of a box (Node::box_side) the ray meets first along the axis
   explicit SlabRay(const Eigen::Vector3d& p_OS, const Eigen::Vector3d& inv) {
     for (int i = 0; i < 3; ++i) p[i] = p_OS[i], inv_d[i] = inv[i], near[i] = inv[i] < 0;
   }
-  // Whether the ray meets the node's box before t_max, and where it enters it.
-  [[gnu::always_inline]] bool hits(const TriangleBvh::Node& node, double t_max,
-                                   double* t_enter) const {
-    double t0 = 0, t1 = t_max;
-    for (int i = 0; i < 3; ++i) {
-      const double a = (node.box[near[i]][i] - p[i]) * inv_d[i];
-      const double b = (node.box[1 - near[i]][i] - p[i]) * inv_d[i];
-      t0 = a > t0 ? a : t0;
-      t1 = b < t1 ? b : t1;
-    }
-    *t_enter = t0;
-    return t0 <= t1;
-  }
-  // The same for a Node4's four boxes at once: where the ray enters child k's box and
-  // leaves it, before t_max (it meets the box when enter[k] ≤ leave[k]).
-  [[gnu::always_inline]] void hits4(const TriangleBvh::Node4& node, double t_max, double enter[4],
-                                    double leave[4]) const {
+  // Where the ray enters a node's child k's box and leaves it, before t_max, for the
+  // four at once (it meets the box when enter[k] ≤ leave[k]).
+  [[gnu::always_inline]] void hits(const TriangleBvh::Node& node, double t_max, double enter[4],
+                                   double leave[4]) const {
     const double* near_x = node.box_side(0, near[0]);
     const double* far_x = node.box_side(0, 1 - near[0]);
     const double* near_y = node.box_side(1, near[1]);
@@ -167,47 +162,48 @@ struct SlabRay {
   }
 };
 
-// How many Node4s collapse() makes for binary inner node n: one, and those of its
+// How many nodes collapse() makes for binary inner node n: one, and those of its
 // children's or grandchildren's inner nodes below it.
-int32_t count_nodes4(const std::vector<TriangleBvh::Node>& nodes, int32_t n) {
+int32_t count_nodes(const std::vector<BinaryNode>& nodes, int32_t n) {
   int32_t count = 1;
   for (int32_t child : {n + 1, nodes[n].first}) {
     if (nodes[child].count > 0) continue;
     for (int32_t grandchild : {child + 1, nodes[child].first})
-      if (nodes[grandchild].count == 0) count += count_nodes4(nodes, grandchild);
+      if (nodes[grandchild].count == 0) count += count_nodes(nodes, grandchild);
   }
   return count;
 }
 
-// The Node4 of binary inner node n, appended with those below it (depth first); its
-// index in nodes4.
-int32_t collapse(TriangleBvh& bvh, int32_t n) {
-  const int32_t index = int32_t(bvh.nodes4.size());
-  bvh.nodes4.emplace_back();
+// The four-wide node of binary inner node n, appended to `out` with those below it
+// (depth first); its index there.
+int32_t collapse(const std::vector<BinaryNode>& binary, int32_t n,
+                 std::vector<TriangleBvh::Node>& out) {
+  const int32_t index = int32_t(out.size());
+  out.emplace_back();
   int32_t children[4], count = 0;  // binary nodes, in depth-first order
-  for (int32_t child : {n + 1, bvh.nodes[n].first}) {
-    if (bvh.nodes[child].count > 0) {
+  for (int32_t child : {n + 1, binary[n].first}) {
+    if (binary[child].count > 0) {
       children[count++] = child;
     } else {
       children[count++] = child + 1;
-      children[count++] = bvh.nodes[child].first;
+      children[count++] = binary[child].first;
     }
   }
-  TriangleBvh::Node4& node = bvh.nodes4[index];
+  TriangleBvh::Node& node = out[index];
   for (int k = 0; k < 4; ++k) {
     if (k >= count) {  // no child: an empty box, never met
       for (int i = 0; i < 3; ++i) node.lo[i][k] = 1, node.hi[i][k] = 0;
       node.ref[k] = 0, node.count[k] = -1;
       continue;
     }
-    const TriangleBvh::Node& c = bvh.nodes[children[k]];
-    for (int i = 0; i < 3; ++i) node.lo[i][k] = c.lo(i), node.hi[i][k] = c.hi(i);
+    const BinaryNode& c = binary[children[k]];
+    for (int i = 0; i < 3; ++i) node.lo[i][k] = c.lo[i], node.hi[i][k] = c.hi[i];
     node.ref[k] = c.first, node.count[k] = c.count;
   }
   for (int k = 0; k < count; ++k)
-    if (bvh.nodes[children[k]].count == 0) {
-      const int32_t below = collapse(bvh, children[k]);  // may move nodes4: index again
-      bvh.nodes4[index].ref[k] = below;
+    if (binary[children[k]].count == 0) {
+      const int32_t below = collapse(binary, children[k], out);  // may move `out`: index again
+      out[index].ref[k] = below;
     }
   return index;
 }
@@ -218,8 +214,9 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
   TriangleBvh bvh;
   const size_t n = mesh.faces.size();
   if (n == 0) return bvh;
+  std::vector<BinaryNode> binary;
   Builder builder{std::vector<Box>(n), std::vector<Eigen::Vector3d>(n), std::vector<int32_t>(n),
-                  bvh.nodes};
+                  binary};
   for (size_t f = 0; f < n; ++f) {
     Box box;
     for (int32_t v : mesh.faces[f]) box.grow(mesh.vertices[v]);
@@ -228,9 +225,9 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
     builder.order[f] = static_cast<int32_t>(f);
   }
   // ~n/3.5 leaves at kLeafSize 4 and as many inner nodes, 0.57n in all (0.55n for the
-  // shipped bottle): room for 2n/3, then no more than the tree holds.
-  bvh.nodes.reserve(2 * n / 3 + 16);
-  bvh.nodes.emplace_back();
+  // shipped bottle): room for 2n/3.
+  binary.reserve(2 * n / 3 + 16);
+  binary.emplace_back();
   builder.build(0, 0, static_cast<int32_t>(n), 0);
   // The corners renumbered in order of first use along the leaves: a leaf's vertices
   // sit together in memory as its faces do.
@@ -248,11 +245,17 @@ TriangleBvh build_triangle_bvh(const Mesh& mesh) {
       c.v[i] = v;
     }
   }
-  bvh.nodes.shrink_to_fit();
   bvh.vertices.shrink_to_fit();
-  if (bvh.nodes[0].count == 0) {
-    bvh.nodes4.reserve(size_t(count_nodes4(bvh.nodes, 0)));  // exactly: no copy to shrink
-    collapse(bvh, 0);
+  if (binary[0].count == 0) {
+    bvh.nodes.reserve(size_t(count_nodes(binary, 0)));  // exactly: no copy to shrink
+    collapse(binary, 0, bvh.nodes);
+  } else {  // the root is a leaf: one node with it as its only child
+    TriangleBvh::Node& node = bvh.nodes.emplace_back();
+    for (int k = 0; k < 4; ++k) {
+      for (int i = 0; i < 3; ++i)
+        node.lo[i][k] = k ? 1 : binary[0].lo[i], node.hi[i][k] = k ? 0 : binary[0].hi[i];
+      node.ref[k] = 0, node.count[k] = k ? -1 : binary[0].count;
+    }
   }
   return bvh;
 }
@@ -266,43 +269,33 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
     inv_d[i] = std::abs(d_O[i]) > 1e-300 ? 1 / d_O[i] : std::copysign(1e300, d_O[i]);
   double best = t_max;
   const SlabRay ray(p_OS, inv_d);
-  const auto leaf = [&](int32_t first, int32_t count) {
-    for (int32_t k = first; k < first + count; ++k) {
-      const TriangleBvh::Triangle tri = bvh.triangle(k);
-      const double t = front_face_entry(tri, p_OS, d_O);
-      if (t >= 0 && t < best) {
-        best = t;
-        hit = {t, tri.face};
-      }
-    }
-  };
-  const TriangleBvh::Node& root = bvh.nodes[0];
-  double t_root;
-  if (!ray.hits(root, best, &t_root)) return hit;
-  if (root.count > 0) {
-    leaf(root.first, root.count);
-    return hit;
-  }
-  // A stack of Node4s and leaves (a leaf: its first triangle and count > 0), each with
-  // where the ray enters its box. A Node4 pushes at most 4 for the 1 it pops, and the
-  // tree is at most kMaxDepth / 2 + 1 of them deep.
+  // A stack of nodes (count 0) and leaves (their first triangle and count > 0), each with
+  // where the ray enters its box; nearer children are pushed last. A node pushes at most
+  // 4 for the 1 it pops, and the tree is at most kMaxDepth / 2 nodes deep.
   struct Entry {
     int32_t ref, count;
     double t_enter;
   };
   Entry stack[3 * kMaxDepth];
   int top = 0;
-  stack[top++] = {0, 0, t_root};
+  stack[top++] = {0, 0, 0.0};
   while (top > 0) {
     const Entry entry = stack[--top];
     if (entry.t_enter > best) continue;  // a nearer hit was found since it was pushed
     if (entry.count > 0) {
-      leaf(entry.ref, entry.count);
+      for (int32_t k = entry.ref; k < entry.ref + entry.count; ++k) {
+        const TriangleBvh::Triangle tri = bvh.triangle(k);
+        const double t = front_face_entry(tri, p_OS, d_O);
+        if (t >= 0 && t < best) {
+          best = t;
+          hit = {t, tri.face};
+        }
+      }
       continue;
     }
-    const TriangleBvh::Node4& node = bvh.nodes4[entry.ref];
+    const TriangleBvh::Node& node = bvh.nodes[entry.ref];
     double enter[4], leave[4];
-    ray.hits4(node, best, enter, leave);
+    ray.hits(node, best, enter, leave);
     // The children met, nearest first (ties in the tree's order), pushed farthest first.
     int order[4], met = 0;
     for (int k = 0; k < 4; ++k) {

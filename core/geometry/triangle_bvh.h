@@ -1,13 +1,18 @@
 // A bounding volume hierarchy over a triangle mesh's faces, for casting rays.
 //
-// Axis-aligned boxes, split by the surface area heuristic over 12 bins of the
-// centroids along the node's longest centroid axis, at most 4 triangles per leaf;
-// nodes in depth-first order (a node's first child follows it, Node::first is the
-// second). Past depth 48 splits are at the median, so the depth is at most
-// 48 + log2(faces) < 80: a traversal stack of 128 entries always suffices. Built once,
-// O(n log n): about 1.1 ms for 10k faces and 2.3 ms for 19k once the memory is warm
-// (tests/bench/contact_bench.cc). Immutable after the build: any number of threads
-// may query one TriangleBvh at once.
+// Built as a binary tree of axis-aligned boxes, split by the surface area heuristic over
+// 12 bins of the centroids along the node's longest centroid axis, at most 4 triangles
+// per leaf. Past depth 48 splits are at the median, so the depth is at most
+// 48 + log2(faces) < 80. Kept with two of its levels in one node: a binary inner node's
+// two children, or their children where they are inner, side by side (up to four, in
+// depth-first order, their boxes as structure of arrays); the leaves are the binary
+// tree's. A walk reads one node and tests four boxes where a binary one read three nodes
+// for them (one ray on the 19k-face bottle: 94 ns, 277 with the binary nodes), in about
+// a quarter as many nodes of 224 B (~30 B a face, as the binary ones took). At most 44
+// nodes deep: a walk's stack of 4 · 128 entries always suffices. Built once,
+// O(n log n): 1.1 ms for 10k faces and 7.3 ms for 19k in the benchmark's runs
+// (tests/bench/contact_bench.cc; 2.3 ms for 19k on warm memory).
+// Immutable after the build: any number of threads may query one TriangleBvh at once.
 //
 // Queries use Möller–Trumbore and count only FRONT-face hits: the ray runs against the
 // face's outward normal (counter-clockwise faces, Mesh's convention), i.e. where the
@@ -21,6 +26,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "core/common/mesh.h"
@@ -28,13 +34,6 @@
 namespace quadgrasp {
 
 struct TriangleBvh {
-  struct Node {
-    double box[2][3];   // its low corner and its high one, object frame O, metres
-    int32_t first = 0;  // leaf: first triangle; inner: index of the second child
-    int32_t count = 0;  // triangles in a leaf; 0 for an inner node
-    double lo(int i) const { return box[0][i]; }
-    double hi(int i) const { return box[1][i]; }
-  };
   // A face as Möller–Trumbore wants it: vertex 0 and the two edges from it.
   struct Triangle {
     Eigen::Vector3d v0, e1, e2;  // p_OV0, V1 − V0, V2 − V0 in O, metres
@@ -47,22 +46,20 @@ struct TriangleBvh {
     int32_t v[3];
     int32_t face;
   };
-  // The same tree with two of its levels in one node, for a ray's walk
-  // (first_front_hit()): a binary inner node's two children, or their children where
-  // they are inner, side by side (up to four, in the binary tree's depth-first order,
-  // their boxes as structure of arrays). Leaves stay the binary tree's leaves. A walk
-  // reads one node and tests four boxes where the binary one read three nodes for them;
-  // the box queries walk `nodes` (four-wide, they were no faster).
-  struct Node4 {
-    double lo[3][4], hi[3][4];  // child k's box: lo[axis][k] to hi[axis][k], O, metres
-    int32_t ref[4];             // leaf: its first triangle; inner: its index in nodes4
+  // Up to four children side by side, in depth-first order (child k's box is lo[axis][k]
+  // to hi[axis][k]): a leaf's triangles are faces[ref, ref + count); an inner child is
+  // nodes[ref]. Unused places (count −1) come last.
+  struct Node {
+    double lo[3][4], hi[3][4];  // O, metres
+    int32_t ref[4];             // leaf: its first triangle; inner: its index in nodes
     int32_t count[4];           // triangles in a leaf; 0 for an inner child; −1: no child
     // The four children's low (side 0) or high (side 1) bounds along an axis.
     const double* box_side(int axis, int side) const { return side ? hi[axis] : lo[axis]; }
   };
-  std::vector<Node> nodes;                // nodes[0] is the root; empty for an empty mesh
-  std::vector<Node4> nodes4;              // nodes4[0]: the root's children; none if it is a leaf
-  std::vector<Corners> faces;             // in leaf order
+  // In depth-first order; nodes[0] holds the root's children (a root that is a leaf, of
+  // a mesh of a few faces, as its only child); empty for an empty mesh.
+  std::vector<Node> nodes;
+  std::vector<Corners> faces;             // in leaf order: a subtree's faces side by side
   std::vector<Eigen::Vector3d> vertices;  // the corners' p_OV (O, m), in order of first use
 
   // Leaf-order face k as a Triangle: the edges are the same differences, so the same
@@ -71,6 +68,19 @@ struct TriangleBvh {
     const Corners& c = faces[k];
     const Eigen::Vector3d& v0 = vertices[c.v[0]];
     return {v0, vertices[c.v[1]] - v0, vertices[c.v[2]] - v0, c.face};
+  }
+  // The faces [first, end) in leaf order under a child (ref, count) of a node: from its
+  // leftmost leaf's first to its rightmost leaf's last.
+  std::pair<int32_t, int32_t> faces_under(int32_t ref, int32_t count) const {
+    int32_t left = ref, left_count = count, right = ref, right_count = count;
+    while (left_count == 0) left_count = nodes[left].count[0], left = nodes[left].ref[0];
+    while (right_count == 0) {
+      const Node& n = nodes[right];
+      int k = 3;
+      while (n.count[k] < 0) --k;
+      right = n.ref[k], right_count = n.count[k];
+    }
+    return {left, right + right_count};
   }
 };
 

@@ -106,46 +106,45 @@ void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& 
   // where they are under 1e6 m): its faces go in untested, the same list.
   constexpr double kExact = 1e6;
   const bool exact = (lo.array().abs() < kExact).all() && (hi.array().abs() < kExact).all();
-  // The same for an inner node: its subtree's leaves are side by side in depth-first
-  // order, so its faces are the run from its leftmost leaf's first to its rightmost
-  // leaf's last, in leaf order.
-  const auto subtree_faces = [&](int32_t n) {
-    int32_t left = n, right = n;
-    while (bvh.nodes[left].count == 0) ++left;  // the first child follows its parent
-    while (bvh.nodes[right].count == 0) right = bvh.nodes[right].first;
-    for (int32_t k = bvh.nodes[left].first; k < bvh.nodes[right].first + bvh.nodes[right].count;
-         ++k)
-      out.push_back(k);
+  // The same for an inner node: its subtree's faces are side by side in leaf order
+  // (TriangleBvh::faces_under()).
+  const auto leaf = [&](int32_t first, int32_t count) {
+    for (int32_t k = first; k < first + count; ++k) {
+      const TriangleBvh::Triangle t = bvh.triangle(k);
+      const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;
+      if ((c.array() >= lo_m.array()).all() && (c.array() <= hi_m.array()).all()) out.push_back(k);
+    }
   };
-  int32_t stack[128];
+  // Depth first: a node's children go on the stack last first; a child inside the box
+  // as count −1 − its own count (its faces taken whole).
+  struct Item {
+    int32_t ref, count;
+  };
+  Item stack[4 * 128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, 0};
   while (top > 0) {
-    const int32_t n = stack[--top];
-    const TriangleBvh::Node& node = bvh.nodes[n];
-    bool overlaps = true;
-    for (int i = 0; i < 3; ++i)
-      overlaps = overlaps && node.hi(i) >= lo_m[i] && node.lo(i) <= hi_m[i];
-    if (!overlaps) continue;
-    bool inside = exact;
-    for (int i = 0; i < 3; ++i) inside = inside && node.lo(i) >= lo[i] && node.hi(i) <= hi[i];
-    if (inside) {
-      subtree_faces(n);
+    const Item item = stack[--top];
+    if (item.count > 0) {
+      leaf(item.ref, item.count);
       continue;
     }
-    if (node.count > 0) {
-      for (int32_t k = node.first; k < node.first + node.count; ++k) {
-        const TriangleBvh::Triangle t = bvh.triangle(k);
-        const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;
-        if ((c.array() >= lo_m.array()).all() && (c.array() <= hi_m.array()).all())
-          out.push_back(k);
-      }
+    if (item.count < 0) {
+      const auto [first, end] = bvh.faces_under(item.ref, -1 - item.count);
+      for (int32_t k = first; k < end; ++k) out.push_back(k);
       continue;
     }
-    // Inner node: the first child follows it, `first` is the second child.
-    if (top + 2 > 128) continue;  // deeper than any tree the builder makes
-    stack[top++] = node.first;
-    stack[top++] = n + 1;
+    const TriangleBvh::Node& n = bvh.nodes[item.ref];
+    for (int k = 3; k >= 0; --k) {
+      if (n.count[k] < 0) continue;
+      if (!(n.lo[0][k] <= hi_m[0] && n.hi[0][k] >= lo_m[0] && n.lo[1][k] <= hi_m[1] &&
+            n.hi[1][k] >= lo_m[1] && n.lo[2][k] <= hi_m[2] && n.hi[2][k] >= lo_m[2]))
+        continue;
+      const bool inside = exact && n.lo[0][k] >= lo[0] && n.lo[1][k] >= lo[1] &&
+                          n.lo[2][k] >= lo[2] && n.hi[0][k] <= hi[0] && n.hi[1][k] <= hi[1] &&
+                          n.hi[2][k] <= hi[2];
+      stack[top++] = {n.ref[k], inside ? -1 - n.count[k] : n.count[k]};
+    }
   }
 }
 

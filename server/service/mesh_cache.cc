@@ -26,7 +26,6 @@ size_t estimate_bytes(const Segmentation& s) {
 
 size_t estimate_bytes(const PlanningContext& c) {
   size_t bytes = sizeof(PlanningContext) + capacity_bytes(c.mesh_surface.bvh.nodes) +
-                 capacity_bytes(c.mesh_surface.bvh.nodes4) +
                  capacity_bytes(c.mesh_surface.bvh.faces) +
                  capacity_bytes(c.mesh_surface.bvh.vertices) + capacity_bytes(c.cluster_of_face);
   for (const auto& level : c.cluster_of_face) bytes += capacity_bytes(level);

@@ -65,67 +65,28 @@ TEST(TriangleBvh, FirstFrontHitMatchesBruteForce) {
   EXPECT_GT(hits, 300);
 }
 
-// The binary tree's own walk (the walk first_front_hit() took before the four-wide
-// tree), the nearer child first: what the four-wide walk must give, to the bit.
-RayHit binary_walk(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::Vector3d& d,
-                   double t_max) {
+// Every triangle tested in leaf order with the walk's own arithmetic: the nearest entry
+// is what the walk must give to the bit, whatever it skips (a face of a tie may differ).
+RayHit every_triangle(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::Vector3d& d,
+                      double t_max) {
   RayHit hit;
-  if (bvh.nodes.empty()) return hit;
-  Eigen::Vector3d inv;
-  for (int i = 0; i < 3; ++i)
-    inv[i] = std::abs(d[i]) > 1e-300 ? 1 / d[i] : std::copysign(1e300, d[i]);
   double best = t_max;
-  const auto enters = [&](int32_t n, double* t_enter) {
-    const TriangleBvh::Node& node = bvh.nodes[n];
-    double t0 = 0, t1 = best;
-    for (int i = 0; i < 3; ++i) {
-      double a = (node.lo(i) - p[i]) * inv[i], b = (node.hi(i) - p[i]) * inv[i];
-      if (a > b) std::swap(a, b);
-      t0 = std::max(t0, a), t1 = std::min(t1, b);
-    }
-    *t_enter = t0;
-    return t0 <= t1;
-  };
-  std::vector<std::pair<int32_t, double>> stack;
-  double t;
-  if (enters(0, &t)) stack.push_back({0, t});
-  while (!stack.empty()) {
-    const auto [n, t_enter] = stack.back();
-    stack.pop_back();
-    if (t_enter > best) continue;
-    const TriangleBvh::Node& node = bvh.nodes[n];
-    if (node.count > 0) {
-      for (int32_t k = node.first; k < node.first + node.count; ++k) {
-        const double t_hit = front_face_entry(bvh.triangle(k), p, d);
-        if (t_hit >= 0 && t_hit < best) best = t_hit, hit = {t_hit, bvh.triangle(k).face};
-      }
-      continue;
-    }
-    double ta, tb;
-    const bool ha = enters(n + 1, &ta), hb = enters(node.first, &tb);
-    if (ha && hb) {
-      if (ta <= tb) {
-        stack.push_back({node.first, tb}), stack.push_back({n + 1, ta});
-      } else {
-        stack.push_back({n + 1, ta}), stack.push_back({node.first, tb});
-      }
-    } else if (ha) {
-      stack.push_back({n + 1, ta});
-    } else if (hb) {
-      stack.push_back({node.first, tb});
-    }
+  for (int32_t k = 0; k < int32_t(bvh.faces.size()); ++k) {
+    const double t = front_face_entry(bvh.triangle(k), p, d);
+    if (t >= 0 && t < best) best = t, hit = {t, bvh.faces[k].face};
   }
   return hit;
 }
 
-TEST(TriangleBvh, TheFourWideWalkIsTheBinaryWalkToTheBit) {
+TEST(TriangleBvh, TheWalkIsTheNearestOfEveryTriangleToTheBit) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
-  int hits = 0, shortened = 0;
+  int hits = 0, shortened = 0, ties = 0;
   for (const Mesh& mesh : {make_pet_bottle(1.0), make_sphere(0.04), make_box({0.06, 0.04, 0.1})}) {
     const TriangleBvh bvh = build_triangle_bvh(mesh);
-    ASSERT_FALSE(bvh.nodes4.empty());
-    for (int k = 0; k < 3000; ++k) {
+    std::vector<int32_t> leaf_of(mesh.faces.size());
+    for (int32_t k = 0; k < int32_t(bvh.faces.size()); ++k) leaf_of[bvh.faces[k].face] = k;
+    for (int k = 0; k < 2000; ++k) {
       const Eigen::Vector3d target(0.03 * u(rng), 0.03 * u(rng), 0.1 * u(rng) + 0.05);
       const Eigen::Vector3d p = target + 0.2 * Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
       // Axis-aligned directions too (1/d's huge stand-ins for zero).
@@ -133,18 +94,25 @@ TEST(TriangleBvh, TheFourWideWalkIsTheBinaryWalkToTheBit) {
       if (k % 10 == 0) d = Eigen::Vector3d::Unit(k % 3) * (k % 20 == 0 ? 1 : -1);
       const double t_max =
           k % 3 == 0 ? std::numeric_limits<double>::infinity() : 0.25 * (1 + u(rng));
-      const RayHit expected = binary_walk(bvh, p, d, t_max),
+      const RayHit expected = every_triangle(bvh, p, d, t_max),
                    got = first_front_hit(bvh, p, d, t_max);
-      EXPECT_EQ(got.face, expected.face) << k;
-      if (expected.face >= 0) {
-        EXPECT_EQ(got.t, expected.t) << k;
-        ++hits;
-        shortened += std::isfinite(t_max);
+      EXPECT_EQ(got.t, expected.t) << k;
+      if (expected.face < 0) {
+        EXPECT_EQ(got.face, -1) << k;
+        continue;
       }
+      ASSERT_GE(got.face, 0) << k;
+      if (got.face != expected.face) {  // a tie: the face the walk gives enters there too
+        EXPECT_EQ(front_face_entry(bvh.triangle(leaf_of[got.face]), p, d), expected.t) << k;
+        ++ties;
+      }
+      ++hits;
+      shortened += std::isfinite(t_max);
     }
   }
-  EXPECT_GT(hits, 2000);
-  EXPECT_GT(shortened, 500);
+  EXPECT_GT(hits, 2500);
+  EXPECT_GT(shortened, 1000);
+  EXPECT_LT(ties, hits / 100);
 }
 
 // Meshes of a few faces: a root that is a leaf (no four-wide node), a root whose
@@ -163,7 +131,7 @@ TEST(TriangleBvh, SmallMeshesMatchBruteForce) {
     Mesh mesh = box;
     mesh.faces.resize(faces);
     const TriangleBvh bvh = build_triangle_bvh(mesh);
-    EXPECT_EQ(bvh.nodes4.empty(), bvh.nodes[0].count > 0) << faces;
+    ASSERT_FALSE(bvh.nodes.empty()) << faces;
     int hits = 0;
     for (int k = 0; k < 500; ++k) {
       const Eigen::Vector3d target(0.03 * u(rng), 0.02 * u(rng), 0.05 * u(rng));

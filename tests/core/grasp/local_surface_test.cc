@@ -119,14 +119,15 @@ TEST(FaceMoments, InLeafOrderALeafsFacesShareABlock) {
   const TriangleBvh bvh = build_triangle_bvh(mesh);
   const FaceMoments moments(mesh, refit, FaceOrder::of(bvh, mesh.faces.size()));
   FaceMoments::Figures scratch;
-  const TriangleBvh::Node* leaf = nullptr;
+  int32_t first = -1, count = 0;  // a leaf of two faces or more within one block
   for (const TriangleBvh::Node& node : bvh.nodes)
-    if (node.count >= 2 && node.first % 32 + node.count <= 32) leaf = &node;
-  ASSERT_NE(leaf, nullptr);
-  moments.face(bvh.faces[leaf->first].face, scratch);
+    for (int k = 0; k < 4; ++k)
+      if (node.count[k] >= 2 && node.ref[k] % 32 + node.count[k] <= 32)
+        first = node.ref[k], count = node.count[k];
+  ASSERT_GE(first, 0);
+  moments.face(bvh.faces[first].face, scratch);
   const size_t kept = moments.kept();
-  for (int32_t k = leaf->first; k < leaf->first + leaf->count; ++k)
-    moments.face(bvh.faces[k].face, scratch);
+  for (int32_t k = first; k < first + count; ++k) moments.face(bvh.faces[k].face, scratch);
   EXPECT_EQ(moments.kept(), kept) << "the leaf's other faces were kept with its first";
 }
 

@@ -344,14 +344,13 @@ TEST(MeshCache, PreparedEntriesEstimateTheirMemory) {
   imported->info.mesh_id = "sphere";
   const auto p = prepare_mesh(imported, {0.001, 0.002}, Deadline());
   const size_t faces = imported->mesh.faces.size();
-  // The ray BVH (its faces 16 B each, their vertices, its two trees), FCL's model (~180 B a
+  // The ray BVH (its faces 16 B each, their vertices, its nodes), FCL's model (~180 B a
   // face) and the levels (the clusters' lists, a cluster id per face and level); not
   // the face moments (328 B a face: each plan computes those it needs).
   const TriangleBvh& bvh = p->context.mesh_surface.bvh;
   const size_t rays = bvh.faces.capacity() * sizeof(bvh.faces[0]) +
                       bvh.vertices.capacity() * sizeof(bvh.vertices[0]) +
-                      bvh.nodes.capacity() * sizeof(bvh.nodes[0]) +
-                      bvh.nodes4.capacity() * sizeof(bvh.nodes4[0]);
+                      bvh.nodes.capacity() * sizeof(bvh.nodes[0]);
   const size_t fcl = object_collision_model_bytes(*p->context.collision);
   EXPECT_GE(rays, faces * 16);
   EXPECT_GT(p->bytes, rays + fcl + faces * 2 * 4);
