@@ -115,8 +115,8 @@ TEST(TriangleBvh, TheWalkIsTheNearestOfEveryTriangleToTheBit) {
   EXPECT_LT(ties, hits / 100);
 }
 
-// Meshes of a few faces: a root that is a leaf (no four-wide node), a root whose
-// children are leaves (one node with two children), and one level further.
+// Meshes of a few faces: a root that is a leaf (one node, with it as its only child), a
+// root whose children are leaves (one node with two children), and one level further.
 TEST(TriangleBvh, SmallMeshesMatchBruteForce) {
   // A 60 × 40 × 100 mm box of 12 faces, outward and counter-clockwise.
   Mesh box;
