@@ -37,7 +37,7 @@ void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
   struct Item {
     int32_t ref, count;
   };
-  Item stack[4 * 128];
+  Item stack[TriangleBvh::kWalkStack];
   int top = 0;
   stack[top++] = {0, 0};
   while (top > 0) {
@@ -45,10 +45,7 @@ void gather_candidates(const TriangleBvh& bvh, const Eigen::Matrix3d& R_OP,
     if (item.count == 0) {
       const TriangleBvh::Node& n = bvh.nodes[item.ref];
       for (int k = 3; k >= 0; --k)
-        if (n.count[k] >= 0 && n.lo[0][k] <= hi_O[0] && n.hi[0][k] >= lo_O[0] &&
-            n.lo[1][k] <= hi_O[1] && n.hi[1][k] >= lo_O[1] && n.lo[2][k] <= hi_O[2] &&
-            n.hi[2][k] >= lo_O[2])
-          stack[top++] = {n.ref[k], n.count[k]};
+        if (n.count[k] >= 0 && n.meets(k, lo_O, hi_O)) stack[top++] = {n.ref[k], n.count[k]};
       continue;
     }
     for (int32_t k = item.ref; k < item.ref + item.count; ++k) {

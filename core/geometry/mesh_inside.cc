@@ -3,24 +3,21 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
-#include <utility>
 
 namespace quadgrasp {
 
 bool inside_mesh(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::Vector3d& d) {
   if (bvh.nodes.empty()) return false;
-  Eigen::Vector3d inv;
-  for (int i = 0; i < 3; ++i)
-    inv[i] = std::abs(d[i]) > 1e-300 ? 1 / d[i] : std::copysign(1e300, d[i]);
   double best = std::numeric_limits<double>::infinity();
   bool leaving = false;
+  const SlabRay ray(p, d);
   // Depth first (a node's children on the stack last first): (ref, count) a node
   // (count 0) or a leaf's faces, with where the ray enters its box.
   struct Item {
     int32_t ref, count;
     double t_enter;
   };
-  Item stack[4 * 128];
+  Item stack[TriangleBvh::kWalkStack];
   int top = 0;
   stack[top++] = {0, 0, 0.0};
   while (top > 0) {
@@ -28,16 +25,11 @@ bool inside_mesh(const TriangleBvh& bvh, const Eigen::Vector3d& p, const Eigen::
     if (item.t_enter > best) continue;  // a nearer hit was found since it was pushed
     if (item.count == 0) {
       const TriangleBvh::Node& node = bvh.nodes[item.ref];
-      for (int k = 3; k >= 0; --k) {
-        if (node.count[k] < 0) continue;
-        double t0 = 0, t1 = best;
-        for (int i = 0; i < 3; ++i) {
-          double a = (node.lo[i][k] - p[i]) * inv[i], b = (node.hi[i][k] - p[i]) * inv[i];
-          if (a > b) std::swap(a, b);
-          t0 = std::max(t0, a), t1 = std::min(t1, b);
-        }
-        if (t0 <= t1) stack[top++] = {node.ref[k], node.count[k], t0};
-      }
+      double enter[4], leave[4];
+      ray.hits(node, best, enter, leave);
+      for (int k = 3; k >= 0; --k)
+        if (node.count[k] >= 0 && enter[k] <= leave[k])
+          stack[top++] = {node.ref[k], node.count[k], enter[k]};
       continue;
     }
     for (int32_t k = item.ref; k < item.ref + item.count; ++k) {

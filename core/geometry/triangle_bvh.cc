@@ -11,9 +11,9 @@ namespace {
 constexpr int kBins = 12;
 constexpr int kLeafSize = 4;
 // SAH may split unevenly; past this depth the builder splits at the median instead,
-// which bounds the depth by kSahDepth + log2(faces) and so the query stack.
+// which bounds the depth by kSahDepth + log2(faces) and so a walk's stack
+// (TriangleBvh::kWalkStack).
 constexpr int kSahDepth = 48;
-constexpr int kMaxDepth = kSahDepth + 40;
 
 struct Box {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -127,41 +127,6 @@ struct Builder {
   }
 };
 
-// A ray as the slab test takes it: its start, 1/d (zero components replaced by huge
-// finite values, so that 0 · 1/d cannot make a NaN), and which of a box's faces it
-// meets first along each axis: lo where 1/d ≥ 0, hi where it is negative. Rounding keeps
-// (lo − p)·(1/d) ≤ (hi − p)·(1/d) for a positive 1/d and ≥ for a negative one, so the
-// entry and exit are those of the test that computes both and swaps them, to the bit,
-// without its branch per axis.
-struct SlabRay {
-  double p[3], inv_d[3];
-  int near[3];  // the side of a box (Node::box_side) the ray meets first along the axis
-  explicit SlabRay(const Eigen::Vector3d& p_OS, const Eigen::Vector3d& inv) {
-    for (int i = 0; i < 3; ++i) p[i] = p_OS[i], inv_d[i] = inv[i], near[i] = inv[i] < 0;
-  }
-  // Where the ray enters a node's child k's box and leaves it, before t_max, for the
-  // four at once (it meets the box when enter[k] ≤ leave[k]).
-  [[gnu::always_inline]] void hits(const TriangleBvh::Node& node, double t_max, double enter[4],
-                                   double leave[4]) const {
-    const double* near_x = node.box_side(0, near[0]);
-    const double* far_x = node.box_side(0, 1 - near[0]);
-    const double* near_y = node.box_side(1, near[1]);
-    const double* far_y = node.box_side(1, 1 - near[1]);
-    const double* near_z = node.box_side(2, near[2]);
-    const double* far_z = node.box_side(2, 1 - near[2]);
-    for (int k = 0; k < 4; ++k) {
-      const double ax = (near_x[k] - p[0]) * inv_d[0], bx = (far_x[k] - p[0]) * inv_d[0];
-      const double ay = (near_y[k] - p[1]) * inv_d[1], by = (far_y[k] - p[1]) * inv_d[1];
-      const double az = (near_z[k] - p[2]) * inv_d[2], bz = (far_z[k] - p[2]) * inv_d[2];
-      double t0 = 0, t1 = t_max;
-      t0 = ax > t0 ? ax : t0, t1 = bx < t1 ? bx : t1;
-      t0 = ay > t0 ? ay : t0, t1 = by < t1 ? by : t1;
-      t0 = az > t0 ? az : t0, t1 = bz < t1 ? bz : t1;
-      enter[k] = t0, leave[k] = t1;
-    }
-  }
-};
-
 // How many nodes collapse() makes for binary inner node n: one, and those of its
 // children's or grandchildren's inner nodes below it.
 int32_t count_nodes(const std::vector<BinaryNode>& nodes, int32_t n) {
@@ -264,19 +229,15 @@ RayHit first_front_hit(const TriangleBvh& bvh, const Eigen::Vector3d& p_OS,
                        const Eigen::Vector3d& d_O, double t_max) {
   RayHit hit;
   if (bvh.nodes.empty()) return hit;
-  Eigen::Vector3d inv_d;
-  for (int i = 0; i < 3; ++i)
-    inv_d[i] = std::abs(d_O[i]) > 1e-300 ? 1 / d_O[i] : std::copysign(1e300, d_O[i]);
   double best = t_max;
-  const SlabRay ray(p_OS, inv_d);
+  const SlabRay ray(p_OS, d_O);
   // A stack of nodes (count 0) and leaves (their first triangle and count > 0), each with
-  // where the ray enters its box; nearer children are pushed last. A node pushes at most
-  // 4 for the 1 it pops, and the tree is at most kMaxDepth / 2 nodes deep.
+  // where the ray enters its box; nearer children are pushed last.
   struct Entry {
     int32_t ref, count;
     double t_enter;
   };
-  Entry stack[3 * kMaxDepth];
+  Entry stack[TriangleBvh::kWalkStack];
   int top = 0;
   stack[top++] = {0, 0, 0.0};
   while (top > 0) {

@@ -8,8 +8,8 @@
 // depth-first order, their boxes as structure of arrays); the leaves are the binary
 // tree's. A walk reads one node and tests four boxes where a binary one read three nodes
 // for them (one ray on the 19k-face bottle: 94 ns, 277 with the binary nodes), in about
-// a quarter as many nodes of 224 B (~30 B a face, as the binary ones took). At most 44
-// nodes deep: a walk's stack of 4 · 128 entries always suffices. Built once,
+// a quarter as many nodes of 224 B (~30 B a face, as the binary ones took). At most 40
+// nodes deep: a walk's stack of kWalkStack entries always suffices. Built once,
 // O(n log n): 1.1 ms for 10k faces and 7.3 ms for 19k in the benchmark's runs
 // (tests/bench/contact_bench.cc; 2.3 ms for 19k on warm memory).
 // Immutable after the build: any number of threads may query one TriangleBvh at once.
@@ -24,6 +24,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <utility>
@@ -55,7 +56,16 @@ struct TriangleBvh {
     int32_t count[4];           // triangles in a leaf; 0 for an inner child; −1: no child
     // The four children's low (side 0) or high (side 1) bounds along an axis.
     const double* box_side(int axis, int side) const { return side ? hi[axis] : lo[axis]; }
+    // Whether child k's box meets the closed box [a, b] (O, metres).
+    [[gnu::always_inline]] bool meets(int k, const Eigen::Vector3d& a,
+                                      const Eigen::Vector3d& b) const {
+      return lo[0][k] <= b[0] && hi[0][k] >= a[0] && lo[1][k] <= b[1] && hi[1][k] >= a[1] &&
+             lo[2][k] <= b[2] && hi[2][k] >= a[2];
+    }
   };
+  // A walk's stack: a node pushes at most 4 entries for the 1 it pops, and the tree is
+  // at most 40 nodes deep (the binary one < 80).
+  static constexpr int kWalkStack = 4 * 128;
   // In depth-first order; nodes[0] holds the root's children (a root that is a leaf, of
   // a mesh of a few faces, as its only child); empty for an empty mesh.
   std::vector<Node> nodes;
@@ -85,6 +95,45 @@ struct TriangleBvh {
 };
 
 TriangleBvh build_triangle_bvh(const Mesh& mesh);
+
+// A ray as the slab test takes it: its start, 1/d (zero components replaced by huge
+// finite values, so that 0 · 1/d cannot make a NaN), and which of a box's faces it
+// meets first along each axis: lo where 1/d ≥ 0, hi where it is negative. Rounding keeps
+// (lo − p)·(1/d) ≤ (hi − p)·(1/d) for a positive 1/d and ≥ for a negative one, so the
+// entry and exit are those of the test that computes both and swaps them, to the bit,
+// without its branch per axis.
+struct SlabRay {
+  double p[3], inv_d[3];  // p_OS (O, metres); 1/d_O
+  int near[3];            // the side of a box (Node::box_side) the ray meets first along the axis
+  SlabRay(const Eigen::Vector3d& p_OS, const Eigen::Vector3d& d_O) {
+    for (int i = 0; i < 3; ++i) {
+      p[i] = p_OS[i];
+      inv_d[i] = std::abs(d_O[i]) > 1e-300 ? 1 / d_O[i] : std::copysign(1e300, d_O[i]);
+      near[i] = inv_d[i] < 0;
+    }
+  }
+  // Where the ray enters a node's child k's box and leaves it, before t_max, for the
+  // four at once (it meets the box when enter[k] ≤ leave[k]).
+  [[gnu::always_inline]] void hits(const TriangleBvh::Node& node, double t_max, double enter[4],
+                                   double leave[4]) const {
+    const double* near_x = node.box_side(0, near[0]);
+    const double* far_x = node.box_side(0, 1 - near[0]);
+    const double* near_y = node.box_side(1, near[1]);
+    const double* far_y = node.box_side(1, 1 - near[1]);
+    const double* near_z = node.box_side(2, near[2]);
+    const double* far_z = node.box_side(2, 1 - near[2]);
+    for (int k = 0; k < 4; ++k) {
+      const double ax = (near_x[k] - p[0]) * inv_d[0], bx = (far_x[k] - p[0]) * inv_d[0];
+      const double ay = (near_y[k] - p[1]) * inv_d[1], by = (far_y[k] - p[1]) * inv_d[1];
+      const double az = (near_z[k] - p[2]) * inv_d[2], bz = (far_z[k] - p[2]) * inv_d[2];
+      double t0 = 0, t1 = t_max;
+      t0 = ax > t0 ? ax : t0, t1 = bx < t1 ? bx : t1;
+      t0 = ay > t0 ? ay : t0, t1 = by < t1 ? by : t1;
+      t0 = az > t0 ? az : t0, t1 = bz < t1 ? bz : t1;
+      enter[k] = t0, leave[k] = t1;
+    }
+  }
+};
 
 struct RayHit {
   double t = std::numeric_limits<double>::infinity();  // metres along the unit direction

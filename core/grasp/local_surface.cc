@@ -88,13 +88,6 @@ size_t FaceMoments::bytes() const {
   return kept() > 0 ? mesh_->faces.size() * sizeof(Figures) : 0;
 }
 
-void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
-                                const Eigen::Vector3d& hi, std::vector<int32_t>& out) {
-  const size_t first = out.size();
-  leaves_with_centroid_in_box(bvh, lo, hi, out);
-  for (size_t i = first; i < out.size(); ++i) out[i] = bvh.faces[out[i]].face;
-}
-
 void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
                                  const Eigen::Vector3d& hi, std::vector<int32_t>& out) {
   if (bvh.nodes.empty()) return;
@@ -120,7 +113,7 @@ void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& 
   struct Item {
     int32_t ref, count;
   };
-  Item stack[4 * 128];
+  Item stack[TriangleBvh::kWalkStack];
   int top = 0;
   stack[top++] = {0, 0};
   while (top > 0) {
@@ -136,10 +129,7 @@ void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& 
     }
     const TriangleBvh::Node& n = bvh.nodes[item.ref];
     for (int k = 3; k >= 0; --k) {
-      if (n.count[k] < 0) continue;
-      if (!(n.lo[0][k] <= hi_m[0] && n.hi[0][k] >= lo_m[0] && n.lo[1][k] <= hi_m[1] &&
-            n.hi[1][k] >= lo_m[1] && n.lo[2][k] <= hi_m[2] && n.hi[2][k] >= lo_m[2]))
-        continue;
+      if (n.count[k] < 0 || !n.meets(k, lo_m, hi_m)) continue;
       const bool inside = exact && n.lo[0][k] >= lo[0] && n.lo[1][k] >= lo[1] &&
                           n.lo[2][k] >= lo[2] && n.hi[0][k] <= hi[0] && n.hi[1][k] <= hi[1] &&
                           n.hi[2][k] <= hi[2];

@@ -39,7 +39,7 @@ struct RefitFrame {
 RefitFrame refit_frame(const Mesh& mesh);
 
 // An order of a mesh's faces: a TriangleBvh's leaf order (the order
-// faces_with_centroid_in_box() lists them in), face ↔ place, 8 B a face. of() gives
+// leaves_with_centroid_in_box() lists them in), face ↔ place, 8 B a face. of() gives
 // none (null) for a BVH that does not list every one of the `faces` faces exactly once.
 // Immutable: shared by the FaceMoments of one mesh (PlanningContext::face_order keeps it).
 struct FaceOrder {
@@ -119,12 +119,10 @@ class FaceMoments {
   mutable ScratchArray<Figures> faces_;
 };
 
-// Faces whose centroid lies in the axis-aligned box [lo, hi] (O, metres), in the BVH's
-// leaf order; the box is grown by 1e-9 m, so every face whose exact centroid
-// (FaceMoments::centroids) is inside is among them, for the caller's exact test.
-void faces_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
-                                const Eigen::Vector3d& hi, std::vector<int32_t>& out);
-// The same faces by their leaf positions k (bvh.faces[k].face is the face), ascending.
+// The faces whose centroid lies in the axis-aligned box [lo, hi] (O, metres), by their
+// leaf positions k (bvh.faces[k].face is the face), ascending; the box is grown by
+// 1e-9 m, so every face whose exact centroid (FaceMoments::centroids) is inside is among
+// them, for the caller's exact test.
 void leaves_with_centroid_in_box(const TriangleBvh& bvh, const Eigen::Vector3d& lo,
                                  const Eigen::Vector3d& hi, std::vector<int32_t>& out);
 

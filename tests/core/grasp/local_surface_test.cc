@@ -39,7 +39,7 @@ bool same_bits(const FaceMoments::Figures& x, const FaceMoments::Figures& y) {
 // list, whether leaves are inside the box (their faces taken untested), cut by it or
 // outside, for a bottle at the origin and one 10 km away (where the untested leaves'
 // centroids are still well within the margin).
-TEST(FacesWithCentroidInBox, TheSameListAsTestingEveryFace) {
+TEST(LeavesWithCentroidInBox, TheSameListAsTestingEveryFace) {
   std::mt19937 random(7);
   for (const double away : {0.0, 1e4}) {
     Mesh mesh = make_pet_bottle();
@@ -52,12 +52,12 @@ TEST(FacesWithCentroidInBox, TheSameListAsTestingEveryFace) {
       const Eigen::Vector3d lo(x(random), y(random), z(random));
       const Eigen::Vector3d hi = lo + Eigen::Vector3d(size(random), size(random), size(random));
       std::vector<int32_t> got, expected;
-      faces_with_centroid_in_box(bvh, lo, hi, got);
+      leaves_with_centroid_in_box(bvh, lo, hi, got);
       for (size_t k = 0; k < bvh.faces.size(); ++k) {
         const TriangleBvh::Triangle t = bvh.triangle(int32_t(k));
         const Eigen::Vector3d c = t.v0 + (t.e1 + t.e2) / 3;
         if ((c.array() >= lo.array() - 1e-9).all() && (c.array() <= hi.array() + 1e-9).all())
-          expected.push_back(t.face);
+          expected.push_back(int32_t(k));
       }
       ASSERT_EQ(got, expected) << "box " << trial << ", " << away << " m away";
       listed += got.size();
